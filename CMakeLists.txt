@@ -100,6 +100,14 @@ add_library(raymarch_schedule STATIC
 target_include_directories(raymarch_schedule PUBLIC src)
 target_link_libraries(raymarch_schedule PUBLIC Threads::Threads)
 
+# Animation arithmetic: interpolation (splines, quaternions, easing), frame specs and output
+# patterns; plain functions that know no scene.
+add_library(raymarch_anim STATIC
+  src/anim/frames.cpp
+  src/anim/interpolate.cpp
+)
+target_include_directories(raymarch_anim PUBLIC src)
+
 # Scene files: YAML parsing, overrides, compilation into the flat program.
 add_library(raymarch_scene STATIC
   src/scene/parser.cpp
@@ -107,7 +115,11 @@ add_library(raymarch_scene STATIC
   src/scene/overrides.cpp
   ${CMAKE_BINARY_DIR}/generated/default_scene.cpp
 )
-target_link_libraries(raymarch_scene PUBLIC raymarch_kernel PRIVATE yaml-cpp)
+target_link_libraries(raymarch_scene PUBLIC raymarch_kernel raymarch_anim PRIVATE yaml-cpp)
+
+# An animated scene, frame by frame: the edits of its tracks and camera moves, read by the parser.
+add_library(raymarch_animator STATIC src/anim/animator.cpp)
+target_link_libraries(raymarch_animator PUBLIC raymarch_scene)
 
 # The engine: render jobs, the renderer interface, films, task planning, frame sequences.
 add_library(raymarch_engine STATIC
@@ -162,10 +174,12 @@ add_library(raymarch_io STATIC
   src/io/atomic_file.cpp
   src/io/image_io.cpp
   src/io/image_output.cpp
+  src/io/video.cpp
 )
 target_link_libraries(raymarch_io PUBLIC raymarch_engine PRIVATE PNG::PNG OpenEXR::OpenEXR)
 
 add_executable(raymarch
+  src/cli/contact_sheet.cpp
   src/cli/info_command.cpp
   src/cli/main.cpp
   src/cli/outputs.cpp
@@ -177,7 +191,8 @@ add_executable(raymarch
   src/cli/signals.cpp
   src/cli/stats_output.cpp
 )
-target_link_libraries(raymarch PRIVATE raymarch_scene raymarch_backends raymarch_io CLI11::CLI11)
+target_link_libraries(raymarch PRIVATE raymarch_scene raymarch_animator raymarch_backends raymarch_io
+                      CLI11::CLI11)
 # One version for --version and the images' metadata: the project's.
 target_compile_definitions(raymarch PRIVATE RAYMARCH_VERSION="${PROJECT_VERSION}")
 

@@ -13,6 +13,7 @@ packages=(
   libbenchmark-dev  # kernel benchmarks
   libxsimd-dev      # SIMD packets
   python3-matplotlib  # bench/plot-scaling.py
+  ffmpeg            # --video (the program runs without it; the video tests need it)
 )
 missing=()
 for p in "${packages[@]}"; do

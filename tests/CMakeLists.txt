@@ -10,8 +10,9 @@ add_executable(raymarch_tests
   engine_test.cpp
   conformance_test.cpp
   gpu_test.cpp
+  anim_test.cpp
 )
-target_link_libraries(raymarch_tests PRIVATE raymarch_scene raymarch_backends raymarch_cpu
+target_link_libraries(raymarch_tests PRIVATE raymarch_scene raymarch_animator raymarch_backends raymarch_cpu
                       raymarch_gpu raymarch_hybrid raymarch_io OpenEXR::OpenEXR GTest::gtest_main)
 target_compile_definitions(raymarch_tests PRIVATE RAYMARCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # GCC 12 false positive in its own AVX-512 headers once the kernels run on 512-bit packets (as in

@@ -23,6 +23,12 @@ void Progress::update(double fraction) {
   draw(fraction);
 }
 
+void Progress::setFrame(int frame, int index, int count) {
+  frame_ = frame;
+  index_ = index;
+  count_ = count;
+}
+
 void Progress::draw(double fraction) {
   if (fraction == lastFraction_) return;
   lastFraction_ = fraction;
@@ -31,22 +37,29 @@ void Progress::draw(double fraction) {
   const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : -1.0;
   if (mode_ == ProgressMode::Json) {
     const double rate = elapsed > 0.0 ? fraction * static_cast<double>(pixels_) / elapsed : 0.0;
+    char frame[64] = "";
+    if (frame_ >= 0)
+      std::snprintf(frame, sizeof frame, ", \"frame\": %d, \"frames_done\": %d, \"frames\": %d",
+                    frame_, index_ - 1, count_);
     std::fprintf(stderr,
                  "{\"fraction\": %.4f, \"elapsed\": %.3f, \"eta\": %.3f, \"pixels_per_second\": "
-                 "%.1f, \"samples\": %lld}\n",
+                 "%.1f, \"samples\": %lld%s}\n",
                  fraction, elapsed, eta < 0.0 ? 0.0 : eta, rate,
-                 static_cast<long long>(fraction * static_cast<double>(samples_) + 0.5));
+                 static_cast<long long>(fraction * static_cast<double>(samples_) + 0.5), frame);
   } else {
     constexpr int kWidth = 32;
     char bar[kWidth + 1];
     const int filled = static_cast<int>(fraction * kWidth);
     for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
     bar[kWidth] = 0;
+    if (frame_ >= 0) std::fprintf(stderr, "\rframe %d (%d/%d) ", frame_, index_, count_);
     if (fraction > 0.0 && fraction < 1.0) {
-      std::fprintf(stderr, "\r[%s] %5.1f%%  %6.1fs elapsed  ETA %6.1fs ", bar, fraction * 100.0,
+      std::fprintf(stderr, "%s[%s] %5.1f%%  %6.1fs elapsed  ETA %6.1fs ", frame_ >= 0 ? "" : "\r",
+                   bar, fraction * 100.0,
                    elapsed, eta);
     } else {
-      std::fprintf(stderr, "\r[%s] %5.1f%%  %6.1fs elapsed              ", bar, fraction * 100.0,
+      std::fprintf(stderr, "%s[%s] %5.1f%%  %6.1fs elapsed              ", frame_ >= 0 ? "" : "\r",
+                   bar, fraction * 100.0,
                    elapsed);
     }
   }

@@ -6,12 +6,17 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "anim/animator.h"
+#include "anim/frames.h"
 #include "backends/backends.h"
+#include "cli/contact_sheet.h"
 #include "cli/exit_codes.h"
 #include "cli/outputs.h"
 #include "cli/progress.h"
@@ -20,7 +25,10 @@
 #include "cli/signals.h"
 #include "cli/stats_output.h"
 #include "engine/job.h"
+#include "engine/sequence.h"
+#include "io/image_io.h"
 #include "io/image_output.h"
+#include "io/video.h"
 #include "scene/overrides.h"
 #include "scene/scene.h"
 
@@ -80,7 +88,7 @@ int interruptedStatus() { return 128 + interruptSignal(); }
 
 }  // namespace
 
-struct RenderCommand::Args {
+struct RenderArgs {
   std::string scene;
   std::string output = "render.png";
   std::vector<std::string> set;
@@ -98,15 +106,23 @@ struct RenderCommand::Args {
   int gpuStreams = 8, device = 0;
   std::string progress = "auto";
   std::string maxMemory;
+  std::string frames, video, contactSheet;
+  bool overwrite = false;
+  int contactEvery = 0;
   CLI::App* app = nullptr;
+  // Standard input can be read only once, and the scene is read more than once.
+  mutable std::optional<std::string> stdinText;
 };
+
+// The scene with the command line's changes (and a frame's, before them).
+Scene readScene(const RenderArgs& a, const std::vector<SceneEdit>& frameEdits = {});
 
 // The scene with the command line's changes, in the order in which they apply (a later one wins):
 // the preview preset, then --set and its shorthands, then the size from --width/--height (the
 // other side from the aspect ratio) and --scale, then --alpha's transparent sky. Every value goes
 // through the scene's parser, so the rules and messages are the file's.
-Scene RenderCommand::readScene(const Args& a) {
-  std::vector<SceneEdit> user;
+Scene readScene(const RenderArgs& a, const std::vector<SceneEdit>& frameEdits) {
+  std::vector<SceneEdit> user = frameEdits;
   for (const std::string& s : a.set) user.push_back(parseSet(s));
   bool sppGiven = false;
   for (size_t i = 0; i < std::size(kShorthands); ++i)
@@ -119,14 +135,13 @@ Scene RenderCommand::readScene(const Args& a) {
   if (!a.width.empty()) size.push_back({"render.width", a.width, "--width " + a.width});
   if (!a.height.empty()) size.push_back({"render.height", a.height, "--height " + a.height});
   // Standard input can be read only once, and the scene is read more than once below.
-  std::string stdinText;
-  if (a.scene == "-") {
+  if (a.scene == "-" && !a.stdinText) {
     std::ostringstream ss;
     ss << std::cin.rdbuf();
-    stdinText = ss.str();
+    a.stdinText = ss.str();
   }
   auto read = [&](const std::vector<SceneEdit>& e) {
-    if (a.scene == "-") return parseScene(stdinText, "<stdin>", e);
+    if (a.scene == "-") return parseScene(*a.stdinText, "<stdin>", e);
     return a.scene.empty() ? defaultScene(e) : loadScene(a.scene, e);
   };
   auto concat = [](std::initializer_list<const std::vector<SceneEdit>*> lists) {
@@ -169,11 +184,11 @@ Scene RenderCommand::readScene(const Args& a) {
   return read(concat({&preview, &user, &size, &alpha}));
 }
 
-RenderCommand::RenderCommand() : args_(std::make_unique<Args>()) {}
+RenderCommand::RenderCommand() : args_(std::make_unique<RenderArgs>()) {}
 RenderCommand::~RenderCommand() = default;
 
 CLI::App* RenderCommand::add(CLI::App& parent) {
-  Args& a = *args_;
+  RenderArgs& a = *args_;
   CLI::App* cmd = parent.add_subcommand(
       "render", "Render a scene file (or the built-in default) to a PNG or OpenEXR image");
   a.app = cmd;
@@ -183,6 +198,25 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
                   "Output image: NAME.png, NAME.exr (float, with depth, normal, steps and "
                   "iteration channels and metadata) or '-' (PNG to standard output)")
       ->capture_default_str();
+  cmd->add_option("--frames", a.frames,
+                  "Render the scene's animation: frames 0-99, 0-99:5 (every 5th), 1,5,10-20 or "
+                  "all; -o then takes a pattern such as frames/bulb_%04d.png. Frames whose file "
+                  "exists are skipped, so an interrupted sequence resumes (see --overwrite)")
+      ->type_name("SPEC");
+  cmd->add_flag("--overwrite", a.overwrite,
+                "With --frames: render every frame again, also those whose file exists");
+  cmd->add_option("--video", a.video,
+                  "With --frames: also encode the frames (PNG) into a video, FILE.mp4, .webm or "
+                  ".gif, at the animation's fps (needs ffmpeg)")
+      ->type_name("FILE");
+  cmd->add_option("--contact-sheet", a.contactSheet,
+                  "With --frames: also write a PNG of thumbnails of every Nth frame (at most 16; "
+                  "--contact-every N). --frames with --preview and -o without a frame number "
+                  "writes only the sheet, at preview quality")
+      ->type_name("FILE");
+  cmd->add_option("--contact-every", a.contactEvery,
+                  "Contact sheet: every Nth frame (default: at most 16 thumbnails)")
+      ->check(CLI::Range(1, 1000000));
   cmd->add_option("--set", a.set,
                   "Change a scene value, KEY=VALUE, by its path in the scene file: camera.fov=30, "
                   "object.mandelbulb.power=9, lights[0].intensity=2, camera.position=[0,-3,1]. "
@@ -289,18 +323,52 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
   return cmd;
 }
 
+namespace {
+
+// The renderer, its options and the decomposition the command line asks for.
+struct RendererChoice {
+  Backend backend = Backend::Cpu;
+  RendererOptions options;
+  bool onGpu = false;
+  schedule::DecomposeOptions decompose;
+};
+
+}  // namespace
+
+static int nonFiniteStatus(const RenderArgs& a, uint64_t nonFinite);
+static ProgressMode progressMode(const RenderArgs& a);
+static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend);
+static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films);
+static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& scene,
+                                     const RenderStats& stats, int frame);
+
+// Throws UsageError for options that need --frames, and for --frames' own mistakes.
+static void checkSequenceOptions(const CLI::App& app, bool sequence) {
+  if (sequence) return;
+  for (const char* o : {"--video", "--overwrite", "--contact-sheet", "--contact-every"})
+    if (app.count(o) > 0)
+      throw UsageError(std::string(o) + " is for frame sequences; give --frames too");
+}
+
 int RenderCommand::run() {
-  const Args& a = *args_;
+  const RenderArgs& a = *args_;
+  checkSequenceOptions(*a.app, !a.frames.empty());
+  if (!a.frames.empty()) return runSequence();
   // 1. The scene.
   Scene scene = readScene(a);
-  Backend backend = *parseBackend(a.backend);
   SceneOverrides o;
+  Backend backend = *parseBackend(a.backend);
   for (const std::string& name : a.disable) {
     if (name == kDisableSimd) backend = Backend::CpuScalar;
     for (const auto& f : kFeatureNames)
       if (name == f.name) o.disabledFeatures |= f.bit;
   }
   applyOverrides(scene, o);
+  if (scene.animation && !a.quiet)
+    std::fprintf(stderr,
+                 "raymarch: note: the scene has an animation of %d frames; without --frames this "
+                 "renders the scene as written (--frames 0-%d renders the animation)\n",
+                 scene.animation->frames, scene.animation->frames - 1);
   const std::shared_ptr<const CompiledScene> compiled = compileScene(scene);
   const RenderSettings& s = compiled->settings;
 
@@ -313,64 +381,23 @@ int RenderCommand::run() {
                a.scene);
   if (a.output == "-" && ::isatty(STDOUT_FILENO))
     throw io::FileError("-o -: standard output is a terminal; redirect it to a file or a program");
+  if (anim::hasFramePattern(a.output) && !a.quiet)
+    std::fprintf(stderr,
+                 "raymarch: note: -o %s looks like a frame pattern, but without --frames one "
+                 "image is written to that name\n",
+                 a.output.c_str());
 
   // 3. The renderer (a missing GPU is reported before anything else is spent).
-  RendererOptions ro;
-  ro.threads = a.threads;
-  ro.gpu.schedule = *gpu::parseGpuSchedule(a.gpuSchedule);
-  ro.gpu.streams = a.gpuStreams;
-  ro.device = a.device;
-  backend = resolveBackend(backend);
-  // Hybrid batches are task lists: resident warps suit them best.
-  if (backend == Backend::Hybrid && a.app->count("--gpu-schedule") == 0)
-    ro.gpu.schedule = gpu::GpuSchedule::Persistent;
-  const std::unique_ptr<Renderer> renderer = makeRenderer(backend, ro);
-  const bool onGpu =
-      backend == Backend::Cuda || backend == Backend::CudaEmulated || backend == Backend::Hybrid;
+  const RendererChoice choice = chooseRenderer(a, backend);
+  const std::unique_ptr<Renderer> renderer = makeRenderer(choice.backend, choice.options);
 
   // 4. Memory: the film and what writing needs (and the GPU's host copy), against what there is.
-  {
-    const uint64_t pixels = static_cast<uint64_t>(s.width) * static_cast<uint64_t>(s.height);
-    const uint64_t need = pixels * sizeof(FilmPixel) * (onGpu ? 2 : 1) +
-                          io::imageWriteBytes(s.width, s.height, *io::imageFormatOf(a.output)) +
-                          (a.showSplits.empty() ? 0 : pixels * 3 * sizeof(float)) +
-                          (uint64_t(64) << 20);
-    std::optional<uint64_t> limit = availableMemory();
-    if (!a.maxMemory.empty()) {
-      limit = parseSize(a.maxMemory);
-      if (!limit)
-        throw UsageError("--max-memory " + a.maxMemory + ": expected a size such as 8G or 512M");
-    }
-    if (limit && need > *limit) {
-      std::fprintf(stderr,
-                   "raymarch: a %d x %d image needs about %s of memory (the film keeps %zu bytes a "
-                   "pixel), but %s %s; render it smaller (--scale, --width)\n",
-                   s.width, s.height, formatBytes(need).c_str(), sizeof(FilmPixel),
-                   formatBytes(*limit).c_str(),
-                   a.maxMemory.empty() ? "are available" : "is the --max-memory limit");
-      return kExitResources;
-    }
-  }
+  if (!enoughMemory(a, s, choice.onGpu ? 2 : 1)) return kExitResources;
 
   // 5. The render.
-  schedule::DecomposeOptions d;
-  if (a.decompose != "auto") {
-    d.strategy = *schedule::parseStrategy(a.decompose);
-  } else if (backend == Backend::Cuda || backend == Backend::CudaEmulated) {
-    d = gpu::defaultDecomposition(ro.gpu.schedule);
-  } else if (backend == Backend::Hybrid) {
-    d.strategy = schedule::Strategy::Guided;
-  }
-  d.tileSize = a.tile;
-  d.splitWays = a.split;
-  d.uniformGrid = a.grid;
-  const RenderJob job = wholeImageJob(compiled, d);
+  const RenderJob job = wholeImageJob(compiled, choice.decompose);
   FilmRegion film = filmFor(job);
-  ProgressMode mode = a.progress == "bar"    ? ProgressMode::Bar
-                      : a.progress == "json" ? ProgressMode::Json
-                      : a.progress == "none" ? ProgressMode::None
-                                             : ProgressMode::Auto;
-  if (a.quiet && a.progress == "auto") mode = ProgressMode::None;
+  const ProgressMode mode = progressMode(a);
   const int64_t pixels = static_cast<int64_t>(s.width) * s.height;
   Progress progress(mode, pixels, pixels * s.spp);
   installSignalHandlers();
@@ -385,35 +412,8 @@ int RenderCommand::run() {
   }
   progress.finish();
 
-  // 5. The outputs.
-  io::ImageOptions image;
-  image.exposure = s.exposure;
-  image.gamma = s.gamma;
-  image.bitDepth = a.bitDepth;
-  image.alpha = a.alpha;
-  image.cancel = &interruptFlag();
-  image.metadata = {
-      {"software", "raymarch " RAYMARCH_VERSION},
-      {"raymarch.scene", a.scene.empty() ? "<built-in default scene>" : a.scene},
-      {"raymarch.settings",
-       std::to_string(s.width) + "x" + std::to_string(s.height) + ", spp " + std::to_string(s.spp) +
-           ", seed " + std::to_string(s.seed) + ", exposure " + number(s.exposure) + ", gamma " +
-           number(s.gamma) + ", epsilon " + number(s.epsilon) +
-           (s.epsilonMode == EpsilonMode::Pixel ? " (pixel footprints)" : " (scene units)") +
-           ", max_steps " + std::to_string(s.maxSteps) + ", backend " + stats.backend +
-           ", features " + featureList(compiled->program.features)},
-      {"raymarch.camera",
-       "position [" + number(compiled->camera.position.x) + ", " +
-           number(compiled->camera.position.y) + ", " + number(compiled->camera.position.z) +
-           "], vertical fov " +
-           number(2.0 * std::atan(compiled->camera.tanHalfFov) * 180.0 / 3.14159265358979) +
-           " degrees, aperture " + number(compiled->camera.aperture) + ", focus distance " +
-           number(compiled->camera.focusDistance)},
-      {"raymarch.channels",
-       "A: fraction of samples that hit; Z: distance to the first sample's hit (+inf: sky); "
-       "N: world-space normal; steps: mean primary steps; iterations: fractal iterations"}};
-  image.hasCamera = true;
-  cameraMatrices(*compiled, image.worldToCamera, image.worldToNDC);
+  // 6. The outputs.
+  const io::ImageOptions image = imageOptions(a, *compiled, stats, -1);
   // Every write checks for a signal up to the moment its file is put in place; one that comes
   // after the image is in place stops the side outputs that follow.
   const std::atomic<bool>* cancel = &interruptFlag();
@@ -450,13 +450,319 @@ int RenderCommand::run() {
     return interruptedStatus();
   }
   if (!a.quiet && a.output != "-") std::fprintf(stderr, "wrote %s\n", a.output.c_str());
-  if (stats.counters.nonFinite > 0) {
-    std::fprintf(stderr, "raymarch: warning: %llu samples were not finite and were drawn black%s\n",
-                 static_cast<unsigned long long>(stats.counters.nonFinite),
-                 a.allowNonFinite ? "" : " (exit status 4; --allow-non-finite accepts them)");
-    if (!a.allowNonFinite) return kExitNonFinite;
+  return nonFiniteStatus(a, stats.counters.nonFinite);
+}
+
+static int nonFiniteStatus(const RenderArgs& a, uint64_t nonFinite) {
+  if (nonFinite == 0) return kExitOk;
+  std::fprintf(stderr, "raymarch: warning: %llu samples were not finite and were drawn black%s\n",
+               static_cast<unsigned long long>(nonFinite),
+               a.allowNonFinite ? "" : " (exit status 4; --allow-non-finite accepts them)");
+  return a.allowNonFinite ? kExitOk : kExitNonFinite;
+}
+
+static ProgressMode progressMode(const RenderArgs& a) {
+  ProgressMode mode = a.progress == "bar"    ? ProgressMode::Bar
+                      : a.progress == "json" ? ProgressMode::Json
+                      : a.progress == "none" ? ProgressMode::None
+                                             : ProgressMode::Auto;
+  if (a.quiet && a.progress == "auto") mode = ProgressMode::None;
+  return mode;
+}
+
+static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend) {
+  RendererChoice c;
+  c.options.threads = a.threads;
+  c.options.gpu.schedule = *gpu::parseGpuSchedule(a.gpuSchedule);
+  c.options.gpu.streams = a.gpuStreams;
+  c.options.device = a.device;
+  c.backend = resolveBackend(backend);
+  // Hybrid batches are task lists: resident warps suit them best.
+  if (c.backend == Backend::Hybrid && a.app->count("--gpu-schedule") == 0)
+    c.options.gpu.schedule = gpu::GpuSchedule::Persistent;
+  c.onGpu = c.backend == Backend::Cuda || c.backend == Backend::CudaEmulated ||
+            c.backend == Backend::Hybrid;
+  schedule::DecomposeOptions& d = c.decompose;
+  if (a.decompose != "auto") {
+    d.strategy = *schedule::parseStrategy(a.decompose);
+  } else if (c.backend == Backend::Cuda || c.backend == Backend::CudaEmulated) {
+    d = gpu::defaultDecomposition(c.options.gpu.schedule);
+  } else if (c.backend == Backend::Hybrid) {
+    d.strategy = schedule::Strategy::Guided;
   }
-  return kExitOk;
+  d.tileSize = a.tile;
+  d.splitWays = a.split;
+  d.uniformGrid = a.grid;
+  return c;
+}
+
+static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films) {
+  const uint64_t pixels = static_cast<uint64_t>(s.width) * static_cast<uint64_t>(s.height);
+  const std::string image = anim::hasFramePattern(a.output) ? anim::framePath(a.output, 0) : a.output;
+  const uint64_t need =
+      pixels * sizeof(FilmPixel) * static_cast<uint64_t>(films) +
+      io::imageWriteBytes(s.width, s.height, io::imageFormatOf(image).value_or(io::ImageFormat::Png)) +
+      (a.showSplits.empty() ? 0 : pixels * 3 * sizeof(float)) + (uint64_t(64) << 20);
+  std::optional<uint64_t> limit = availableMemory();
+  if (!a.maxMemory.empty()) {
+    limit = parseSize(a.maxMemory);
+    if (!limit)
+      throw UsageError("--max-memory " + a.maxMemory + ": expected a size such as 8G or 512M");
+  }
+  if (limit && need > *limit) {
+    std::fprintf(stderr,
+                 "raymarch: a %d x %d image needs about %s of memory (the film keeps %zu bytes a "
+                 "pixel), but %s %s; render it smaller (--scale, --width)\n",
+                 s.width, s.height, formatBytes(need).c_str(), sizeof(FilmPixel),
+                 formatBytes(*limit).c_str(),
+                 a.maxMemory.empty() ? "are available" : "is the --max-memory limit");
+    return false;
+  }
+  return true;
+}
+
+static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& scene,
+                                             const RenderStats& stats, int frame) {
+  const RenderSettings& s = scene.settings;
+  io::ImageOptions image;
+  image.exposure = s.exposure;
+  image.gamma = s.gamma;
+  image.bitDepth = a.bitDepth;
+  image.alpha = a.alpha;
+  image.cancel = &interruptFlag();
+  image.metadata = {
+      {"software", "raymarch " RAYMARCH_VERSION},
+      {"raymarch.scene", a.scene.empty() ? "<built-in default scene>" : a.scene},
+      {"raymarch.settings",
+       std::to_string(s.width) + "x" + std::to_string(s.height) + ", spp " + std::to_string(s.spp) +
+           ", seed " + std::to_string(s.seed) + ", exposure " + number(s.exposure) + ", gamma " +
+           number(s.gamma) + ", epsilon " + number(s.epsilon) +
+           (s.epsilonMode == EpsilonMode::Pixel ? " (pixel footprints)" : " (scene units)") +
+           ", max_steps " + std::to_string(s.maxSteps) + ", backend " + stats.backend +
+           ", features " + featureList(scene.program.features)},
+      {"raymarch.camera",
+       "position [" + number(scene.camera.position.x) + ", " + number(scene.camera.position.y) +
+           ", " + number(scene.camera.position.z) + "], vertical fov " +
+           number(2.0 * std::atan(scene.camera.tanHalfFov) * 180.0 / 3.14159265358979) +
+           " degrees, aperture " + number(scene.camera.aperture) + ", focus distance " +
+           number(scene.camera.focusDistance)},
+      {"raymarch.channels",
+       "A: fraction of samples that hit; Z: distance to the first sample's hit (+inf: sky); "
+       "N: world-space normal; steps: mean primary steps; iterations: fractal iterations"}};
+  if (frame >= 0) image.metadata.push_back({"raymarch.frame", std::to_string(frame)});
+  image.hasCamera = true;
+  cameraMatrices(scene, image.worldToCamera, image.worldToNDC);
+  return image;
+}
+
+// --frames: the animation's frames through the engine's sequence driver (frame n + 1 compiled and
+// split while frame n renders, by frame n's measured costs), one file each; finished files are
+// skipped, so a sequence stopped at any moment resumes where it stopped.
+int RenderCommand::runSequence() {
+  RenderArgs a = *args_;  // a copy: a contact sheet changes the size
+  if (a.output == "-")
+    throw UsageError("-o -: a frame sequence is written to files; give a pattern such as "
+                     "frames/bulb_%04d.png");
+  // 1. The animation, and the frames it asks for.
+  SceneOverrides o;
+  Backend backend = *parseBackend(a.backend);
+  for (const std::string& name : a.disable) {
+    if (name == kDisableSimd) backend = Backend::CpuScalar;
+    for (const auto& f : kFeatureNames)
+      if (name == f.name) o.disabledFeatures |= f.bit;
+  }
+  Scene base = readScene(a);
+  if (!base.animation)
+    throw UsageError("--frames: " + (a.scene.empty() ? std::string("the built-in default scene")
+                                                     : "'" + a.scene + "'") +
+                     " has no animation section (see docs/scene-format.md, \"animation\")");
+  std::vector<int> frames;
+  try {
+    frames = anim::parseFrameSpec(a.frames, base.animation->frames);
+  } catch (const anim::FrameSpecError& e) {
+    throw UsageError(e.what());
+  }
+  // A contact sheet of every Nth frame at preview quality: --preview, several frames, and an
+  // output without a frame number.
+  const bool sheetOnly = a.preview && frames.size() > 1 && !anim::hasFramePattern(a.output);
+  std::vector<size_t> picks;
+  if (sheetOnly) {
+    picks = contactSheetPicks(frames.size(), a.contactEvery);
+    std::vector<int> picked;
+    for (size_t i : picks) picked.push_back(frames[i]);
+    frames = picked;
+    if (a.scale <= 0.0 && a.width.empty() && a.height.empty() && base.settings.width > 320)
+      a.scale = 320.0 / base.settings.width;
+    base = readScene(a);
+  } else if (frames.size() > 1 || anim::hasFramePattern(a.output)) {
+    try {
+      anim::checkFramePattern(a.output);
+    } catch (const anim::FrameSpecError& e) {
+      throw UsageError(e.what());
+    }
+  }
+  anim::Animator animator(base, [&a, &o](const std::vector<SceneEdit>& edits) {
+    Scene s = readScene(a, edits);
+    applyOverrides(s, o);
+    return s;
+  });
+  const std::string pattern = a.output;
+  auto pathOf = [&](int f) {
+    return sheetOnly ? std::string() : anim::hasFramePattern(pattern) ? anim::framePath(pattern, f)
+                                                                       : pattern;
+  };
+
+  // 2. The outputs, before spending time on the render.
+  std::vector<OutputFile> outputs = {{"--stats-json", a.statsJson},
+                                     {"--video", a.video},
+                                     {"--contact-sheet", sheetOnly ? a.output : a.contactSheet}};
+  if (!sheetOnly) outputs.insert(outputs.begin(), {"--output", pathOf(frames.front())});
+  checkOutputs(outputs, a.scene);
+  for (const char* opt : {"--tile-times", "--show-splits", "--timeline"})
+    if (a.app->count(opt) > 0)
+      throw UsageError(std::string(opt) + " is for single images; a sequence's per-frame "
+                       "statistics go to --stats-json (one JSON line a frame)");
+  if (!a.video.empty()) {
+    io::checkVideoOutput(a.video);
+    if (sheetOnly || io::imageFormatOf(pattern) != io::ImageFormat::Png)
+      throw UsageError("--video is encoded from PNG frames; give -o a .png pattern");
+  }
+  // Every frame's values are checked before the first renders.
+  animator.check(frames);
+
+  // 3. What is left to do: a frame whose file exists is finished (files are written atomically).
+  std::vector<int> todo;
+  if (sheetOnly || a.overwrite) {
+    todo = frames;
+  } else {
+    for (int f : frames)
+      if (::access(pathOf(f).c_str(), F_OK) != 0) todo.push_back(f);
+  }
+  const size_t skipped = frames.size() - todo.size();
+  if (!a.quiet && skipped > 0)
+    std::fprintf(stderr,
+                 "raymarch: %zu of %zu frames are already rendered and are skipped (--overwrite "
+                 "renders them again)\n",
+                 skipped, frames.size());
+
+  // 4. The renderer and memory.
+  const RendererChoice choice = chooseRenderer(a, backend);
+  const std::unique_ptr<Renderer> renderer = makeRenderer(choice.backend, choice.options);
+  const std::shared_ptr<const CompiledScene> first = compileScene(animator.sceneAt(frames.front()));
+  if (!enoughMemory(a, first->settings, (choice.onGpu ? 2 : 1) * std::max(1, renderer->maxInFlight())))
+    return kExitResources;
+
+  // 5. The frames.
+  std::optional<ContactSheet> sheet;
+  std::map<int, size_t> sheetSlot;  // frame -> slot
+  if (sheetOnly || !a.contactSheet.empty()) {
+    if (!sheetOnly) picks = contactSheetPicks(frames.size(), a.contactEvery);
+    sheet.emplace(static_cast<int>(picks.size()), first->settings.width, first->settings.height);
+    for (size_t i = 0; i < picks.size(); ++i) sheetSlot[sheetOnly ? frames[i] : frames[picks[i]]] = i;
+  }
+  const ProgressMode mode = progressMode(a);
+  const int64_t pixels = static_cast<int64_t>(first->settings.width) * first->settings.height;
+  const int64_t n = static_cast<int64_t>(todo.size());
+  Progress progress(mode, pixels * n, pixels * first->settings.spp * n);
+  installSignalHandlers();
+  const std::atomic<bool>* cancel = &interruptFlag();
+  std::mutex scenesMutex;
+  std::map<int, std::shared_ptr<const CompiledScene>> scenes;  // compiled, not yet written
+
+  SequenceSpec spec;
+  spec.frames = todo;
+  spec.fps = animator.fps();
+  spec.base = wholeImageJob(first, choice.decompose);
+  spec.sceneAt = [&](int f, double) {
+    std::shared_ptr<const CompiledScene> c = compileScene(animator.sceneAt(f));
+    std::lock_guard<std::mutex> lock(scenesMutex);
+    scenes[f] = c;
+    return c;
+  };
+  std::string statsLines;
+  size_t done = 0;
+  uint64_t nonFinite = 0;
+  bool interrupted = false;
+  RenderControl control;
+  control.cancel = cancel;
+  control.progress = [&](double f) {
+    const size_t k = std::min(todo.size() - 1, static_cast<size_t>(f * static_cast<double>(n)));
+    if (!todo.empty()) progress.setFrame(todo[k], static_cast<int>(k + 1), static_cast<int>(n));
+    progress.update(f);
+  };
+  try {
+    renderSequence(
+        *renderer, spec,
+        [&](const FrameStats& fs, const FilmRegion& film) {
+          std::shared_ptr<const CompiledScene> scene;
+          {
+            std::lock_guard<std::mutex> lock(scenesMutex);
+            scene = scenes[fs.frame];
+            scenes.erase(fs.frame);
+          }
+          const RenderSettings& s = scene->settings;
+          if (sheet && sheetSlot.count(fs.frame))
+            sheet->add(static_cast<int>(sheetSlot[fs.frame]), film.displayRgb(s.exposure, s.gamma),
+                       film.width(), film.height());
+          if (!sheetOnly) io::writeImage(pathOf(fs.frame), film, imageOptions(a, *scene, fs.render, fs.frame));
+          ++done;
+          nonFinite += fs.render.counters.nonFinite;
+          if (!a.statsJson.empty()) {
+            const std::string line = frameStatsJsonLine(fs, *scene);
+            if (a.statsJson == "-") {
+              io::writeAll(STDOUT_FILENO, line.data(), line.size());
+            } else {
+              statsLines += line;
+              io::writeTextFile(a.statsJson, statsLines, cancel);
+            }
+          }
+          if (a.stats) printStats(fs.render, *scene);
+          if (!a.quiet && mode != ProgressMode::Bar && !sheetOnly)
+            std::fprintf(stderr, "wrote %s (%zu/%zu)\n", pathOf(fs.frame).c_str(), done,
+                         todo.size());
+        },
+        control);
+  } catch (const io::Interrupted&) {
+    interrupted = true;
+  }
+  if (interrupted || interruptFlag()) {
+    if (mode == ProgressMode::Bar) std::fputc('\n', stderr);
+    std::fprintf(stderr,
+                 "raymarch: interrupted after %zu of %zu frames; the finished frames are in "
+                 "place, and the same command renders the rest\n",
+                 done, todo.size());
+    return interruptedStatus();
+  }
+  progress.finish();
+
+  // 6. The contact sheet and the video, from every frame asked for (also those skipped).
+  try {
+    if (sheet) {
+      if (!sheetOnly)
+        for (const auto& [f, slot] : sheetSlot)
+          if (std::find(todo.begin(), todo.end(), f) == todo.end() &&
+              io::imageFormatOf(pathOf(f)) == io::ImageFormat::Png) {
+            const io::Image img = io::readPng(pathOf(f));
+            sheet->add(static_cast<int>(slot), img.rgb, img.width, img.height);
+          }
+      const std::string path = sheetOnly ? a.output : a.contactSheet;
+      sheet->write(path, cancel);
+      if (!a.quiet) std::fprintf(stderr, "wrote %s (a contact sheet of %zu frames)\n", path.c_str(), picks.size());
+    }
+    if (!a.video.empty()) {
+      std::vector<std::string> files;
+      for (int f : frames) files.push_back(pathOf(f));
+      io::writeVideo(a.video, files, animator.fps(), cancel);
+      if (!a.quiet)
+        std::fprintf(stderr, "wrote %s (%zu frames at %s frames a second)\n", a.video.c_str(),
+                     files.size(), number(animator.fps()).c_str());
+    }
+  } catch (const io::Interrupted&) {
+    std::fprintf(stderr, "raymarch: interrupted; the frames are in place, the %s was not written\n",
+                 sheet && a.video.empty() ? "contact sheet" : "video");
+    return interruptedStatus();
+  }
+  return nonFiniteStatus(a, nonFinite);
 }
 
 struct ValidateCommand::Args {

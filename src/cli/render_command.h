@@ -14,6 +14,8 @@ struct Scene;
 
 namespace rm::cli {
 
+struct RenderArgs;
+
 class RenderCommand {
  public:
   RenderCommand();
@@ -24,9 +26,8 @@ class RenderCommand {
   int run();
 
  private:
-  struct Args;
-  static Scene readScene(const Args& a);
-  std::unique_ptr<Args> args_;
+  int runSequence();
+  std::unique_ptr<RenderArgs> args_;
 };
 
 // `raymarch validate`: reads and compiles scene files (with the same --set changes), one line each.

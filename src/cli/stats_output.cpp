@@ -55,6 +55,26 @@ std::string statsJson(const RenderStats& s, const CompiledScene& scene) {
   return buf;
 }
 
+std::string frameStatsJsonLine(const FrameStats& f, const CompiledScene& scene) {
+  std::string body = statsJson(f.render, scene);
+  std::string compact;
+  for (size_t i = 0; i < body.size(); ++i) {
+    if (body[i] == '\n') {
+      while (i + 1 < body.size() && body[i + 1] == ' ') ++i;
+      continue;
+    }
+    compact += body[i];
+  }
+  char head[512];
+  std::snprintf(head, sizeof head,
+                "{\"frame\": %d, \"time\": %.6f, \"prepare_seconds\": %.6f, "
+                "\"prepare_overlap_seconds\": %.6f, \"wait_seconds\": %.6f, \"costs_from\": %d, "
+                "\"in_flight\": %d, ",
+                f.frame, f.time, f.prepareSeconds, f.overlapSeconds, f.waitSeconds, f.costsFrom,
+                f.inFlight);
+  return head + compact.substr(1) + "\n";
+}
+
 void printStats(const RenderStats& s, const CompiledScene& scene) {
   const RayCounters& c = s.counters;
   const RenderSettings& r = scene.settings;

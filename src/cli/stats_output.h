@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "engine/sequence.h"
 #include "engine/stats.h"
 #include "render/compiled_scene.h"
 
@@ -12,6 +13,9 @@ namespace rm::cli {
 std::string featureList(uint32_t features);
 
 std::string statsJson(const RenderStats& stats, const CompiledScene& scene);
+// One compact JSON line for a frame of a sequence: the frame's number, time and pipeline figures
+// (prepare, overlap, wait, whose costs split it) and the fields of statsJson.
+std::string frameStatsJsonLine(const FrameStats& frame, const CompiledScene& scene);
 void printStats(const RenderStats& stats, const CompiledScene& scene);
 
 }  // namespace rm::cli

@@ -60,6 +60,7 @@ Prepared prepare(const SequenceSpec& spec, int frame, int threads, bool byMeasur
 }  // namespace
 
 std::vector<int> sequenceFrames(const SequenceSpec& spec) {
+  if (!spec.frames.empty()) return spec.frames;
   if (spec.step < 1) throw std::invalid_argument("sequence: the frame step must be at least 1");
   std::vector<int> frames;
   for (int f = spec.first; f <= spec.last; f += spec.step) frames.push_back(f);

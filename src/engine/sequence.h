@@ -20,6 +20,7 @@ namespace rm {
 
 struct SequenceSpec {
   int first = 0, last = 0, step = 1;  // frames first, first + step, ... up to last
+  std::vector<int> frames;            // or these, in this order, when not empty
   double fps = 24.0;                  // frame n is at time n / fps seconds
   // The scene at a frame's time, compiled (an animation evaluates its tracks here). Called for
   // each frame in order, one call at a time, possibly from another thread than the caller's.
@@ -60,7 +61,7 @@ std::vector<FrameStats> renderSequence(
     const std::function<void(const FrameStats&, const FilmRegion&)>& onFrame,
     const RenderControl& control = {});
 
-// The frame numbers of a spec, in order.
+// The frame numbers of a spec, in order: `frames`, or first to last by step.
 std::vector<int> sequenceFrames(const SequenceSpec& spec);
 
 }  // namespace rm

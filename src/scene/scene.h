@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "anim/animation.h"
 #include "render/compiled_scene.h"
 
 namespace rm {
@@ -51,6 +52,7 @@ struct CameraSpec {
   float fovDegrees = 45.0f;
   float aperture = 0.0f;
   float focusDistance = 4.0f;
+  bool fromDirection = false;  // given as `direction` (else by `target`, or the default)
 };
 
 struct Scene {
@@ -61,6 +63,9 @@ struct Scene {
   Environment env{};
   std::vector<Material> materials;  // materials[0] is the default material
   SceneNode root;
+  std::optional<anim::Animation> animation;  // the `animation` section, if any
+  // The origins (SceneEdit::origin) of the edits whose values were read as integers.
+  std::vector<std::string> integerOrigins;
 };
 
 // A change to a scene's YAML before it is read (raymarch render --set KEY=VALUE): the value, itself
