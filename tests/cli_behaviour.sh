@@ -252,6 +252,126 @@ gpu_backends)
   expect 2 "gpu-schedule" "$R" render "$SCENE" "${TINY[@]}" --backend cuda-emulated --gpu-schedule magic -o x.png
   expect 2 "gpu-streams" "$R" render "$SCENE" "${TINY[@]}" --gpu-streams 0 -o x.png
   ;;
+animation_frame_is_a_still)
+  # Frame 5 of tests/scenes/anim/linear.yaml is the still render with its values set by hand:
+  # fov 30 -> 60, iterations 4 -> 8 (integers), intensity 1 -> 2 over 1 s at 10 fps, the camera
+  # raised from z 0 to 2.
+  A=$SRC/tests/scenes/anim/linear.yaml
+  expect 0 "" "$R" render "$A" --frames 5 -o frame.png --threads 1 -q
+  expect 0 "" "$R" render "$A" -o still.png --threads 1 -q --set camera.fov=45 \
+    --set object.mandelbulb.iterations=6 --set 'lights[0].intensity=1.5' --set 'camera.position=[0, -4, 1]'
+  cmp -s frame.png still.png || fail "frame 5 differs from the still with the same values"
+  expect 0 "" "$R" render "$A" -o still0.png --threads 1 -q
+  cmp -s frame.png still0.png && fail "frame 5 is the scene as written: the tracks did nothing"
+  # The same for an orbit and a spline (frame 37 of the example), any backend, EXR too.
+  O=$SRC/examples/mandelbulb_orbit.yaml
+  expect 0 "" "$R" render "$O" --frames 37 -o orbit.exr --width 32 --spp 1 -q
+  expect 0 "" "$R" render "$O" --frames 37 -o orbit-scalar.exr --width 32 --spp 1 -q --backend cpu-scalar
+  "$R" render "$O" --frames 37 -o orbit.png --width 32 --spp 1 -q --backend cuda-emulated || fail "cuda-emulated"
+  expect 0 "" "$R" render "$O" --frames 37 -o orbit-cpu.png --width 32 --spp 1 -q
+  cmp -s orbit.png orbit-cpu.png || fail "frame 37 differs between cpu and cuda-emulated"
+  # A still of an animated scene says what it renders.
+  expect 0 "without --frames this renders the scene as written" "$R" render "$A" -o x.png --width 8
+  ;;
+sequence_resume)
+  # An uninterrupted sequence, then one killed (SIGKILL) after some frames and started again: the
+  # second run skips what was finished, leaves no temporary, and ends byte-identical.
+  O=$SRC/examples/mandelbulb_orbit.yaml
+  ARGS=(--frames 0-47:4 --width 120 --spp 4 --threads 1)  # about 40 ms a frame (release)
+  mkdir a b
+  expect 0 "" "$R" render "$O" "${ARGS[@]}" -o a/f_%03d.png -q --stats-json a/stats.jsonl
+  [ "$(ls a/f_*.png | wc -l)" = 12 ] || fail "expected 12 frames in a/"
+  [ "$(wc -l <a/stats.jsonl)" = 12 ] || fail "expected 12 JSON lines"
+  python3 -c "
+import json,sys
+lines=[json.loads(l) for l in open('a/stats.jsonl')]
+assert [l['frame'] for l in lines]==list(range(0,48,4)), lines
+assert all(l['costs_from'] in (-2,-1) or l['costs_from']<l['frame'] for l in lines)
+" || fail "per-frame JSON lines"
+  "$R" render "$O" "${ARGS[@]}" -o b/f_%03d.png -q &
+  pid=$!
+  for _ in $(seq 1 400); do
+    [ "$(ls b 2>/dev/null | grep -c '^f_')" -ge 3 ] && break
+    sleep 0.05
+  done
+  kill -9 $pid 2>/dev/null
+  wait $pid 2>/dev/null
+  n=$(ls b | grep -c '^f_')
+  [ "$n" -ge 1 ] && [ "$n" -lt 12 ] || fail "expected a partial sequence after the kill, got $n frames"
+  no_temporaries b
+  for f in b/f_*.png; do cmp -s "$f" "a/${f#b/}" || fail "$f, finished before the kill, differs"; done
+  stat -c '%n %Y %i' b/f_*.png >before.txt
+  expect 0 "$n of 12 frames are already rendered and are skipped" \
+    "$R" render "$O" "${ARGS[@]}" -o b/f_%03d.png --progress none
+  while read -r name mtime inode; do
+    [ "$(stat -c '%Y %i' "$name")" = "$mtime $inode" ] || fail "$name was rendered again"
+  done <before.txt
+  for f in a/f_*.png; do cmp -s "$f" "b/${f#a/}" || fail "b/${f#a/} differs from the uninterrupted run"; done
+  no_temporaries b
+  # --overwrite renders them again, to the same bytes.
+  expect 0 "" "$R" render "$O" "${ARGS[@]}" -o b/f_%03d.png -q --overwrite
+  for f in a/f_*.png; do cmp -s "$f" "b/${f#a/}" || fail "--overwrite: b/${f#a/} differs"; done
+  # SIGINT between frames: the finished frames stay, the message says how to go on.
+  rm -f b/*.png
+  "$R" render "$O" "${ARGS[@]}" -o b/f_%03d.png --progress none 2>int.txt &
+  pid=$!
+  for _ in $(seq 1 400); do
+    [ "$(ls b 2>/dev/null | grep -c '^f_')" -ge 2 ] && break
+    sleep 0.05
+  done
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  [ "$rc" = 130 ] || [ "$(ls b | grep -c '^f_')" = 12 ] || fail "SIGINT: exit status $rc"
+  [ "$rc" != 130 ] || grep -q "the finished frames are in place" int.txt || fail "SIGINT message: $(cat int.txt)"
+  no_temporaries b
+  ;;
+frames_errors)
+  O=$SRC/examples/mandelbulb_orbit.yaml
+  expect 2 "frame 96 \(in '0-96'\) is past the animation's last frame, 95" "$R" render "$O" --frames 0-96 -o f%d.png
+  expect 2 "the range '9-3' ends before it starts" "$R" render "$O" --frames 9-3 -o f%d.png
+  expect 2 "'x' is not a frame" "$R" render "$O" --frames 1,x -o f%d.png
+  expect 2 "several frames need a file name pattern with the frame number" "$R" render "$O" --frames 0-3 -o f.png
+  expect 2 "is not a frame number; write %d, %4d or %04d" "$R" render "$O" --frames 0-3 -o f%s.png
+  expect 2 "has no animation section" "$R" render "$SCENE" --frames 0-3 -o f%d.png
+  expect 2 "--video is for frame sequences; give --frames too" "$R" render "$O" -o f.png --video v.mp4
+  expect 2 "a frame sequence is written to files" "$R" render "$O" --frames 0-3 -o -
+  expect 3 "expected a file ending in .mp4, .webm or .gif" "$R" render "$O" --frames 0-3 -o f%d.png --video v.avi
+  RAYMARCH_FFMPEG=/nonexistent expect 3 "videos are encoded by ffmpeg, which is not installed \(on Debian: sudo apt-get install ffmpeg\)" \
+    "$R" render "$O" --frames 0-3 -o f%d.png --video v.mp4
+  # A value out of range at some frame is found before anything renders.
+  cat >bad.yaml <<'EOF2'
+camera: {position: [0, -4, 0], target: [0, 0, 0]}
+object: {sphere: {radius: 1}}
+animation:
+  frames: 10
+  tracks:
+    - {key: camera.fov, keys: {0: 90, 9: 200}}
+EOF2
+  expect 1 "animation track 'camera.fov' \(bad.yaml:6:7\) at frame 8: error: camera.fov: expected a number greater than 0 and at most 179" \
+    "$R" render bad.yaml --frames all -o f%d.png
+  [ -z "$(ls | grep '^f')" ] || fail "frames were written before the error"
+  ;;
+video_and_contact_sheet)
+  O=$SRC/examples/mandelbulb_orbit.yaml
+  expect 0 "wrote sheet.png \(a contact sheet of 16 frames\)" "$R" render "$O" --frames all --preview -o sheet.png --threads 1
+  python3 -c "
+import struct
+d=open('sheet.png','rb').read(); w,h=struct.unpack('>II',d[16:24])
+assert (w,h)==(4*320+5*4,4*320+5*4),(w,h)" || fail "contact sheet size"
+  [ "$(ls | grep -c '^f')" = 0 ] || fail "a contact sheet wrote frames"
+  if ! command -v ffmpeg >/dev/null; then
+    echo "ffmpeg is not installed: the video checks are skipped"
+  else
+    for v in v.mp4 v.webm v.gif; do
+      expect 0 "wrote $v \(6 frames at 24 frames a second\)" \
+        "$R" render "$O" --frames 0-5 --width 32 --spp 1 --threads 1 -o f_%02d.png --video $v
+      frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 $v)
+      [ "$frames" = 6 ] || fail "$v has $frames frames, expected 6"
+    done
+    no_temporaries .
+  fi
+  ;;
 *)
   fail "no such case"
   ;;

@@ -691,7 +691,8 @@ int RenderCommand::runSequence() {
     progress.update(f);
   };
   try {
-    renderSequence(
+    if (!todo.empty())
+      renderSequence(
         *renderer, spec,
         [&](const FrameStats& fs, const FilmRegion& film) {
           std::shared_ptr<const CompiledScene> scene;

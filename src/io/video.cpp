@@ -111,9 +111,14 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
         if (pid == 0) {
           ::dup2(in[0], 0);
           if (err) ::dup2(::fileno(err), 2);
-          const int devnull = ::open("/dev/null", O_WRONLY);
+          const int devnull = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
           if (devnull >= 0) ::dup2(devnull, 1);
-          ::dup2(fd, 3);
+          // The output as fd 3 without close-on-exec (dup2 onto itself would keep the flag).
+          if (fd == 3) {
+            ::fcntl(3, F_SETFD, 0);
+          } else {
+            ::dup2(fd, 3);
+          }
           ::close(in[0]);
           ::close(in[1]);
           std::vector<char*> argv;
