@@ -70,14 +70,16 @@ TEST(Interpolation, CatmullRomPassesThroughKeysWithTheTangentsOfTheDefinition) {
   EXPECT_DOUBLE_EQ(catmullRom(p0, p1, p2, p3, 1.0, 0.0)[0], 3.0);
   // Tangents (p2 - p0) / 2 = 1.5 at p1 and (p3 - p1) / 2 = 1.5 at p2, by central differences.
   const double h = 1e-6;
-  const double d1 = (catmullRom(p0, p1, p2, p3, h, 0.0)[0] - catmullRom(p0, p1, p2, p3, 0, 0.0)[0]) / h;
+  const double d1 =
+      (catmullRom(p0, p1, p2, p3, h, 0.0)[0] - catmullRom(p0, p1, p2, p3, 0, 0.0)[0]) / h;
   const double d2 =
       (catmullRom(p0, p1, p2, p3, 1.0, 0.0)[0] - catmullRom(p0, p1, p2, p3, 1.0 - h, 0.0)[0]) / h;
   EXPECT_NEAR(d1, 1.5, 1e-5);
   EXPECT_NEAR(d2, 1.5, 1e-5);
   // The centripetal spline also passes through its keys (Barry-Goldman with sqrt spacing).
   const std::vector<double> a{0, 0}, b{1, 0}, c{1, 1}, d{5, 1};
-  const std::vector<double> s0 = catmullRom(a, b, c, d, 0.0, 0.5), s1 = catmullRom(a, b, c, d, 1.0, 0.5);
+  const std::vector<double> s0 = catmullRom(a, b, c, d, 0.0, 0.5),
+                            s1 = catmullRom(a, b, c, d, 1.0, 0.5);
   EXPECT_NEAR(s0[0], 1.0, 1e-12);
   EXPECT_NEAR(s0[1], 0.0, 1e-12);
   EXPECT_NEAR(s1[0], 1.0, 1e-12);
@@ -100,7 +102,8 @@ TEST(Interpolation, SplineTracksReflectTheirEndsAndHitEveryKey) {
   // Uniform spline, end tangent with the reflected neighbour 2 p0 - p1: p1 - p0 a segment.
   const Track t = track(Interpolation::CatmullRom, {{0, {0}}, {10, {10}}, {20, {0}}});
   const double h = 1e-4;
-  EXPECT_NEAR((evaluateTrack(t, h)[0] - evaluateTrack(t, 0)[0]) / h, 1.0, 1e-3);  // 10 per 10 frames
+  EXPECT_NEAR((evaluateTrack(t, h)[0] - evaluateTrack(t, 0)[0]) / h, 1.0,
+              1e-3);  // 10 per 10 frames
 }
 
 TEST(Interpolation, SlerpOfRotations180DegreesApartTurnsHalfWayWithoutFlips) {
@@ -140,8 +143,9 @@ TEST(Interpolation, SquadMeetsItsKeysAndTurnsSmoothly) {
   EXPECT_NEAR(angleBetween(squad(q1, q2, q3, q4, 0.0), squad(q0, q1, q2, q3, 1.0)), 0.0, 1e-6);
   // Small steps make small turns (no flip anywhere).
   for (int i = 0; i < 100; ++i)
-    EXPECT_LT(angleBetween(squad(q0, q1, q2, q3, i / 100.0), squad(q0, q1, q2, q3, (i + 1) / 100.0)),
-              3.0);
+    EXPECT_LT(
+        angleBetween(squad(q0, q1, q2, q3, i / 100.0), squad(q0, q1, q2, q3, (i + 1) / 100.0)),
+        3.0);
 }
 
 TEST(Interpolation, DirectionsTurnOnTheirGreatCircleEvenWhenOpposite) {
@@ -200,7 +204,8 @@ TEST(FramePatterns, FormatFrameNumbersAndRejectOtherConversions) {
 std::string animated(const std::string& animation) {
   return "camera: {position: [0, -4, 0], target: [0, 0, 0]}\n"
          "object: {sphere: {radius: 1}, rotate: [0, 0, 0]}\n"
-         "animation:\n" + animation;
+         "animation:\n" +
+         animation;
 }
 
 std::string parseError(const std::string& text) {
@@ -213,10 +218,11 @@ std::string parseError(const std::string& text) {
 }
 
 TEST(AnimationSection, IsReadWithKeysAtFramesAndTimes) {
-  const Scene s = parseScene(animated("  duration: 2\n  fps: 12\n  tracks:\n"
-                                      "    - {key: camera.fov, interpolation: centripetal, ease: in-out, "
-                                      "keys: {1s: 40, 0: 30, 18: 35}}\n"),
-                             "a.yaml");
+  const Scene s =
+      parseScene(animated("  duration: 2\n  fps: 12\n  tracks:\n"
+                          "    - {key: camera.fov, interpolation: centripetal, ease: in-out, "
+                          "keys: {1s: 40, 0: 30, 18: 35}}\n"),
+                 "a.yaml");
   ASSERT_TRUE(s.animation);
   EXPECT_EQ(s.animation->frames, 24);
   ASSERT_EQ(s.animation->tracks.size(), 1u);
@@ -234,14 +240,16 @@ TEST(AnimationSection, ErrorsNameTheLineColumnAndWhatWasExpected) {
                                 "spline: 3}\n")),
             "a.yaml:6:39: error: unknown key 'spline' in animation.tracks[0]; expected one of: "
             "key, interpolation, ease, keys");
-  EXPECT_EQ(parseError(animated("  frames: 10\n  duration: 2\n  tracks: []\n")),
-            "a.yaml:5:13: error: animation: give either 'frames' or 'duration' (seconds), not both");
+  EXPECT_EQ(
+      parseError(animated("  frames: 10\n  duration: 2\n  tracks: []\n")),
+      "a.yaml:5:13: error: animation: give either 'frames' or 'duration' (seconds), not both");
   EXPECT_EQ(parseError(animated("  fps: 24\n  tracks: []\n")),
             "a.yaml:4:3: error: animation: expected 'frames' (a count) or 'duration' (seconds)");
-  EXPECT_NE(parseError(animated("  frames: 10\n  tracks:\n    - {key: camera.fov, keys: {0: 1, x: 2}}\n"))
-                .find("a.yaml:6:38: error: animation.tracks[0].keys[x]: expected a frame number (12) "
-                      "or a time in seconds (2.5s)"),
-            std::string::npos);
+  EXPECT_NE(
+      parseError(animated("  frames: 10\n  tracks:\n    - {key: camera.fov, keys: {0: 1, x: 2}}\n"))
+          .find("a.yaml:6:38: error: animation.tracks[0].keys[x]: expected a frame number (12) "
+                "or a time in seconds (2.5s)"),
+      std::string::npos);
   EXPECT_NE(parseError(animated("  frames: 10\n  tracks:\n    - {key: camera.fov, keys: {0: 1}}\n"
                                 "    - {key: camera.fov, keys: {0: 2}}\n"))
                 .find("camera.fov is animated by an earlier track"),
@@ -250,10 +258,11 @@ TEST(AnimationSection, ErrorsNameTheLineColumnAndWhatWasExpected) {
                                 "squad, keys: {0: 1}}\n"))
                 .find("squad is for rotations"),
             std::string::npos);
-  EXPECT_NE(parseError(animated("  frames: 10\n  tracks:\n    - {key: object.rotate, interpolation: "
-                                "linear, keys: {0: [0, 0, 0]}}\n"))
-                .find("a rotation (object.rotate) turns with step, slerp or squad"),
-            std::string::npos);
+  EXPECT_NE(
+      parseError(animated("  frames: 10\n  tracks:\n    - {key: object.rotate, interpolation: "
+                          "linear, keys: {0: [0, 0, 0]}}\n"))
+          .find("a rotation (object.rotate) turns with step, slerp or squad"),
+      std::string::npos);
   EXPECT_NE(parseError(animated("  frames: 10\n  tracks:\n    - {key: camera.position, keys: {0: "
                                 "[0, 1, 2], 5: 3}}\n"))
                 .find("expected a list of 3 numbers, as the first key"),
@@ -262,7 +271,8 @@ TEST(AnimationSection, ErrorsNameTheLineColumnAndWhatWasExpected) {
                                 "    - {key: camera.position, keys: {0: [0, 1, 2]}}\n"))
                 .find("camera.position is set by the animation's camera move"),
             std::string::npos);
-  EXPECT_NE(parseError(animated("  frames: 10\n  camera: {spin: {}}\n")).find("expected orbit, dolly or path"),
+  EXPECT_NE(parseError(animated("  frames: 10\n  camera: {spin: {}}\n"))
+                .find("expected orbit, dolly or path"),
             std::string::npos);
   EXPECT_NE(parseError(animated("  frames: 10\n")).find("nothing would change"), std::string::npos);
 }
@@ -276,7 +286,8 @@ std::string readFile(const std::string& path) {
 
 Animator animatorOf(const std::string& text, const std::string& file = "t.yaml") {
   const Scene base = parseScene(text, file);
-  return Animator(base, [text, file](const std::vector<SceneEdit>& e) { return parseScene(text, file, e); });
+  return Animator(
+      base, [text, file](const std::vector<SceneEdit>& e) { return parseScene(text, file, e); });
 }
 
 std::string editValue(const std::vector<SceneEdit>& edits, const std::string& key) {
@@ -286,11 +297,12 @@ std::string editValue(const std::vector<SceneEdit>& edits, const std::string& ke
 }
 
 TEST(Animator, TracksBecomeTheEditsThatSetTheirValues) {
-  Animator a = animatorOf(readFile((rm::test::sourceDir() / "tests/scenes/anim/linear.yaml").string()));
+  Animator a =
+      animatorOf(readFile((rm::test::sourceDir() / "tests/scenes/anim/linear.yaml").string()));
   const std::vector<SceneEdit> e = a.editsAt(5);
   EXPECT_EQ(editValue(e, "camera.fov"), "45");
   EXPECT_EQ(editValue(e, "object.mandelbulb.iterations"), "6");  // an integer key
-  EXPECT_EQ(editValue(e, "lights[0].intensity"), "1.5");        // keys at 0 s and 1 s at 10 fps
+  EXPECT_EQ(editValue(e, "lights[0].intensity"), "1.5");         // keys at 0 s and 1 s at 10 fps
   EXPECT_EQ(editValue(e, "camera.position"), "[0, -4, 1]");
   EXPECT_EQ(editValue(a.editsAt(3), "object.mandelbulb.iterations"), "5");  // 5.2 rounded
   EXPECT_EQ(editValue(a.editsAt(3), "camera.fov"), "39");
@@ -302,8 +314,9 @@ TEST(Animator, TracksBecomeTheEditsThatSetTheirValues) {
 }
 
 TEST(Animator, AValueOutOfRangeAtSomeFrameIsReportedWithTheTrackAndFrame) {
-  Animator a = animatorOf(animated("  frames: 10\n  tracks:\n    - {key: camera.fov, keys: {0: 90, "
-                                   "9: 200}}\n"));
+  Animator a =
+      animatorOf(animated("  frames: 10\n  tracks:\n    - {key: camera.fov, keys: {0: 90, "
+                          "9: 200}}\n"));
   try {
     a.check({0, 1, 2, 3, 4, 5, 6, 7, 8, 9});
     FAIL() << "no error";
@@ -317,8 +330,9 @@ TEST(Animator, AValueOutOfRangeAtSomeFrameIsReportedWithTheTrackAndFrame) {
 }
 
 TEST(Animator, RotationTracksReachTheirKeysAsTheNodeReadsThem) {
-  const std::string text = animated("  frames: 11\n  tracks:\n    - {key: object.rotate, keys: {0: "
-                                    "[0, 0, 0], 10: {axis: [0, 0, 1], angle: 180}}}\n");
+  const std::string text = animated(
+      "  frames: 11\n  tracks:\n    - {key: object.rotate, keys: {0: "
+      "[0, 0, 0], 10: {axis: [0, 0, 1], angle: 180}}}\n");
   Animator a = animatorOf(text);
   const Scene end = a.sceneAt(10), mid = a.sceneAt(5);
   const Scene ref = parseScene(text, "t.yaml", {{"object.rotate", "[0, 0, 90]", "ref"}});
@@ -327,8 +341,9 @@ TEST(Animator, RotationTracksReachTheirKeysAsTheNodeReadsThem) {
 }
 
 TEST(Animator, OrbitKeepsItsRadiusAndElevation) {
-  Animator a = animatorOf(animated("  frames: 40\n  camera: {orbit: {target: [0, 0, 0], radius: 3, "
-                                   "elevation: 30, turns: 1}}\n"));
+  Animator a =
+      animatorOf(animated("  frames: 40\n  camera: {orbit: {target: [0, 0, 0], radius: 3, "
+                          "elevation: 30, turns: 1}}\n"));
   for (int f = 0; f < 40; ++f) {
     const Vec3d p = a.cameraPosition(f);
     EXPECT_NEAR(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]), 3.0, 1e-9);
@@ -365,11 +380,13 @@ TEST(Animator, ScaleAwareFlyInNeverEntersTheSurface) {
 
 TEST(Animator, PathKeepsItsMinimumDistanceFromTheSurface) {
   // Waypoints straight through a unit sphere; the path is pushed out to 0.3 from its surface.
-  Animator a = animatorOf(animated("  frames: 30\n  camera:\n    path: {waypoints: [[-3, 0, 0], [0, "
-                                   "0, 0.2], [3, 0, 0]], min_distance: 0.3, look_at: [0, 0, 0]}\n"));
+  Animator a =
+      animatorOf(animated("  frames: 30\n  camera:\n    path: {waypoints: [[-3, 0, 0], [0, "
+                          "0, 0.2], [3, 0, 0]], min_distance: 0.3, look_at: [0, 0, 0]}\n"));
   for (int f = 0; f < 30; ++f) {
     const Vec3d p = a.cameraPosition(f);
-    EXPECT_GE(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - 1.0, 0.3 - 1e-4) << "frame " << f;
+    EXPECT_GE(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - 1.0, 0.3 - 1e-4)
+        << "frame " << f;
   }
   const Vec3d start = a.cameraPosition(0), end = a.cameraPosition(29);
   EXPECT_NEAR(start[0], -3.0, 1e-9);

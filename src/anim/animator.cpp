@@ -50,8 +50,8 @@ Animator::Animator(const Scene& base, SceneReader read) : read_(std::move(read))
     if (tr.kind == ValueKind::Number) {
       const std::string o = origin(i, static_cast<int>(tr.keys.front().frame));
       const Scene s = read_({{tr.key, number(tr.keys.front().value[0]), o}});
-      integer = std::find(s.integerOrigins.begin(), s.integerOrigins.end(), o) !=
-                s.integerOrigins.end();
+      integer =
+          std::find(s.integerOrigins.begin(), s.integerOrigins.end(), o) != s.integerOrigins.end();
     }
     integer_.push_back(integer);
   }
@@ -63,10 +63,9 @@ Animator::Animator(const Scene& base, SceneReader read) : read_(std::move(read))
       const Vec3d p0 = i > 0 ? w[i - 1] : sub(mul(w[0], 2.0), w[1]);
       const Vec3d p3 = i + 2 < w.size() ? w[i + 2] : sub(mul(w[i + 1], 2.0), w[i]);
       for (int k = 1; k <= kPathSamplesPerSegment; ++k) {
-        const std::vector<double> p =
-            catmullRom({p0.begin(), p0.end()}, {w[i].begin(), w[i].end()},
-                       {w[i + 1].begin(), w[i + 1].end()}, {p3.begin(), p3.end()},
-                       static_cast<double>(k) / kPathSamplesPerSegment, 0.5);
+        const std::vector<double> p = catmullRom(
+            {p0.begin(), p0.end()}, {w[i].begin(), w[i].end()}, {w[i + 1].begin(), w[i + 1].end()},
+            {p3.begin(), p3.end()}, static_cast<double>(k) / kPathSamplesPerSegment, 0.5);
         const Vec3d q{p[0], p[1], p[2]};
         pathLength_.push_back(pathLength_.back() + len(sub(q, pathSamples_.back())));
         pathSamples_.push_back(q);
@@ -112,16 +111,16 @@ double Animator::distanceAt(int frame, const Vec3d& p) {
     deScene_ = compileScene(read_(trackEdits(frame, {})));
     deFrame_ = frame;
   }
-  return rm::distanceAt<float>(deScene_->program, Vec3f(static_cast<float>(p[0]),
-                                                        static_cast<float>(p[1]),
-                                                        static_cast<float>(p[2])));
+  return rm::distanceAt<float>(
+      deScene_->program,
+      Vec3f(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])));
 }
 
 Vec3d Animator::dollyPosition(int frame) {
   const Dolly& d = animation_.camera.dolly;
   const Vec3d target = d.target.value_or(cameraTarget_);
-  const Vec3d from = d.from.value_or(Vec3d{camera_.position.x, camera_.position.y,
-                                           camera_.position.z});
+  const Vec3d from =
+      d.from.value_or(Vec3d{camera_.position.x, camera_.position.y, camera_.position.z});
   if (len(sub(target, from)) <= 0.0)
     throw SceneError(file_, animation_.camera.line, animation_.camera.column,
                      "animation.camera.dolly: the target is where the camera starts");
@@ -131,7 +130,8 @@ Vec3d Animator::dollyPosition(int frame) {
     if (!(de > 0.0))
       throw SceneError(file_, animation_.camera.line, animation_.camera.column,
                        "animation.camera.dolly: the camera starts inside the surface (distance "
-                       "estimate " + number(de) + " at " + vec(from) + ")");
+                       "estimate " +
+                           number(de) + " at " + vec(from) + ")");
     dolly_.push_back(from);
   }
   while (static_cast<int>(dolly_.size()) <= frame) {
@@ -176,7 +176,8 @@ Vec3d Animator::cameraPosition(int frame) {
       const double r = c.orbit.radius.value_or(len(rel));
       const double el = c.orbit.elevation ? *c.orbit.elevation * kPi / 180.0
                                           : std::asin(std::clamp(rel[2] / len(rel), -1.0, 1.0));
-      const double start = c.orbit.start ? *c.orbit.start * kPi / 180.0 : std::atan2(rel[1], rel[0]);
+      const double start =
+          c.orbit.start ? *c.orbit.start * kPi / 180.0 : std::atan2(rel[1], rel[0]);
       const double az = start + 2.0 * kPi * c.orbit.turns * frame / n;
       return add(target, {r * std::cos(el) * std::cos(az), r * std::cos(el) * std::sin(az),
                           r * std::sin(el)});

@@ -51,11 +51,11 @@ class Animator {
 
   Animation animation_;
   SceneReader read_;
-  CameraSpec camera_;        // the scene's camera, for the moves' defaults
-  Vec3d cameraTarget_{};     // where it looks: position + forward * focus distance
+  CameraSpec camera_;     // the scene's camera, for the moves' defaults
+  Vec3d cameraTarget_{};  // where it looks: position + forward * focus distance
   std::string file_;
-  std::vector<bool> integer_;  // per track: the key takes integers (rounded values)
-  std::vector<Vec3d> dolly_;   // dolly positions of frames 0 .. size - 1
+  std::vector<bool> integer_;       // per track: the key takes integers (rounded values)
+  std::vector<Vec3d> dolly_;        // dolly positions of frames 0 .. size - 1
   std::vector<double> pathLength_;  // path: cumulative arc length at each table sample
   std::vector<Vec3d> pathSamples_;
   // One compiled scene per frame for distance estimates, kept for the latest frame.

@@ -23,7 +23,8 @@ size_t conversionEnd(const std::string& p, size_t i) {
   size_t j = i + 1;
   if (j < p.size() && p[j] == '0') ++j;
   size_t digits = 0;
-  while (j < p.size() && std::isdigit(static_cast<unsigned char>(p[j])) && digits < 2) ++j, ++digits;
+  while (j < p.size() && std::isdigit(static_cast<unsigned char>(p[j])) && digits < 2)
+    ++j, ++digits;
   if (j < p.size() && p[j] == 'd') return j + 1;
   return std::string::npos;
 }
@@ -136,7 +137,8 @@ std::string framePath(const std::string& p, int frame) {
     }
     // %[0][width]d by hand (frames are never negative).
     const bool zero = p[i + 1] == '0';
-    const std::string widthText = p.substr(i + 1 + (zero ? 1 : 0), end - 1 - (i + 1 + (zero ? 1 : 0)));
+    const std::string widthText =
+        p.substr(i + 1 + (zero ? 1 : 0), end - 1 - (i + 1 + (zero ? 1 : 0)));
     const size_t width = widthText.empty() ? 0 : static_cast<size_t>(std::stoi(widthText));
     const std::string digits = std::to_string(frame);
     if (digits.size() < width) out.append(width - digits.size(), zero ? '0' : ' ');

@@ -57,10 +57,9 @@ double ease(Ease e, double u) {
 }
 
 Quat operator*(const Quat& a, const Quat& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
-          a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-          a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+  return {
+      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 
 double dot(const Quat& a, const Quat& b) { return a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z; }
@@ -127,8 +126,8 @@ Vec3d slerpDirection(const Vec3d& a0, const Vec3d& b0, double t) {
   if (n < 1e-9) {
     if (c > 0) return a;
     const int k = std::fabs(a[0]) <= std::fabs(a[1]) && std::fabs(a[0]) <= std::fabs(a[2]) ? 0
-                  : std::fabs(a[1]) <= std::fabs(a[2])                                  ? 1
-                                                                                          : 2;
+                  : std::fabs(a[1]) <= std::fabs(a[2])                                     ? 1
+                                                                                           : 2;
     Vec3d e{0, 0, 0};
     e[k] = 1;
     axis = {a[1] * e[2] - a[2] * e[1], a[2] * e[0] - a[0] * e[2], a[0] * e[1] - a[1] * e[0]};
@@ -155,7 +154,8 @@ std::vector<double> catmullRom(const std::vector<double>& p0, const std::vector<
   if (alpha == 0.0) {  // uniform: the cubic Hermite form, tangents (p2 - p0) / 2, (p3 - p1) / 2
     const double t2 = t * t, t3 = t2 * t;
     for (size_t i = 0; i < n; ++i)
-      out[i] = 0.5 * (2 * p1[i] + (-p0[i] + p2[i]) * t + (2 * p0[i] - 5 * p1[i] + 4 * p2[i] - p3[i]) * t2 +
+      out[i] = 0.5 * (2 * p1[i] + (-p0[i] + p2[i]) * t +
+                      (2 * p0[i] - 5 * p1[i] + 4 * p2[i] - p3[i]) * t2 +
                       (-p0[i] + 3 * p1[i] - 3 * p2[i] + p3[i]) * t3);
     return out;
   }

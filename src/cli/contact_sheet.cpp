@@ -12,8 +12,8 @@ ContactSheet::ContactSheet(int count, int frameWidth, int frameHeight, int maxTh
   cols_ = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count_))));
   rows_ = (count_ + cols_ - 1) / cols_;
   thumbW_ = std::min(frameWidth, maxThumbWidth);
-  thumbH_ = std::max(1, static_cast<int>(std::lround(static_cast<double>(thumbW_) * frameHeight /
-                                                     frameWidth)));
+  thumbH_ = std::max(
+      1, static_cast<int>(std::lround(static_cast<double>(thumbW_) * frameHeight / frameWidth)));
   width_ = cols_ * thumbW_ + (cols_ + 1) * kGap;
   height_ = rows_ * thumbH_ + (rows_ + 1) * kGap;
   rgb_.assign(static_cast<size_t>(width_) * height_ * 3, 0.12f);
@@ -45,7 +45,8 @@ void ContactSheet::write(const std::string& path, const std::atomic<bool>* cance
 
 std::vector<size_t> contactSheetPicks(size_t frames, int every) {
   constexpr size_t kMax = 16;
-  size_t n = every > 0 ? static_cast<size_t>(every) : std::max<size_t>(1, (frames + kMax - 1) / kMax);
+  size_t n =
+      every > 0 ? static_cast<size_t>(every) : std::max<size_t>(1, (frames + kMax - 1) / kMax);
   std::vector<size_t> out;
   for (size_t i = 0; i < frames; i += n) out.push_back(i);
   return out;

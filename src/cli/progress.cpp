@@ -55,12 +55,10 @@ void Progress::draw(double fraction) {
     if (frame_ >= 0) std::fprintf(stderr, "\rframe %d (%d/%d) ", frame_, index_, count_);
     if (fraction > 0.0 && fraction < 1.0) {
       std::fprintf(stderr, "%s[%s] %5.1f%%  %6.1fs elapsed  ETA %6.1fs ", frame_ >= 0 ? "" : "\r",
-                   bar, fraction * 100.0,
-                   elapsed, eta);
+                   bar, fraction * 100.0, elapsed, eta);
     } else {
       std::fprintf(stderr, "%s[%s] %5.1f%%  %6.1fs elapsed              ", frame_ >= 0 ? "" : "\r",
-                   bar, fraction * 100.0,
-                   elapsed);
+                   bar, fraction * 100.0, elapsed);
     }
   }
   std::fflush(stderr);

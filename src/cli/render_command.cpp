@@ -498,10 +498,12 @@ static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend) {
 
 static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films) {
   const uint64_t pixels = static_cast<uint64_t>(s.width) * static_cast<uint64_t>(s.height);
-  const std::string image = anim::hasFramePattern(a.output) ? anim::framePath(a.output, 0) : a.output;
+  const std::string image =
+      anim::hasFramePattern(a.output) ? anim::framePath(a.output, 0) : a.output;
   const uint64_t need =
       pixels * sizeof(FilmPixel) * static_cast<uint64_t>(films) +
-      io::imageWriteBytes(s.width, s.height, io::imageFormatOf(image).value_or(io::ImageFormat::Png)) +
+      io::imageWriteBytes(s.width, s.height,
+                          io::imageFormatOf(image).value_or(io::ImageFormat::Png)) +
       (a.showSplits.empty() ? 0 : pixels * 3 * sizeof(float)) + (uint64_t(64) << 20);
   std::optional<uint64_t> limit = availableMemory();
   if (!a.maxMemory.empty()) {
@@ -522,7 +524,7 @@ static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films
 }
 
 static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& scene,
-                                             const RenderStats& stats, int frame) {
+                                     const RenderStats& stats, int frame) {
   const RenderSettings& s = scene.settings;
   io::ImageOptions image;
   image.exposure = s.exposure;
@@ -561,8 +563,9 @@ static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& s
 int RenderCommand::runSequence() {
   RenderArgs a = *args_;  // a copy: a contact sheet changes the size
   if (a.output == "-")
-    throw UsageError("-o -: a frame sequence is written to files; give a pattern such as "
-                     "frames/bulb_%04d.png");
+    throw UsageError(
+        "-o -: a frame sequence is written to files; give a pattern such as "
+        "frames/bulb_%04d.png");
   // 1. The animation, and the frames it asks for.
   SceneOverrides o;
   Backend backend = *parseBackend(a.backend);
@@ -573,9 +576,10 @@ int RenderCommand::runSequence() {
   }
   Scene base = readScene(a);
   if (!base.animation)
-    throw UsageError("--frames: " + (a.scene.empty() ? std::string("the built-in default scene")
-                                                     : "'" + a.scene + "'") +
-                     " has no animation section (see docs/scene-format.md, \"animation\")");
+    throw UsageError(
+        "--frames: " +
+        (a.scene.empty() ? std::string("the built-in default scene") : "'" + a.scene + "'") +
+        " has no animation section (see docs/scene-format.md, \"animation\")");
   std::vector<int> frames;
   try {
     frames = anim::parseFrameSpec(a.frames, base.animation->frames);
@@ -608,8 +612,9 @@ int RenderCommand::runSequence() {
   });
   const std::string pattern = a.output;
   auto pathOf = [&](int f) {
-    return sheetOnly ? std::string() : anim::hasFramePattern(pattern) ? anim::framePath(pattern, f)
-                                                                       : pattern;
+    return sheetOnly                        ? std::string()
+           : anim::hasFramePattern(pattern) ? anim::framePath(pattern, f)
+                                            : pattern;
   };
 
   // 2. The outputs, before spending time on the render.
@@ -620,7 +625,8 @@ int RenderCommand::runSequence() {
   checkOutputs(outputs, a.scene);
   for (const char* opt : {"--tile-times", "--show-splits", "--timeline"})
     if (a.app->count(opt) > 0)
-      throw UsageError(std::string(opt) + " is for single images; a sequence's per-frame "
+      throw UsageError(std::string(opt) +
+                       " is for single images; a sequence's per-frame "
                        "statistics go to --stats-json (one JSON line a frame)");
   if (!a.video.empty()) {
     io::checkVideoOutput(a.video);
@@ -649,7 +655,8 @@ int RenderCommand::runSequence() {
   const RendererChoice choice = chooseRenderer(a, backend);
   const std::unique_ptr<Renderer> renderer = makeRenderer(choice.backend, choice.options);
   const std::shared_ptr<const CompiledScene> first = compileScene(animator.sceneAt(frames.front()));
-  if (!enoughMemory(a, first->settings, (choice.onGpu ? 2 : 1) * std::max(1, renderer->maxInFlight())))
+  if (!enoughMemory(a, first->settings,
+                    (choice.onGpu ? 2 : 1) * std::max(1, renderer->maxInFlight())))
     return kExitResources;
 
   // 5. The frames.
@@ -658,7 +665,8 @@ int RenderCommand::runSequence() {
   if (sheetOnly || !a.contactSheet.empty()) {
     if (!sheetOnly) picks = contactSheetPicks(frames.size(), a.contactEvery);
     sheet.emplace(static_cast<int>(picks.size()), first->settings.width, first->settings.height);
-    for (size_t i = 0; i < picks.size(); ++i) sheetSlot[sheetOnly ? frames[i] : frames[picks[i]]] = i;
+    for (size_t i = 0; i < picks.size(); ++i)
+      sheetSlot[sheetOnly ? frames[i] : frames[picks[i]]] = i;
   }
   const ProgressMode mode = progressMode(a);
   const int64_t pixels = static_cast<int64_t>(first->settings.width) * first->settings.height;
@@ -693,36 +701,37 @@ int RenderCommand::runSequence() {
   try {
     if (!todo.empty())
       renderSequence(
-        *renderer, spec,
-        [&](const FrameStats& fs, const FilmRegion& film) {
-          std::shared_ptr<const CompiledScene> scene;
-          {
-            std::lock_guard<std::mutex> lock(scenesMutex);
-            scene = scenes[fs.frame];
-            scenes.erase(fs.frame);
-          }
-          const RenderSettings& s = scene->settings;
-          if (sheet && sheetSlot.count(fs.frame))
-            sheet->add(static_cast<int>(sheetSlot[fs.frame]), film.displayRgb(s.exposure, s.gamma),
-                       film.width(), film.height());
-          if (!sheetOnly) io::writeImage(pathOf(fs.frame), film, imageOptions(a, *scene, fs.render, fs.frame));
-          ++done;
-          nonFinite += fs.render.counters.nonFinite;
-          if (!a.statsJson.empty()) {
-            const std::string line = frameStatsJsonLine(fs, *scene);
-            if (a.statsJson == "-") {
-              io::writeAll(STDOUT_FILENO, line.data(), line.size());
-            } else {
-              statsLines += line;
-              io::writeTextFile(a.statsJson, statsLines, cancel);
+          *renderer, spec,
+          [&](const FrameStats& fs, const FilmRegion& film) {
+            std::shared_ptr<const CompiledScene> scene;
+            {
+              std::lock_guard<std::mutex> lock(scenesMutex);
+              scene = scenes[fs.frame];
+              scenes.erase(fs.frame);
             }
-          }
-          if (a.stats) printStats(fs.render, *scene);
-          if (!a.quiet && mode != ProgressMode::Bar && !sheetOnly)
-            std::fprintf(stderr, "wrote %s (%zu/%zu)\n", pathOf(fs.frame).c_str(), done,
-                         todo.size());
-        },
-        control);
+            const RenderSettings& s = scene->settings;
+            if (sheet && sheetSlot.count(fs.frame))
+              sheet->add(static_cast<int>(sheetSlot[fs.frame]),
+                         film.displayRgb(s.exposure, s.gamma), film.width(), film.height());
+            if (!sheetOnly)
+              io::writeImage(pathOf(fs.frame), film, imageOptions(a, *scene, fs.render, fs.frame));
+            ++done;
+            nonFinite += fs.render.counters.nonFinite;
+            if (!a.statsJson.empty()) {
+              const std::string line = frameStatsJsonLine(fs, *scene);
+              if (a.statsJson == "-") {
+                io::writeAll(STDOUT_FILENO, line.data(), line.size());
+              } else {
+                statsLines += line;
+                io::writeTextFile(a.statsJson, statsLines, cancel);
+              }
+            }
+            if (a.stats) printStats(fs.render, *scene);
+            if (!a.quiet && mode != ProgressMode::Bar && !sheetOnly)
+              std::fprintf(stderr, "wrote %s (%zu/%zu)\n", pathOf(fs.frame).c_str(), done,
+                           todo.size());
+          },
+          control);
   } catch (const io::Interrupted&) {
     interrupted = true;
   }
@@ -748,7 +757,9 @@ int RenderCommand::runSequence() {
           }
       const std::string path = sheetOnly ? a.output : a.contactSheet;
       sheet->write(path, cancel);
-      if (!a.quiet) std::fprintf(stderr, "wrote %s (a contact sheet of %zu frames)\n", path.c_str(), picks.size());
+      if (!a.quiet)
+        std::fprintf(stderr, "wrote %s (a contact sheet of %zu frames)\n", path.c_str(),
+                     picks.size());
     }
     if (!a.video.empty()) {
       std::vector<std::string> files;

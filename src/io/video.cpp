@@ -82,18 +82,18 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
   writeAtomically(
       path,
       [&](int fd) {
-        std::vector<std::string> args = {*ffmpeg, "-hide_banner", "-loglevel", "error",
-                                         "-f", "image2pipe", "-framerate", fps(rate),
-                                         "-c:v", "png", "-i", "-"};
+        std::vector<std::string> args = {*ffmpeg, "-hide_banner", "-loglevel",  "error",
+                                         "-f",    "image2pipe",   "-framerate", fps(rate),
+                                         "-c:v",  "png",          "-i",         "-"};
         switch (*format) {
           case VideoFormat::Mp4:  // even sizes for 4:2:0
             args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264",
                                      "-pix_fmt", "yuv420p", "-crf", "18", "-f", "mp4"});
             break;
           case VideoFormat::Webm:
-            args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v",
-                                     "libvpx-vp9", "-pix_fmt", "yuv420p", "-crf", "32", "-b:v",
-                                     "0", "-f", "webm"});
+            args.insert(args.end(),
+                        {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libvpx-vp9", "-pix_fmt",
+                         "yuv420p", "-crf", "32", "-b:v", "0", "-f", "webm"});
             break;
           case VideoFormat::Gif:
             args.insert(args.end(), {"-filter_complex",
@@ -129,7 +129,8 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
         }
         ::close(in[0]);
         // ffmpeg stopping early closes the pipe: a write error, not a signal.
-        struct sigaction ignore {}, old {};
+        struct sigaction ignore {
+        }, old{};
         ignore.sa_handler = SIG_IGN;
         ::sigaction(SIGPIPE, &ignore, &old);
         bool interrupted = false, pipeClosed = false;

@@ -798,7 +798,6 @@ class SceneParser {
     return out;
   }
 
-
   // The animation section (docs/scene-format.md, "animation").
   anim::Animation animation(const YAML::Node& n) {
     anim::Animation a;
@@ -856,17 +855,20 @@ class SceneParser {
     t.column = n.Mark().column + 1;
     MapReader m(r_, n, what);
     auto key = m.get("key");
-    if (!key) r_.fail(n, what + ": expected a 'key', the scene value to animate (as --set names it)");
+    if (!key)
+      r_.fail(n, what + ": expected a 'key', the scene value to animate (as --set names it)");
     r_.plain(*key, what + ".key");
     if (!key->IsScalar() || key->Scalar().empty())
-      r_.fail(*key, what + ".key: expected a key path such as camera.fov, got " + Reader::show(*key));
+      r_.fail(*key,
+              what + ".key: expected a key path such as camera.fov, got " + Reader::show(*key));
     t.key = key->Scalar();
     const std::string last = t.key.substr(t.key.find_last_of(".]") + 1);
     const bool rotation = last == "rotate";
     std::optional<YAML::Node> interp = m.get("interpolation");
     if (interp) {
-      const std::string w = r_.word(*interp, what + ".interpolation",
-                                    {"step", "linear", "catmull-rom", "centripetal", "slerp", "squad"});
+      const std::string w =
+          r_.word(*interp, what + ".interpolation",
+                  {"step", "linear", "catmull-rom", "centripetal", "slerp", "squad"});
       t.interpolation = w == "step"          ? anim::Interpolation::Step
                         : w == "linear"      ? anim::Interpolation::Linear
                         : w == "catmull-rom" ? anim::Interpolation::CatmullRom
@@ -879,18 +881,19 @@ class SceneParser {
     const bool spherical = t.interpolation == anim::Interpolation::Slerp ||
                            t.interpolation == anim::Interpolation::Squad;
     if (rotation && !spherical && t.interpolation != anim::Interpolation::Step)
-      r_.fail(*interp, what + ".interpolation: a rotation (" + t.key +
-                           ") turns with step, slerp or squad");
+      r_.fail(*interp,
+              what + ".interpolation: a rotation (" + t.key + ") turns with step, slerp or squad");
     if (!rotation && t.interpolation == anim::Interpolation::Squad)
-      r_.fail(*interp, what + ".interpolation: squad is for rotations (a node's rotate); use "
-                              "slerp for a direction or a spline for other values");
-    t.kind = rotation ? anim::ValueKind::Rotation
+      r_.fail(*interp, what +
+                           ".interpolation: squad is for rotations (a node's rotate); use "
+                           "slerp for a direction or a spline for other values");
+    t.kind = rotation                                        ? anim::ValueKind::Rotation
              : t.interpolation == anim::Interpolation::Slerp ? anim::ValueKind::Direction
                                                              : anim::ValueKind::Number;
     if (auto v = m.get("ease")) {
       const std::string w = r_.word(*v, what + ".ease", {"none", "in", "out", "in-out"});
-      t.ease = w == "none" ? anim::Ease::None
-               : w == "in" ? anim::Ease::In
+      t.ease = w == "none"  ? anim::Ease::None
+               : w == "in"  ? anim::Ease::In
                : w == "out" ? anim::Ease::Out
                             : anim::Ease::InOut;
     }
@@ -899,8 +902,10 @@ class SceneParser {
       r_.fail(n, what + ": expected 'keys', a map from frames (or times such as 2.5s) to values");
     r_.plain(*keys, what + ".keys");
     if (!keys->IsMap() || keys->size() == 0)
-      r_.fail(*keys, what + ".keys: expected a map from frames (12) or times (2.5s) to values, "
-                            "e.g. {0: 40, 48: 30}, got " + Reader::show(*keys));
+      r_.fail(*keys, what +
+                         ".keys: expected a map from frames (12) or times (2.5s) to values, "
+                         "e.g. {0: 40, 48: 30}, got " +
+                         Reader::show(*keys));
     for (auto it = keys->begin(); it != keys->end(); ++it) {
       anim::Keyframe k;
       k.line = it->first.Mark().line + 1;
@@ -940,8 +945,10 @@ class SceneParser {
       ok = false;
     }
     if (!ok)
-      r_.fail(k, what + ": expected a frame number (12) or a time in seconds (2.5s) at least 0, "
-                        "got '" + at + "'");
+      r_.fail(k, what +
+                     ": expected a frame number (12) or a time in seconds (2.5s) at least 0, "
+                     "got '" +
+                     at + "'");
     return seconds ? v * fps : v;
   }
 
@@ -977,7 +984,8 @@ class SceneParser {
     r_.plain(v, what);
     if (v.IsSequence()) {
       if (v.size() == 0 || v.size() > 16)
-        r_.fail(v, what + ": expected a number or a list of 1 to 16 numbers, got " + Reader::show(v));
+        r_.fail(v,
+                what + ": expected a number or a list of 1 to 16 numbers, got " + Reader::show(v));
       std::vector<double> out;
       for (size_t i = 0; i < v.size(); ++i)
         out.push_back(r_.number(v[i], what + "[" + std::to_string(i) + "]"));
@@ -1002,8 +1010,10 @@ class SceneParser {
     c.column = n.Mark().column + 1;
     r_.plain(n, "animation.camera");
     if (!n.IsMap() || n.size() != 1)
-      r_.fail(n, "animation.camera: expected one camera move, {orbit: {...}}, {dolly: {...}} or "
-                 "{path: {...}}, got " + Reader::show(n));
+      r_.fail(n,
+              "animation.camera: expected one camera move, {orbit: {...}}, {dolly: {...}} or "
+              "{path: {...}}, got " +
+                  Reader::show(n));
     const std::string type = r_.key(n.begin()->first, "animation.camera");
     const YAML::Node body = n.begin()->second;
     const std::string what = "animation.camera." + type;
@@ -1011,11 +1021,13 @@ class SceneParser {
       c.type = anim::CameraMove::Type::Orbit;
       MapReader m(r_, body, what);
       c.orbit.target = point(m, "target", what);
-      if (auto v = m.get("radius")) c.orbit.radius = r_.number(*v, what + ".radius", 0.0f, kNoMax, true);
+      if (auto v = m.get("radius"))
+        c.orbit.radius = r_.number(*v, what + ".radius", 0.0f, kNoMax, true);
       if (auto v = m.get("elevation"))
         c.orbit.elevation = r_.number(*v, what + ".elevation", -89.9f, 89.9f);
       if (auto v = m.get("start")) c.orbit.start = r_.number(*v, what + ".start");
-      if (auto v = m.get("turns")) c.orbit.turns = r_.number(*v, what + ".turns", -1000.0f, 1000.0f);
+      if (auto v = m.get("turns"))
+        c.orbit.turns = r_.number(*v, what + ".turns", -1000.0f, 1000.0f);
       m.finish();
     } else if (type == "dolly") {
       c.type = anim::CameraMove::Type::Dolly;
@@ -1031,7 +1043,8 @@ class SceneParser {
       if (!w) r_.fail(body, what + ": expected 'waypoints', a list of at least 2 points");
       r_.plain(*w, what + ".waypoints");
       if (!w->IsSequence() || w->size() < 2)
-        r_.fail(*w, what + ".waypoints: expected a list of at least 2 points, got " + Reader::show(*w));
+        r_.fail(*w,
+                what + ".waypoints: expected a list of at least 2 points, got " + Reader::show(*w));
       for (size_t i = 0; i < w->size(); ++i) {
         const Vec3f p = r_.vec3((*w)[i], what + ".waypoints[" + std::to_string(i) + "]");
         c.path.waypoints.push_back({p.x, p.y, p.z});
@@ -1041,7 +1054,8 @@ class SceneParser {
         c.path.minDistance = r_.number(*v, what + ".min_distance", 0.0f);
       m.finish();
     } else {
-      r_.fail(n.begin()->first, "animation.camera: expected orbit, dolly or path, got '" + type + "'");
+      r_.fail(n.begin()->first,
+              "animation.camera: expected orbit, dolly or path, got '" + type + "'");
     }
     return c;
   }
