@@ -38,6 +38,25 @@ for entry in "${gallery[@]}"; do
   "${cmd[@]}"
 done
 
+# Animations: every other frame into a temporary directory, then a GIF (docs/images/NAME.gif, at
+# the scene's fps, so twice the speed) and a contact sheet of 16 of those frames (NAME.png).
+# Needs ffmpeg for the GIFs.
+animations=(
+  "mandelbulb_orbit --width 200 --spp 2"
+  "menger_flyin --width 200 --spp 2"
+  "dof_focus_pull --width 240 --spp 8"
+)
+frames=$(mktemp -d)
+trap 'rm -rf "$frames"' EXIT
+for entry in "${animations[@]}"; do
+  read -r name extra <<<"$entry"
+  # shellcheck disable=SC2086  # $extra is a list of options
+  cmd=("$RAYMARCH" render "examples/$name.yaml" --frames 0-95:2 $extra -o "$frames/${name}_%04d.png"
+       --video "docs/images/$name.gif" --contact-sheet "docs/images/$name.png" --progress none)
+  echo "${cmd[*]}"
+  "${cmd[@]}"
+done
+
 # Every example should be in the gallery.
 for f in examples/*.yaml; do
   name=$(basename "$f" .yaml)
