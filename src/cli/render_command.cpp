@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -622,6 +623,17 @@ int RenderCommand::runSequence() {
                                      {"--video", a.video},
                                      {"--contact-sheet", sheetOnly ? a.output : a.contactSheet}};
   if (!sheetOnly) outputs.insert(outputs.begin(), {"--output", pathOf(frames.front())});
+  // A pattern's directory (frames/ of frames/bulb_%04d.png) is made when missing.
+  if (!sheetOnly && anim::hasFramePattern(pattern)) {
+    const std::filesystem::path dir = std::filesystem::path(pattern).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::exists(dir, ec)) {
+      std::filesystem::create_directories(dir, ec);
+      if (ec)
+        throw io::FileError("cannot make the directory '" + dir.string() + "' for -o " + pattern +
+                            ": " + ec.message());
+    }
+  }
   checkOutputs(outputs, a.scene);
   for (const char* opt : {"--tile-times", "--show-splits", "--timeline"})
     if (a.app->count(opt) > 0)
