@@ -5,8 +5,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <optional>
