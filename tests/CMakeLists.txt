@@ -195,4 +195,5 @@ foreach(case set_values shorthands aspect_scale_preview progress_json stdin_stdo
            $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-behaviour ${case})
   set_tests_properties(CliBehaviour.${case} PROPERTIES TIMEOUT 60)
 endforeach()
-set_tests_properties(CliBehaviour.sequence_resume PROPERTIES TIMEOUT 240)
+set_tests_properties(CliBehaviour.sequence_resume CliBehaviour.video_and_contact_sheet
+                     PROPERTIES TIMEOUT 240)

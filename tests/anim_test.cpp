@@ -10,6 +10,8 @@
 #include "anim/animator.h"
 #include "anim/frames.h"
 #include "anim/interpolate.h"
+#include "backends/backends.h"
+#include "engine/job.h"
 #include "scene/scene.h"
 #include "sdf/evaluate.h"
 #include "source_dir.h"
@@ -391,6 +393,66 @@ TEST(Animator, PathKeepsItsMinimumDistanceFromTheSurface) {
   const Vec3d start = a.cameraPosition(0), end = a.cameraPosition(29);
   EXPECT_NEAR(start[0], -3.0, 1e-9);
   EXPECT_NEAR(end[0], 3.0, 1e-9);
+}
+
+TEST(MotionBlur, TheShutterClosesOnTheCameraOfALaterTime) {
+  const std::string text =
+      readFile((rm::test::sourceDir() / "tests/scenes/anim/linear.yaml").string());
+  Animator still = animatorOf(text);
+  EXPECT_EQ(still.compiledAt(4)->motionBlur, 0);  // no shutter, no blur
+  Animator a = animatorOf(text + "  shutter: 0.5\n");
+  const std::unique_ptr<CompiledScene> s = a.compiledAt(4);
+  EXPECT_EQ(s->motionBlur, 1);
+  EXPECT_FLOAT_EQ(s->camera.position.z, 0.8f);  // z = 0.2 a frame
+  EXPECT_FLOAT_EQ(s->shutterClose.position.z, 0.9f);
+  // A shutter on an animation whose camera stands still blurs nothing (the image is unchanged).
+  Animator b =
+      animatorOf(animated("  frames: 10\n  shutter: 1\n  tracks:\n    - {key: camera.fov, "
+                          "keys: {0: 30, 9: 40}}\n"));
+  EXPECT_EQ(b.compiledAt(3)->motionBlur, 0);
+}
+
+// A blurred frame is the average over the shutter: against renders at 16 times spread over it.
+TEST(MotionBlur, ABlurredFrameIsTheAverageOverTheShutter) {
+  // The camera slides 0.5 a frame past a sphere 4 units away, looking straight ahead.
+  const std::string text =
+      "render: {width: 32, height: 32, spp: 1}\n"
+      "camera: {position: [0, -4, 0], direction: [0, 1, 0], fov: 40}\n"
+      "object: {sphere: {radius: 1}}\n"
+      "animation:\n  frames: 11\n  shutter: 1\n  tracks:\n"
+      "    - {key: camera.position, keys: {0: [-3, -4, 0], 10: [2, -4, 0]}}\n";
+  Animator a = animatorOf(text);
+  const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 2);
+  auto render = [&](std::shared_ptr<CompiledScene> scene, int spp) {
+    scene->settings.spp = spp;
+    const RenderJob job = wholeImageJob(scene);
+    FilmRegion film = filmFor(job);
+    cpu->render(job, film);
+    return film.displayRgb(1.0f, 2.2f);
+  };
+  std::shared_ptr<CompiledScene> frame = a.compiledAt(5);
+  ASSERT_EQ(frame->motionBlur, 1);
+  const std::vector<float> blur = render(frame, 512);
+  std::vector<float> mean(blur.size(), 0.0f);
+  constexpr int kTimes = 16;
+  for (int k = 0; k < kTimes; ++k) {
+    char x[32];
+    std::snprintf(x, sizeof x, "[%.9g, -4, 0]", -0.5 + 0.5 * (k + 0.5) / kTimes);
+    const std::vector<float> img =
+        render(compileScene(parseScene(text, "t.yaml", {{"camera.position", x, "t"}})), 32);
+    for (size_t i = 0; i < img.size(); ++i) mean[i] += img[i] / kTimes;
+  }
+  frame->motionBlur = 0;
+  const std::vector<float> open = render(frame, 512);
+  double blurError = 0, openError = 0;
+  for (size_t i = 0; i < mean.size(); ++i) {
+    blurError += std::fabs(blur[i] - mean[i]) / static_cast<double>(mean.size());
+    openError += std::fabs(open[i] - mean[i]) / static_cast<double>(mean.size());
+  }
+  std::printf("  mean absolute difference from the average: blurred %.4f, shutter open %.4f\n",
+              blurError, openError);
+  EXPECT_LT(blurError, 0.01);
+  EXPECT_GT(openError, 4.0 * blurError) << "the shutter-open frame is as close as the blurred one";
 }
 
 }  // namespace

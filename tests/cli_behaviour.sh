@@ -354,11 +354,15 @@ EOF2
   ;;
 video_and_contact_sheet)
   O=$SRC/examples/mandelbulb_orbit.yaml
-  expect 0 "wrote sheet.png \(a contact sheet of 16 frames\)" "$R" render "$O" --frames all --preview -o sheet.png --threads 1
+  expect 0 "wrote sheet.png \(a contact sheet of 16 frames\)" "$R" render "$O" --frames all --preview -o sheet.png --width 48
   python3 -c "
 import struct
 d=open('sheet.png','rb').read(); w,h=struct.unpack('>II',d[16:24])
-assert (w,h)==(4*320+5*4,4*320+5*4),(w,h)" || fail "contact sheet size"
+assert (w,h)==(4*48+5*4,4*48+5*4),(w,h)" || fail "contact sheet size"
+  # Beside a sequence: every 2nd of 6 frames, those already on disk read back.
+  expect 0 "" "$R" render "$O" --frames 0-5 --width 16 --spp 1 -o g_%02d.png -q
+  expect 0 "a contact sheet of 3 frames" "$R" render "$O" --frames 0-5 --width 16 --spp 1 -o g_%02d.png \
+    --contact-sheet sheet2.png --contact-every 2
   [ "$(ls | grep -c '^f')" = 0 ] || fail "a contact sheet wrote frames"
   if ! command -v ffmpeg >/dev/null; then
     echo "ffmpeg is not installed: the video checks are skipped"

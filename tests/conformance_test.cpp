@@ -454,6 +454,20 @@ class RendererConformance : public ::testing::TestWithParam<RendererCase> {
     static PerPixelRenderer r;
     return r;
   }
+  struct Comparison {
+    rm::FilmRegion got, want;
+    bool exact;  // held to the same bits (false: a real GPU, held to the tolerance)
+  };
+  // Renders the job with the case's renderer and with the per-pixel pipeline and compares them.
+  Comparison compareWithReference(rm::Renderer& r, const rm::RenderJob& job) {
+    Comparison c{renderWith(r, job), renderWith(reference(), job), GetParam().exact};
+    if (c.exact) {
+      EXPECT_EQ(differingPixels(c.got, c.want), 0);
+    } else {
+      expectWithinGpuTolerance(c.got, c.want, *job.scene);
+    }
+    return c;
+  }
 };
 
 TEST_P(RendererConformance, EveryExampleMatchesThePerPixelPipelineBitForBit) {
@@ -464,13 +478,10 @@ TEST_P(RendererConformance, EveryExampleMatchesThePerPixelPipelineBitForBit) {
   for (const std::string& name : exampleNames()) {
     SCOPED_TRACE(name);
     const rm::RenderJob job = rm::wholeImageJob(smallExample(name));
-    const rm::FilmRegion got = renderWith(*renderer, job);
-    const rm::FilmRegion want = renderWith(reference(), job);
-    if (!GetParam().exact) {
-      expectWithinGpuTolerance(got, want, *job.scene);
-      continue;
-    }
-    EXPECT_EQ(differingPixels(got, want), 0);
+    const Comparison c = compareWithReference(*renderer, job);
+    if (!c.exact) continue;
+    const rm::FilmRegion& got = c.got;
+    const rm::FilmRegion& want = c.want;
     // The files a user gets: identical 8-bit PNGs and EXRs.
     rm::io::ImageOptions opt;
     opt.exposure = job.scene->settings.exposure;
@@ -484,6 +495,27 @@ TEST_P(RendererConformance, EveryExampleMatchesThePerPixelPipelineBitForBit) {
     }
   }
   fs::remove_all(dir);
+}
+
+// Camera motion blur (the camera moving and turning during the shutter), also with a lens: the
+// same bits as the per-pixel pipeline, on every renderer.
+TEST_P(RendererConformance, CameraMotionBlurMatchesThePerPixelPipelineBitForBit) {
+  const auto renderer = GetParam().make();
+  for (const char* name : {"mandelbulb", "depth_of_field"}) {
+    SCOPED_TRACE(name);
+    const auto scene = smallExample(name);
+    rm::Scene moved =
+        rm::loadScene((kSourceDir / "examples" / (std::string(name) + ".yaml")).string(),
+                      {{"camera.position", "[0.5, -3, 1.5]", "test"}});
+    const auto close = rm::compileScene(moved);
+    scene->motionBlur = 1;
+    scene->shutterClose = close->camera;
+    const rm::RenderJob job = rm::wholeImageJob(scene);
+    const Comparison c = compareWithReference(*renderer, job);
+    scene->motionBlur = 0;
+    EXPECT_GT(differingPixels(renderWith(reference(), job), c.want), 100)
+        << "the blur changed nothing";
+  }
 }
 
 // Tiles rendered as separate jobs into separate films, and the samples split into two ranges,

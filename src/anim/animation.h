@@ -85,6 +85,9 @@ struct CameraMove {
 struct Animation {
   int frames = 1;     // frames 0 .. frames - 1
   double fps = 24.0;  // frame n is at time n / fps
+  // Camera motion blur: the shutter stays open this fraction of a frame's interval after the
+  // frame's time (0: no blur).
+  double shutter = 0.0;
   std::vector<Track> tracks;
   CameraMove camera;
   int line = 0, column = 0;

@@ -74,13 +74,13 @@ Animator::Animator(const Scene& base, SceneReader read) : read_(std::move(read))
   }
 }
 
-std::string Animator::origin(size_t track, int frame) const {
+std::string Animator::origin(size_t track, double frame) const {
   const Track& t = animation_.tracks[track];
   return "animation track '" + t.key + "' (" + file_ + ":" + std::to_string(t.line) + ":" +
-         std::to_string(t.column) + ") at frame " + std::to_string(frame);
+         std::to_string(t.column) + ") at frame " + number(frame);
 }
 
-std::vector<SceneEdit> Animator::trackEdits(int frame, std::vector<SceneEdit> out) {
+std::vector<SceneEdit> Animator::trackEdits(double frame, std::vector<SceneEdit> out) {
   for (size_t i = 0; i < animation_.tracks.size(); ++i) {
     const Track& t = animation_.tracks[i];
     const std::vector<double> v = evaluateTrack(t, frame);
@@ -108,7 +108,7 @@ std::vector<SceneEdit> Animator::trackEdits(int frame, std::vector<SceneEdit> ou
 
 double Animator::distanceAt(int frame, const Vec3d& p) {
   if (frame != deFrame_) {
-    deScene_ = compileScene(read_(trackEdits(frame, {})));
+    deScene_ = compileScene(read_(trackEdits(static_cast<double>(frame), {})));
     deFrame_ = frame;
   }
   return rm::distanceAt<float>(
@@ -163,7 +163,7 @@ Vec3d Animator::pathPoint(double s, Vec3d* tangent) const {
   return p;
 }
 
-Vec3d Animator::cameraPosition(int frame) {
+Vec3d Animator::cameraPosition(double frame) {
   const CameraMove& c = animation_.camera;
   const int n = animation_.frames;
   switch (c.type) {
@@ -182,8 +182,13 @@ Vec3d Animator::cameraPosition(int frame) {
       return add(target, {r * std::cos(el) * std::cos(az), r * std::cos(el) * std::sin(az),
                           r * std::sin(el)});
     }
-    case CameraMove::Type::Dolly:
-      return dollyPosition(frame);
+    case CameraMove::Type::Dolly: {
+      // Between frames (a shutter's closing): along the step from one frame to the next.
+      const int f0 = static_cast<int>(std::floor(frame));
+      const Vec3d a = dollyPosition(f0);
+      if (frame == f0) return a;
+      return add(a, mul(sub(dollyPosition(f0 + 1), a), frame - f0));
+    }
     case CameraMove::Type::Path: {
       const double s = n > 1 ? pathLength_.back() * frame / (n - 1) : 0.0;
       Vec3d p = pathPoint(s, nullptr);
@@ -191,7 +196,8 @@ Vec3d Animator::cameraPosition(int frame) {
       if (minD > 0.0) {
         // Out along the field's gradient until the estimate reaches min_distance.
         for (int it = 0; it < 32; ++it) {
-          const double d = distanceAt(frame, p);
+          const int df = static_cast<int>(std::lround(frame));
+          const double d = distanceAt(df, p);
           if (d >= minD) break;
           const double h = std::max(1e-4, 1e-3 * std::fabs(d));
           Vec3d g{};
@@ -199,7 +205,7 @@ Vec3d Animator::cameraPosition(int frame) {
             Vec3d lo = p, hi = p;
             lo[a] -= h;
             hi[a] += h;
-            g[a] = distanceAt(frame, hi) - distanceAt(frame, lo);
+            g[a] = distanceAt(df, hi) - distanceAt(df, lo);
           }
           if (!(len(g) > 0.0)) break;
           p = add(p, mul(unit(g), (minD - d) * 1.05));
@@ -211,7 +217,7 @@ Vec3d Animator::cameraPosition(int frame) {
   return {};
 }
 
-void Animator::cameraEdits(int frame, std::vector<SceneEdit>& out) {
+void Animator::cameraEdits(double frame, std::vector<SceneEdit>& out) {
   const CameraMove& c = animation_.camera;
   if (c.type == CameraMove::Type::None) return;
   const std::string name = c.type == CameraMove::Type::Orbit   ? "orbit"
@@ -219,7 +225,7 @@ void Animator::cameraEdits(int frame, std::vector<SceneEdit>& out) {
                                                                : "path";
   const std::string origin = "animation camera " + name + " (" + file_ + ":" +
                              std::to_string(c.line) + ":" + std::to_string(c.column) +
-                             ") at frame " + std::to_string(frame);
+                             ") at frame " + number(frame);
   const Vec3d p = cameraPosition(frame);
   Vec3d target;
   switch (c.type) {
@@ -248,16 +254,37 @@ void Animator::cameraEdits(int frame, std::vector<SceneEdit>& out) {
   }
 }
 
-std::vector<SceneEdit> Animator::editsAt(int frame) {
-  if (frame < 0 || frame >= animation_.frames)
-    throw std::invalid_argument("frame " + std::to_string(frame) + " is outside the animation");
+std::vector<SceneEdit> Animator::editsAtTime(double frame) {
+  if (frame < 0 || frame > animation_.frames)
+    throw std::invalid_argument("frame " + number(frame) + " is outside the animation");
   std::vector<SceneEdit> out;
   cameraEdits(frame, out);
   return trackEdits(frame, std::move(out));
 }
 
+std::unique_ptr<CompiledScene> Animator::compiledAt(int frame) {
+  std::unique_ptr<CompiledScene> open = compileScene(sceneAt(frame));
+  if (animation_.shutter > 0.0) {
+    // Only the camera moves during the shutter; the rest of the scene is the frame's.
+    const std::unique_ptr<CompiledScene> close =
+        compileScene(read_(editsAtTime(frame + animation_.shutter)));
+    // The kernel moves the camera's position and axes; a zoom or focus change is not blurred.
+    const Camera& a = open->camera;
+    const Camera& b = close->camera;
+    auto same = [](const Vec3f& u, const Vec3f& v) {
+      return u.x == v.x && u.y == v.y && u.z == v.z;
+    };
+    if (!same(a.position, b.position) || !same(a.forward, b.forward) || !same(a.right, b.right) ||
+        !same(a.up, b.up)) {
+      open->motionBlur = 1;
+      open->shutterClose = close->camera;
+    }
+  }
+  return open;
+}
+
 void Animator::check(const std::vector<int>& frames) {
-  for (int f : frames) compileScene(sceneAt(f));
+  for (int f : frames) compiledAt(f);
 }
 
 }  // namespace rm::anim

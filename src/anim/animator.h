@@ -29,8 +29,11 @@ class Animator {
   double fps() const { return animation_.fps; }
 
   // The edits that make frame f's scene: the camera move's, then each track's, in order.
-  std::vector<SceneEdit> editsAt(int frame);
+  std::vector<SceneEdit> editsAt(int frame) { return editsAtTime(frame); }
   Scene sceneAt(int frame) { return read_(editsAt(frame)); }
+  // Frame f compiled; with a shutter (animation.shutter), the camera at the shutter's closing
+  // (frame f + shutter) too, for the kernel's camera motion blur.
+  std::unique_ptr<CompiledScene> compiledAt(int frame);
 
   // Reads the scene of each frame once, so that a value out of range at some frame (a spline
   // overshooting, say) is reported before anything renders. Throws SceneError naming the track
@@ -38,14 +41,16 @@ class Animator {
   void check(const std::vector<int>& frames);
 
   // The camera position at a frame (for tests: a dolly never enters the surface).
-  Vec3d cameraPosition(int frame);
+  Vec3d cameraPosition(double frame);
   // The distance estimate of frame f's scene at a point (the scene with its tracks applied).
   double distanceAt(int frame, const Vec3d& p);
 
  private:
-  std::string origin(size_t track, int frame) const;
-  std::vector<SceneEdit> trackEdits(int frame, std::vector<SceneEdit> out);
-  void cameraEdits(int frame, std::vector<SceneEdit>& out);
+  // Fractional frames are times inside a frame's shutter interval.
+  std::vector<SceneEdit> editsAtTime(double frame);
+  std::string origin(size_t track, double frame) const;
+  std::vector<SceneEdit> trackEdits(double frame, std::vector<SceneEdit> out);
+  void cameraEdits(double frame, std::vector<SceneEdit>& out);
   Vec3d dollyPosition(int frame);
   Vec3d pathPoint(double s, Vec3d* tangent) const;
 

@@ -666,7 +666,7 @@ int RenderCommand::runSequence() {
   // 4. The renderer and memory.
   const RendererChoice choice = chooseRenderer(a, backend);
   const std::unique_ptr<Renderer> renderer = makeRenderer(choice.backend, choice.options);
-  const std::shared_ptr<const CompiledScene> first = compileScene(animator.sceneAt(frames.front()));
+  const std::shared_ptr<const CompiledScene> first = animator.compiledAt(frames.front());
   if (!enoughMemory(a, first->settings,
                     (choice.onGpu ? 2 : 1) * std::max(1, renderer->maxInFlight())))
     return kExitResources;
@@ -694,7 +694,7 @@ int RenderCommand::runSequence() {
   spec.fps = animator.fps();
   spec.base = wholeImageJob(first, choice.decompose);
   spec.sceneAt = [&](int f, double) {
-    std::shared_ptr<const CompiledScene> c = compileScene(animator.sceneAt(f));
+    std::shared_ptr<const CompiledScene> c = animator.compiledAt(f);
     std::lock_guard<std::mutex> lock(scenesMutex);
     scenes[f] = c;
     return c;

@@ -65,6 +65,10 @@ struct CompiledScene {
   Environment env;
   int32_t numLights;
   Light lights[kMaxLights];
+  // Camera motion blur: 1 when each sample sees the scene from a camera between `camera` (the
+  // shutter opening) and `shutterClose`, at a time drawn from the sample's random stream.
+  int32_t motionBlur;
+  Camera shutterClose;
 };
 
 }  // namespace rm

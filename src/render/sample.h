@@ -25,8 +25,9 @@ namespace rm {
 // which renderer, thread or order produces it. The position (scalar, integer hashing) and the
 // camera ray (any lane type) are separate so that packet renderers make the rays lane-wide.
 struct SamplePosition {
-  float x, y;    // on the image plane, in pixels
-  float lu, lv;  // on the lens, in [0, 1)^2
+  float x, y;     // on the image plane, in pixels
+  float lu, lv;   // on the lens, in [0, 1)^2
+  float shutter;  // the time in the shutter interval, [0, 1) (0 without motion blur)
 };
 
 RM_HD inline SamplePosition samplePosition(const CompiledScene& scene, int px, int py, int si) {
@@ -37,22 +38,26 @@ RM_HD inline SamplePosition samplePosition(const CompiledScene& scene, int px, i
   const float jx = s.spp > 1 ? rng.next() : 0.5f;
   const float jy = s.spp > 1 ? rng.next() : 0.5f;
   const float lu = rng.next(), lv = rng.next();
-  return {static_cast<float>(px) + jx, static_cast<float>(py) + jy, lu, lv};
+  // Drawn after the others, so that images without motion blur keep their samples.
+  const float shutter = scene.motionBlur ? rng.next() : 0.0f;
+  return {static_cast<float>(px) + jx, static_cast<float>(py) + jy, lu, lv, shutter};
 }
 
 RM_HD inline Ray primaryRay(const CompiledScene& scene, int px, int py, int si) {
   const SamplePosition p = samplePosition(scene, px, py, si);
-  return cameraRay<float>(scene, p.x, p.y, p.lu, p.lv);
+  return cameraRay<float>(scene, p.x, p.y, p.lu, p.lv, p.shutter);
 }
 
 // Stage 2. Cone pre-pass over image-aligned 4x4 pixel blocks: the cone from the camera through a
 // block's centre, wide enough to hold the whole block, is empty up to the returned distance, so
 // the block's primary rays may start there; -1: the cone is empty, every ray of the block misses.
-// 0 when the pre-pass is off or the camera has a lens (its rays do not share an origin).
+// 0 when the pre-pass is off, the camera has a lens or moves during the shutter (its rays do not
+// share an origin).
 constexpr int kConeBlock = 4;
 
 RM_HD inline bool conePrepassOn(const CompiledScene& scene) {
-  return (scene.program.features & kFeatureConePrepass) && scene.camera.aperture <= 0.0f;
+  return (scene.program.features & kFeatureConePrepass) && scene.camera.aperture <= 0.0f &&
+         !scene.motionBlur;
 }
 
 // Axis of the cone of the block whose top-left pixel is (bx, by).

@@ -230,6 +230,8 @@ std::unique_ptr<CompiledScene> compileScene(const Scene& scene) {
   cam.tanHalfFov = std::tan(c.fovDegrees * 0.5f * 3.14159265f / 180.0f);
   cam.aperture = c.aperture;
   cam.focusDistance = c.focusDistance;
+  frame->motionBlur = 0;
+  frame->shutterClose = cam;
 
   frame->settings = scene.settings;
   frame->env = scene.env;

@@ -805,6 +805,7 @@ class SceneParser {
     a.column = n.Mark().column + 1;
     MapReader m(r_, n, "animation");
     if (auto v = m.get("fps")) a.fps = r_.number(*v, "animation.fps", 0.0f, 1000.0f, true);
+    if (auto v = m.get("shutter")) a.shutter = r_.number(*v, "animation.shutter", 0.0f, 1.0f);
     auto frames = m.get("frames");
     auto duration = m.get("duration");
     if (frames && duration)

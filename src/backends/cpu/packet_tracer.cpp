@@ -305,21 +305,21 @@ void renderTilePackets(const CompiledScene& scene, const schedule::Rect& rect, S
     // Stage 1. Samples pixel-major, in sample order within a pixel; positions per sample, the
     // camera rays a lane group at a time.
     for (int base = 0; base < n; base += W) {
-      alignas(64) float sx[W], sy[W], lu[W], lv[W];
+      alignas(64) float sx[W], sy[W], lu[W], lv[W], st[W];
       for (int i = 0; i < W; ++i) {
         const int64_t g = begin + (base + i < n ? base + i : n - 1);
         const int local = order[static_cast<size_t>(g / spp)];
         const int x = x0 + local % tw, y = y0 + local / tw;
         const SamplePosition p =
             samplePosition(scene, x, y, samples.begin + static_cast<int>(g % spp));
-        sx[i] = p.x, sy[i] = p.y, lu[i] = p.lu, lv[i] = p.lv;
+        sx[i] = p.x, sy[i] = p.y, lu[i] = p.lu, lv[i] = p.lv, st[i] = p.shutter;
         if (base + i < n) {
           ws.tMin[base + i] = ws.blockStart[blocks.of(x, y)];
           ws.pixel[base + i] = local;
         }
       }
-      const RayOf<P> ray =
-          cameraRay(scene, loadLanes(sx), loadLanes(sy), loadLanes(lu), loadLanes(lv));
+      const RayOf<P> ray = cameraRay(scene, loadLanes(sx), loadLanes(sy), loadLanes(lu),
+                                     loadLanes(lv), loadLanes(st));
       alignas(64) float out[6][W];
       const P fields[6] = {ray.origin.x,    ray.origin.y,    ray.origin.z,
                            ray.direction.x, ray.direction.y, ray.direction.z};
