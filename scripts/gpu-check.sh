@@ -70,7 +70,17 @@ for scene in bench/headline.yaml examples/menger.yaml; do
   fi
 done
 
-# (d) Timings.
+# (d) An animation through the frame pipeline (two frames in flight on the GPU), against the CPU's
+# frames; the per-frame JSON lines show in_flight and the overlap.
+step "sequence (cuda)" 60 "$RM" render examples/mandelbulb_orbit.yaml --frames 0-23 --backend cuda -q \
+  -o "$OUT/seq-cuda/f_%02d.png" --stats-json "$OUT/seq-cuda.jsonl"
+step "sequence (cpu)" 90 "$RM" render examples/mandelbulb_orbit.yaml --frames 0-23 --backend cpu -q \
+  -o "$OUT/seq-cpu/f_%02d.png"
+same=0
+for f in "$OUT"/seq-cpu/f_*.png; do cmp -s "$f" "$OUT/seq-cuda/$(basename "$f")" && same=$((same + 1)); done
+log "sequence: $same of 24 CUDA frames byte-identical to the CPU's"
+
+# (e) Timings.
 step timing 240 "$BENCH" --backend cuda --repeat 10 --csv "$OUT/gpu-bench.csv" \
   bench/headline.yaml examples/menger.yaml >"$OUT/gpu-bench.md" 2>&1
 cat "$OUT/gpu-bench.md"

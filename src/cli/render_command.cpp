@@ -191,7 +191,9 @@ RenderCommand::~RenderCommand() = default;
 CLI::App* RenderCommand::add(CLI::App& parent) {
   RenderArgs& a = *args_;
   CLI::App* cmd = parent.add_subcommand(
-      "render", "Render a scene file (or the built-in default) to a PNG or OpenEXR image");
+      "render",
+      "Render a scene file (or the built-in default) to a PNG or OpenEXR image, or its animation "
+      "(--frames) to numbered images and a video");
   a.app = cmd;
   cmd->add_option("scene", a.scene,
                   "Scene file (YAML); '-' reads standard input; omitted: the built-in Mandelbulb");
