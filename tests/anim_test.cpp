@@ -331,6 +331,22 @@ TEST(Animator, AValueOutOfRangeAtSomeFrameIsReportedWithTheTrackAndFrame) {
   }
 }
 
+TEST(Animator, FramesOfASequenceKeepOneSize) {
+  Animator a =
+      animatorOf(animated("  frames: 10\n  tracks:\n    - {key: render.width, keys: {0: 32, "
+                          "9: 64}}\n"));
+  EXPECT_NO_THROW(a.check({0}));
+  try {
+    a.check({0, 5});
+    FAIL() << "no error";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 5 is 50 x 480 pixels, frame 0 32 x 480; the frames "
+                                         "of a sequence have one size"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Animator, RotationTracksReachTheirKeysAsTheNodeReadsThem) {
   const std::string text = animated(
       "  frames: 11\n  tracks:\n    - {key: object.rotate, keys: {0: "

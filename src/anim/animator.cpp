@@ -284,7 +284,21 @@ std::unique_ptr<CompiledScene> Animator::compiledAt(int frame) {
 }
 
 void Animator::check(const std::vector<int>& frames) {
-  for (int f : frames) compiledAt(f);
+  int width = 0, height = 0;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const std::unique_ptr<CompiledScene> s = compiledAt(frames[i]);
+    if (i == 0) {
+      width = s->settings.width;
+      height = s->settings.height;
+    } else if (s->settings.width != width || s->settings.height != height) {
+      throw SceneError(file_, animation_.line, animation_.column,
+                       "animation: frame " + std::to_string(frames[i]) + " is " +
+                           std::to_string(s->settings.width) + " x " +
+                           std::to_string(s->settings.height) + " pixels, frame " +
+                           std::to_string(frames[0]) + " " + std::to_string(width) + " x " +
+                           std::to_string(height) + "; the frames of a sequence have one size");
+    }
+  }
 }
 
 }  // namespace rm::anim

@@ -36,8 +36,8 @@ class Animator {
   std::unique_ptr<CompiledScene> compiledAt(int frame);
 
   // Reads the scene of each frame once, so that a value out of range at some frame (a spline
-  // overshooting, say) is reported before anything renders. Throws SceneError naming the track
-  // and the frame.
+  // overshooting, say) is reported before anything renders, and that every frame has one size.
+  // Throws SceneError naming the track and the frame.
   void check(const std::vector<int>& frames);
 
   // The camera position at a frame (for tests: a dolly never enters the surface).
