@@ -237,6 +237,25 @@ TEST(AnimationSection, IsReadWithKeysAtFramesAndTimes) {
   EXPECT_EQ(t.line, 7);
 }
 
+TEST(AnimationSection, KeyTimesLandOnTheirFrames) {
+  // 0.1 s at 30 fps is frame 3 exactly (not 3.0000001, which a step track would reach a frame
+  // late), and so a duplicate of a key at frame 3.
+  const Scene s = parseScene(animated("  frames: 10\n  fps: 30\n  tracks:\n    - {key: camera.fov, "
+                                      "interpolation: step, keys: {0s: 30, 0.1s: 40}}\n"),
+                             "a.yaml");
+  EXPECT_EQ(s.animation->tracks[0].keys[1].frame, 3.0);
+  EXPECT_EQ(evaluateTrack(s.animation->tracks[0], 3)[0], 40.0);
+  EXPECT_NE(parseError(animated("  frames: 10\n  fps: 30\n  tracks:\n    - {key: camera.fov, "
+                                "keys: {3: 30, 0.1s: 40}}\n"))
+                .find("a second key at frame"),
+            std::string::npos);
+  EXPECT_NE(
+      parseError(animated("  duration: 100000\n  fps: 1000\n  tracks:\n    - {key: camera.fov, "
+                          "keys: {0: 30}}\n"))
+          .find("is more than 1000000 frames"),
+      std::string::npos);
+}
+
 TEST(AnimationSection, ErrorsNameTheLineColumnAndWhatWasExpected) {
   EXPECT_EQ(parseError(animated("  frames: 10\n  tracks:\n    - {key: camera.fov, keys: {0: 1}, "
                                 "spline: 3}\n")),
@@ -313,6 +332,36 @@ TEST(Animator, TracksBecomeTheEditsThatSetTheirValues) {
   const Scene s = a.sceneAt(5);
   EXPECT_FLOAT_EQ(s.camera.fovDegrees, 45.0f);
   EXPECT_FLOAT_EQ(s.lights[0].radiance.x, 1.5f);
+}
+
+TEST(Animator, IntegerListsAreRoundedToo) {
+  Animator a = animatorOf(
+      "camera: {position: [0, -4, 0], target: [0, 0, 0]}\n"
+      "object: {sphere: {radius: 0.2}, repeat: {period: [1, 1, 1], limit: [2, 0, 0]}}\n"
+      "animation:\n  frames: 20\n  tracks:\n"
+      "    - {key: object.repeat.limit, keys: {0: [2, 0, 0], 19: [0, 3, 0]}}\n");
+  EXPECT_EQ(editValue(a.editsAt(5), "object.repeat.limit"), "[1, 1, 0]");  // 1.47, 0.79
+  EXPECT_NO_THROW(a.check({0, 5, 10, 19}));
+}
+
+TEST(Animator, OrbitAndDollyUseTheScenesTargetAndADollyStopsShortOfEmptySpace) {
+  // The camera's target is 5 away, its focus distance 2: the orbit circles the target.
+  Animator o = animatorOf(
+      "camera: {position: [0, -5, 0], target: [0, 0, 0], focus_distance: 2}\n"
+      "object: {sphere: {radius: 1}, translate: [0, 0, 3]}\n"
+      "animation:\n  frames: 8\n  camera: {orbit: {}}\n");
+  const Vec3d p = o.cameraPosition(2);
+  EXPECT_NEAR(p[0], 5.0, 1e-6);
+  EXPECT_NEAR(p[1], 0.0, 1e-6);
+  // A dolly toward a point in empty space comes near it and holds, without reaching it.
+  Animator d = animatorOf(
+      "camera: {position: [0, -5, 0], target: [0, 0, 0]}\n"
+      "object: {sphere: {radius: 1}, translate: [0, 0, 3]}\n"
+      "animation:\n  frames: 400\n  camera: {dolly: {speed: 0.5}}\n");
+  EXPECT_NO_THROW(d.check({0, 100, 399}));
+  const Vec3d end = d.cameraPosition(399);
+  EXPECT_LT(end[1], 0.0);
+  EXPECT_GT(end[1], -0.01);
 }
 
 TEST(Animator, AValueOutOfRangeAtSomeFrameIsReportedWithTheTrackAndFrame) {

@@ -337,8 +337,17 @@ frames_errors)
   expect 2 "--video is for frame sequences; give --frames too" "$R" render "$O" -o f.png --video v.mp4
   expect 2 "a frame sequence is written to files" "$R" render "$O" --frames 0-3 -o -
   expect 3 "expected a file ending in .mp4, .webm or .gif" "$R" render "$O" --frames 0-3 -o f%d.png --video v.avi
-  RAYMARCH_FFMPEG=/nonexistent expect 3 "videos are encoded by ffmpeg, which is not installed \(on Debian: sudo apt-get install ffmpeg\)" \
+  expect 3 "videos are encoded by ffmpeg, which is not installed \(on Debian: sudo apt-get install ffmpeg\)" \
+    env PATH=/nonexistent "$R" render "$O" --frames 0-3 -o f%d.png --video v.mp4
+  RAYMARCH_FFMPEG=/nonexistent expect 3 "RAYMARCH_FFMPEG is '/nonexistent', which is not an executable file" \
     "$R" render "$O" --frames 0-3 -o f%d.png --video v.mp4
+  expect 3 "cannot write 'f2.png' \(--contact-sheet\): it is frame 2's file" \
+    "$R" render "$O" --frames 0-3 -o f%d.png --contact-sheet f2.png
+  # One frame to a plain name is rendered every time (nothing to resume), also over an old file.
+  expect 0 "" "$R" render "$O" --frames 3 -o one.png --width 16 -q
+  cp one.png three.png
+  expect 0 "" "$R" render "$O" --frames 4 -o one.png --width 16 -q
+  cmp -s one.png three.png && fail "--frames 4 -o one.png kept frame 3's file"
   # A value out of range at some frame is found before anything renders.
   cat >bad.yaml <<'EOF2'
 camera: {position: [0, -4, 0], target: [0, 0, 0]}

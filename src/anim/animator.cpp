@@ -41,19 +41,41 @@ Animator::Animator(const Scene& base, SceneReader read) : read_(std::move(read))
   animation_ = *base.animation;
   camera_ = base.camera;
   file_ = base.file;
-  const Vec3f t = camera_.position + camera_.forward * camera_.focusDistance;
-  cameraTarget_ = {t.x, t.y, t.z};
+  cameraTarget_ = {camera_.target.x, camera_.target.y, camera_.target.z};
   // Which tracks set integers: read the scene once with each number track's first key.
   for (size_t i = 0; i < animation_.tracks.size(); ++i) {
     const Track& tr = animation_.tracks[i];
     bool integer = false;
-    if (tr.kind == ValueKind::Number) {
+    if (tr.kind == ValueKind::Number || tr.kind == ValueKind::Vector) {
+      const std::vector<double>& v = tr.keys.front().value;
       const std::string o = origin(i, static_cast<int>(tr.keys.front().frame));
-      const Scene s = read_({{tr.key, number(tr.keys.front().value[0]), o}});
+      const Scene s = read_(
+          {{tr.key, tr.kind == ValueKind::Number ? number(v[0]) : list(v.data(), v.size()), o}});
       integer =
           std::find(s.integerOrigins.begin(), s.integerOrigins.end(), o) != s.integerOrigins.end();
     }
     integer_.push_back(integer);
+  }
+  const CameraMove& move = animation_.camera;
+  auto moveError = [&](const std::string& what) {
+    return SceneError(file_, move.line, move.column, what);
+  };
+  if (move.type == CameraMove::Type::Orbit) {
+    const Vec3d rel = sub({camera_.position.x, camera_.position.y, camera_.position.z},
+                          move.orbit.target.value_or(cameraTarget_));
+    if ((!move.orbit.elevation || !move.orbit.start || !move.orbit.radius) && !(len(rel) > 0.0))
+      throw moveError(
+          "animation.camera.orbit: the camera stands on the orbit's target, so its "
+          "radius, elevation and start cannot come from the camera; give them");
+  }
+  if (move.type == CameraMove::Type::Path && !move.path.lookAt) {
+    double extent = 0;
+    for (const Vec3d& w : move.path.waypoints)
+      extent = std::max(extent, len(sub(w, move.path.waypoints[0])));
+    if (!(extent > 0.0))
+      throw moveError(
+          "animation.camera.path: the waypoints are all one point, so there is no way "
+          "ahead to look along; give look_at");
   }
   if (animation_.camera.type == CameraMove::Type::Path) {
     const std::vector<Vec3d>& w = animation_.camera.path.waypoints;
@@ -90,6 +112,14 @@ std::vector<SceneEdit> Animator::trackEdits(double frame, std::vector<SceneEdit>
         text = integer_[i] ? std::to_string(std::lround(v[0])) : number(v[0]);
         break;
       case ValueKind::Vector:
+        if (integer_[i]) {
+          std::vector<double> r(v.size());
+          for (size_t c = 0; c < v.size(); ++c) r[c] = static_cast<double>(std::lround(v[c]));
+          text = list(r.data(), r.size());
+        } else {
+          text = list(v.data(), v.size());
+        }
+        break;
       case ValueKind::Direction:
         text = list(v.data(), v.size());
         break;
@@ -138,9 +168,10 @@ Vec3d Animator::dollyPosition(int frame) {
     const int k = static_cast<int>(dolly_.size()) - 1;
     const Vec3d p = dolly_.back();
     // A step of speed x the distance estimate stays inside the ball that the estimate leaves free
-    // of surface; it never passes the target (half the remaining way at most).
+    // of surface; it never passes the target (half the remaining way at most) and stops a
+    // thousandth of the way short of it (a target in empty space is approached, not reached).
     const double de = std::max(0.0, distanceAt(k, p));
-    const double remaining = dot3(sub(target, p), dir);
+    const double remaining = dot3(sub(target, p), dir) - 1e-3 * len(sub(target, from));
     const double step = std::min(d.speed * de, 0.5 * std::max(0.0, remaining));
     dolly_.push_back(add(p, mul(dir, step)));
   }
@@ -268,6 +299,13 @@ std::unique_ptr<CompiledScene> Animator::compiledAt(int frame) {
     // Only the camera moves during the shutter; the rest of the scene is the frame's.
     const std::unique_ptr<CompiledScene> close =
         compileScene(read_(editsAtTime(frame + animation_.shutter)));
+    // The axes are interpolated linearly: within a quarter turn they stay well defined.
+    if (dot(open->camera.forward, close->camera.forward) <= 0.0f ||
+        dot(open->camera.up, close->camera.up) <= 0.0f)
+      throw SceneError(file_, animation_.line, animation_.column,
+                       "animation.shutter: at frame " + std::to_string(frame) +
+                           " the camera turns more than 90 degrees while the shutter is open; "
+                           "use a smaller shutter or a slower move");
     // The kernel moves the camera's position and axes; a zoom or focus change is not blurred.
     const Camera& a = open->camera;
     const Camera& b = close->camera;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -111,8 +112,9 @@ struct RenderArgs {
   bool overwrite = false;
   int contactEvery = 0;
   CLI::App* app = nullptr;
-  // Standard input can be read only once, and the scene is read more than once.
-  mutable std::optional<std::string> stdinText;
+  // The scene file's text, read once (standard input can be read only once, and a sequence reads
+  // the scene for every frame).
+  mutable std::optional<std::string> sceneText;
 };
 
 // The scene with the command line's changes (and a frame's, before them).
@@ -136,14 +138,22 @@ Scene readScene(const RenderArgs& a, const std::vector<SceneEdit>& frameEdits) {
   if (!a.width.empty()) size.push_back({"render.width", a.width, "--width " + a.width});
   if (!a.height.empty()) size.push_back({"render.height", a.height, "--height " + a.height});
   // Standard input can be read only once, and the scene is read more than once below.
-  if (a.scene == "-" && !a.stdinText) {
+  // The file (or standard input) is read once: every frame of a sequence parses the same text,
+  // even if the file changes while the sequence renders.
+  if (!a.scene.empty() && !a.sceneText) {
     std::ostringstream ss;
-    ss << std::cin.rdbuf();
-    a.stdinText = ss.str();
+    if (a.scene == "-") {
+      ss << std::cin.rdbuf();
+    } else {
+      std::ifstream in(a.scene, std::ios::binary);
+      if (!in) throw SceneError(a.scene, 0, 0, "cannot open the scene file");
+      ss << in.rdbuf();
+    }
+    a.sceneText = ss.str();
   }
   auto read = [&](const std::vector<SceneEdit>& e) {
-    if (a.scene == "-") return parseScene(*a.stdinText, "<stdin>", e);
-    return a.scene.empty() ? defaultScene(e) : loadScene(a.scene, e);
+    if (a.scene.empty()) return defaultScene(e);
+    return parseScene(*a.sceneText, a.scene == "-" ? "<stdin>" : a.scene, e);
   };
   auto concat = [](std::initializer_list<const std::vector<SceneEdit>*> lists) {
     std::vector<SceneEdit> out;
@@ -560,6 +570,16 @@ static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& s
   return image;
 }
 
+// Whether two output paths name one file (through links, "./" and the like).
+static bool sameFile(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  auto canon = [&](const std::string& p) {
+    return std::filesystem::weakly_canonical(std::filesystem::absolute(io::resolveOutput(p), ec),
+                                             ec);
+  };
+  return canon(a) == canon(b);
+}
+
 // --frames: the animation's frames through the engine's sequence driver (frame n + 1 compiled and
 // split while frame n renders, by frame n's measured costs), one file each; finished files are
 // skipped, so a sequence stopped at any moment resumes where it stopped.
@@ -642,6 +662,16 @@ int RenderCommand::runSequence() {
       throw UsageError(std::string(opt) +
                        " is for single images; a sequence's per-frame "
                        "statistics go to --stats-json (one JSON line a frame)");
+  // No side output may be one of the frames (which a later run would take for finished).
+  if (!sheetOnly && anim::hasFramePattern(pattern))
+    for (int f : frames)
+      for (const auto& [opt, path] :
+           {std::pair<const char*, const std::string&>{"--video", a.video},
+            {"--contact-sheet", a.contactSheet},
+            {"--stats-json", a.statsJson}})
+        if (!path.empty() && path != "-" && sameFile(path, pathOf(f)))
+          throw io::FileError("cannot write '" + path + "' (" + opt + "): it is frame " +
+                              std::to_string(f) + "'s file; give it a name of its own");
   if (!a.video.empty()) {
     io::checkVideoOutput(a.video);
     if (sheetOnly || io::imageFormatOf(pattern) != io::ImageFormat::Png)
@@ -651,8 +681,9 @@ int RenderCommand::runSequence() {
   animator.check(frames);
 
   // 3. What is left to do: a frame whose file exists is finished (files are written atomically).
+  // (Without a frame number in -o every run writes its one file: nothing to resume.)
   std::vector<int> todo;
-  if (sheetOnly || a.overwrite) {
+  if (sheetOnly || a.overwrite || !anim::hasFramePattern(pattern)) {
     todo = frames;
   } else {
     for (int f : frames)

@@ -66,6 +66,9 @@ std::optional<std::string> findFfmpeg() {
 void checkVideoOutput(const std::string& path) {
   if (!videoFormatOf(path))
     throw FileError("--video " + path + ": expected a file ending in .mp4, .webm or .gif");
+  if (const char* e = std::getenv("RAYMARCH_FFMPEG"); e && *e && !executable(e))
+    throw FileError("--video " + path + ": RAYMARCH_FFMPEG is '" + e +
+                    "', which is not an executable file");
   if (!findFfmpeg())
     throw FileError("--video " + path +
                     ": videos are encoded by ffmpeg, which is not installed (on Debian: "
@@ -103,37 +106,69 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
             break;
         }
         args.insert(args.end(), {"-y", "/dev/fd/3"});
+        // Everything the child needs is made before fork (the process has threads: the child may
+        // only call async-signal-safe functions), its descriptors moved to 10 and above so that
+        // the dup2s onto 0-3 cannot clobber one another, whatever descriptors were open.
+        std::vector<char*> argv;
+        for (std::string& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        std::vector<int> owned;  // closed on every way out
+        auto closeAll = [&] {
+          for (int d : owned) ::close(d);
+          owned.clear();
+        };
+        auto high = [&](int d) {
+          const int h = ::fcntl(d, F_DUPFD_CLOEXEC, 10);
+          if (d != fd) ::close(d);
+          if (h < 0) {
+            closeAll();
+            throw FileError(std::string("cannot start ffmpeg: ") + std::strerror(errno));
+          }
+          owned.push_back(h);
+          return h;
+        };
         int in[2];
         if (::pipe(in) != 0) throw FileError(std::string("pipe: ") + std::strerror(errno));
-        FILE* err = std::tmpfile();
+        const int inRead = high(in[0]), inWrite = high(in[1]);
+        FILE* errFile = std::tmpfile();
+        if (!errFile) {
+          closeAll();
+          throw FileError(std::string("cannot start ffmpeg: ") + std::strerror(errno));
+        }
+        const int errFd = high(::dup(::fileno(errFile)));
+        const int outFd = high(fd);
+        const int nullFd = high(::open("/dev/null", O_WRONLY | O_CLOEXEC));
         const pid_t pid = ::fork();
-        if (pid < 0) throw FileError(std::string("cannot start ffmpeg: ") + std::strerror(errno));
+        if (pid < 0) {
+          closeAll();
+          std::fclose(errFile);
+          throw FileError(std::string("cannot start ffmpeg: ") + std::strerror(errno));
+        }
         if (pid == 0) {
-          ::dup2(in[0], 0);
-          if (err) ::dup2(::fileno(err), 2);
-          const int devnull = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
-          if (devnull >= 0) ::dup2(devnull, 1);
-          // The output as fd 3 without close-on-exec (dup2 onto itself would keep the flag).
-          if (fd == 3) {
-            ::fcntl(3, F_SETFD, 0);
-          } else {
-            ::dup2(fd, 3);
-          }
-          ::close(in[0]);
-          ::close(in[1]);
-          std::vector<char*> argv;
-          for (std::string& a : args) argv.push_back(a.data());
-          argv.push_back(nullptr);
+          // dup2 leaves the copies without close-on-exec; the originals (>= 10) close at exec.
+          ::dup2(inRead, 0);
+          ::dup2(nullFd, 1);
+          ::dup2(errFd, 2);
+          ::dup2(outFd, 3);
           ::execv(argv[0], argv.data());
           _exit(127);
         }
-        ::close(in[0]);
+        ::close(inRead);
+        owned.erase(std::find(owned.begin(), owned.end(), inRead));
         // ffmpeg stopping early closes the pipe: a write error, not a signal.
         struct sigaction ignore {
         }, old{};
         ignore.sa_handler = SIG_IGN;
         ::sigaction(SIGPIPE, &ignore, &old);
+        auto reap = [&] {
+          int status = 0;
+          while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+          }
+          ::sigaction(SIGPIPE, &old, nullptr);
+          return status;
+        };
         bool interrupted = false, pipeClosed = false;
+        std::string unreadable;
         std::vector<char> buf(1 << 16);
         for (const std::string& f : frames) {
           if (cancel && cancel->load()) {
@@ -142,17 +177,15 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
           }
           const int src = ::open(f.c_str(), O_RDONLY | O_CLOEXEC);
           if (src < 0) {
-            ::close(in[1]);
-            ::kill(pid, SIGTERM);
-            ::waitpid(pid, nullptr, 0);
-            ::sigaction(SIGPIPE, &old, nullptr);
-            throw FileError("cannot read the frame '" + f + "': " + std::strerror(errno));
+            unreadable = "cannot read the frame '" + f + "': " + std::strerror(errno);
+            break;
           }
           ssize_t n;
-          while (!pipeClosed && (n = ::read(src, buf.data(), buf.size())) > 0) {
+          while (!pipeClosed &&
+                 ((n = ::read(src, buf.data(), buf.size())) > 0 || (n < 0 && errno == EINTR))) {
             ssize_t off = 0;
-            while (off < n) {
-              const ssize_t w = ::write(in[1], buf.data() + off, static_cast<size_t>(n - off));
+            while (n > 0 && off < n) {
+              const ssize_t w = ::write(inWrite, buf.data() + off, static_cast<size_t>(n - off));
               if (w < 0 && errno == EINTR) continue;
               if (w <= 0) {
                 pipeClosed = true;
@@ -164,20 +197,18 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
           ::close(src);
           if (pipeClosed) break;
         }
-        ::close(in[1]);
-        if (interrupted) ::kill(pid, SIGTERM);
-        int status = 0;
-        while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-        }
-        ::sigaction(SIGPIPE, &old, nullptr);
+        closeAll();  // ffmpeg sees the end of its input
+        if (interrupted || !unreadable.empty()) ::kill(pid, SIGTERM);
+        const int status = reap();
         std::string message;
-        if (err) {
-          std::rewind(err);
-          char line[512];
-          while (std::fgets(line, sizeof line, err)) message += line;
-          std::fclose(err);
-        }
+        std::rewind(errFile);
+        char line[512];
+        while (std::fgets(line, sizeof line, errFile)) message += line;
+        std::fclose(errFile);
         if (interrupted || (cancel && cancel->load())) throw Interrupted();
+        if (!unreadable.empty()) throw FileError(unreadable);
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 127 && message.empty())
+          throw FileError("cannot run ffmpeg ('" + *ffmpeg + "')");
         if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
           while (!message.empty() && std::isspace(static_cast<unsigned char>(message.back())))
             message.pop_back();

@@ -476,6 +476,7 @@ class SceneParser {
       c.focusDistance = r_.number(*v, "camera.focus_distance", 0.0f, kNoMax, true);
     else if (d)
       c.focusDistance = 1.0f;
+    c.target = d ? c.position + c.forward : target;
     m.finish();
   }
 
@@ -813,11 +814,16 @@ class SceneParser {
     if (frames) a.frames = r_.integer(*frames, "animation.frames", 1, 1000000);
     if (duration) {
       const double d = r_.number(*duration, "animation.duration", 0.0f, 1e6f, true);
-      a.frames = static_cast<int>(std::lround(d * a.fps));
-      if (a.frames < 1)
+      const double n = std::round(d * a.fps);
+      char rate[32];
+      std::snprintf(rate, sizeof rate, "%g", a.fps);
+      if (n < 1)
         r_.fail(*duration, "animation.duration: " + duration->Scalar() +
-                               " seconds is less than one frame at " + std::to_string(a.fps) +
-                               " frames a second");
+                               " seconds is less than one frame at " + rate + " frames a second");
+      if (n > 1000000)
+        r_.fail(*duration, "animation.duration: " + duration->Scalar() + " seconds at " + rate +
+                               " frames a second is more than 1000000 frames");
+      a.frames = static_cast<int>(n);
     }
     if (!frames && !duration)
       r_.fail(n, "animation: expected 'frames' (a count) or 'duration' (seconds)");
@@ -950,7 +956,9 @@ class SceneParser {
                      ": expected a frame number (12) or a time in seconds (2.5s) at least 0, "
                      "got '" +
                      at + "'");
-    return seconds ? v * fps : v;
+    // Times land on frames where they are meant to (0.1 s at 30 fps is frame 3, not 3.0000001).
+    const double f = seconds ? v * fps : v;
+    return std::fabs(f - std::round(f)) < 1e-4 ? std::round(f) : f;
   }
 
   std::vector<double> keyValue(const YAML::Node& v, const std::string& what, const anim::Track& t) {

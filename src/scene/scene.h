@@ -52,7 +52,8 @@ struct CameraSpec {
   float fovDegrees = 45.0f;
   float aperture = 0.0f;
   float focusDistance = 4.0f;
-  bool fromDirection = false;  // given as `direction` (else by `target`, or the default)
+  bool fromDirection = false;      // given as `direction` (else by `target`, or the default)
+  Vec3f target{0.0f, 0.0f, 0.0f};  // the point looked at (with `direction`: 1 unit ahead)
 };
 
 struct Scene {
