@@ -22,6 +22,8 @@ set_property(CACHE RAYMARCH_ARCH PROPERTY STRINGS native avx512 avx2 sse4)
 set(RAYMARCH_CUDA AUTO CACHE STRING "Build the CUDA renderer: AUTO, ON or OFF")
 set_property(CACHE RAYMARCH_CUDA PROPERTY STRINGS AUTO ON OFF)
 # Real code for A100 (sm_80) and H100/H200 (sm_90), and PTX that later GPUs compile at load time.
+set(RAYMARCH_MPI AUTO CACHE STRING "Build cluster rendering with MPI: AUTO, ON or OFF")
+set_property(CACHE RAYMARCH_MPI PROPERTY STRINGS AUTO ON OFF)
 set(RAYMARCH_CUDA_ARCHITECTURES "80-real;90-real;90-virtual" CACHE STRING
     "CUDA architectures of the CUDA renderer")
 
@@ -75,6 +77,19 @@ if(RM_HAVE_CUDA)
   message(STATUS "raymarch: the CUDA renderer is built (${CMAKE_CUDA_COMPILER}, architectures ${CMAKE_CUDA_ARCHITECTURES})")
 else()
   message(STATUS "raymarch: the CUDA renderer is not built (no nvcc); --backend cuda will say so")
+endif()
+
+if(NOT RAYMARCH_MPI STREQUAL "OFF")
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(RM_HAVE_MPI ON)
+    message(STATUS "raymarch: cluster rendering with MPI is built (${MPI_CXX_LIBRARY_VERSION_STRING})")
+  elseif(RAYMARCH_MPI STREQUAL "ON")
+    message(FATAL_ERROR "RAYMARCH_MPI=ON but no MPI was found (apt-get install libopenmpi-dev)")
+  endif()
+endif()
+if(NOT RM_HAVE_MPI)
+  message(STATUS "raymarch: cluster rendering is not built (no MPI); mpirun starts separate renders")
 endif()
 
 # The default scene is examples/mandelbulb.yaml, compiled in.
@@ -170,6 +185,22 @@ target_link_libraries(raymarch_backends PUBLIC raymarch_engine raymarch_gpu
                       PRIVATE raymarch_cpu raymarch_cuda raymarch_hybrid)
 
 # Image and text files: PNG, OpenEXR, atomic writes.
+# Cluster rendering: the task protocol, the queue and the workers over a Transport (in-process for
+# tests; MPI when built with it).
+add_library(raymarch_cluster STATIC
+  src/cluster/cluster_render.cpp
+  src/cluster/local_transport.cpp
+  src/cluster/protocol.cpp
+)
+target_link_libraries(raymarch_cluster PUBLIC raymarch_engine)
+if(RM_HAVE_MPI)
+  add_library(raymarch_mpi STATIC src/cluster/mpi_session.cpp)
+  target_link_libraries(raymarch_mpi PUBLIC raymarch_cluster PRIVATE MPI::MPI_CXX)
+else()
+  add_library(raymarch_mpi STATIC src/cluster/mpi_unavailable.cpp)
+  target_link_libraries(raymarch_mpi PUBLIC raymarch_cluster)
+endif()
+
 add_library(raymarch_io STATIC
   src/io/atomic_file.cpp
   src/io/image_io.cpp
@@ -192,7 +223,7 @@ add_executable(raymarch
   src/cli/stats_output.cpp
 )
 target_link_libraries(raymarch PRIVATE raymarch_scene raymarch_animator raymarch_backends raymarch_io
-                      CLI11::CLI11)
+                      raymarch_mpi CLI11::CLI11)
 # One version for --version and the images' metadata: the project's.
 target_compile_definitions(raymarch PRIVATE RAYMARCH_VERSION="${PROJECT_VERSION}")
 

@@ -14,6 +14,7 @@ packages=(
   libxsimd-dev      # SIMD packets
   python3-matplotlib  # bench/plot-scaling.py
   ffmpeg            # --video (the program runs without it; the video tests need it)
+  libopenmpi-dev openmpi-bin  # cluster rendering under mpirun (optional at build time)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -11,8 +11,9 @@ add_executable(raymarch_tests
   conformance_test.cpp
   gpu_test.cpp
   anim_test.cpp
+  cluster_test.cpp
 )
-target_link_libraries(raymarch_tests PRIVATE raymarch_scene raymarch_animator raymarch_backends raymarch_cpu
+target_link_libraries(raymarch_tests PRIVATE raymarch_scene raymarch_animator raymarch_cluster raymarch_backends raymarch_cpu
                       raymarch_gpu raymarch_hybrid raymarch_io OpenEXR::OpenEXR GTest::gtest_main)
 target_compile_definitions(raymarch_tests PRIVATE RAYMARCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # GCC 12 false positive in its own AVX-512 headers once the kernels run on 512-bit packets (as in
@@ -197,3 +198,13 @@ foreach(case set_values shorthands aspect_scale_preview progress_json stdin_stdo
 endforeach()
 set_tests_properties(CliBehaviour.sequence_resume CliBehaviour.video_and_contact_sheet
                      PROPERTIES TIMEOUT 240)
+
+# Cluster renders under mpirun (tests/mpi_behaviour.sh), when MPI is built and mpirun is there.
+find_program(RM_MPIRUN NAMES mpirun)
+if(RM_HAVE_MPI AND RM_MPIRUN)
+  foreach(case images stats errors kill_worker)
+    add_test(NAME CliMpi.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_behaviour.sh
+             $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi-behaviour ${case})
+    set_tests_properties(CliMpi.${case} PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+  endforeach()
+endif()

@@ -20,6 +20,7 @@ enum ExitCode : int {
       4,  // the render produced non-finite samples (drawn black; see --allow-non-finite)
   kExitResources = 5,  // not enough memory for the requested image
   kExitBackend = 6,    // the backend cannot run here (no GPU or driver) or the GPU failed
+  kExitCluster = 7,    // a cluster render failed: a rank died, stopped answering or erred
   // 128 + the signal: 130 for SIGINT (Ctrl-C), 143 for SIGTERM; nothing is written.
 };
 
@@ -27,7 +28,8 @@ inline constexpr const char* kExitCodesHelp =
     "Exit status: 0 success; 1 invalid scene or --set value; 2 usage error; 3 output error "
     "(cannot write, or an output would replace an input or another output); 4 non-finite samples "
     "in the render (drawn black; --allow-non-finite accepts them); 5 not enough memory; 6 the "
-    "backend cannot run here (no CUDA device or driver) or the GPU failed; 130/143 interrupted by "
+    "backend cannot run here (no CUDA device or driver) or the GPU failed; 7 a rank of an mpirun "
+    "render failed or stopped answering; 130/143 interrupted by "
     "SIGINT/SIGTERM (nothing written).";
 
 }  // namespace rm::cli

@@ -10,6 +10,7 @@
 #include "cli/info_command.h"
 #include "cli/render_command.h"
 #include "cli/scaling.h"
+#include "cluster/mpi_session.h"
 #include "io/atomic_file.h"
 #include "scene/scene.h"
 
@@ -20,14 +21,26 @@ using namespace rm::cli;
 
 constexpr const char* kCommands[] = {"render", "validate", "bench", "info"};
 
+// Under mpirun every rank reads the same command line: rank 0 alone reports its mistakes.
+bool quietRank() {
+  const cluster::MpiSession* s = cluster::currentMpiSession();
+  return s && s->rank() != 0;
+}
+
 int fail(int status, const std::string& message) {
-  std::fprintf(stderr, "raymarch: %s\n", message.c_str());
+  if (!quietRank()) std::fprintf(stderr, "raymarch: %s\n", message.c_str());
   return status;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::unique_ptr<cluster::MpiSession> mpi;
+  try {
+    mpi = cluster::MpiSession::startIfLaunched(argc, argv);
+  } catch (const cluster::ClusterError& e) {
+    return fail(kExitCluster, e.what());
+  }
   CLI::App app{"raymarch: a fast ray-marching renderer for distance fields and 3D fractals"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "raymarch " RAYMARCH_VERSION);
@@ -64,6 +77,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help, --version
+    if (quietRank()) return 0;
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     const std::string what = e.what();
@@ -79,12 +93,14 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     return fail(kExitUsage, e.what());
   } catch (const SceneError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
+    if (!quietRank()) std::fprintf(stderr, "%s\n", e.what());
     return kExitSceneError;
   } catch (const io::FileError& e) {
     return fail(kExitOutputError, e.what());
   } catch (const BackendUnavailable& e) {
     return fail(kExitBackend, e.what());
+  } catch (const cluster::ClusterError& e) {
+    return fail(kExitCluster, std::string("the cluster render failed: ") + e.what());
   } catch (const gpu::GpuError& e) {
     return fail(kExitBackend, std::string("the GPU failed: ") + e.what());
   } catch (const std::bad_alloc&) {

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -26,6 +27,8 @@
 #include "cli/schedule_output.h"
 #include "cli/signals.h"
 #include "cli/stats_output.h"
+#include "cluster/cluster_render.h"
+#include "cluster/mpi_session.h"
 #include "engine/job.h"
 #include "engine/sequence.h"
 #include "io/image_io.h"
@@ -365,6 +368,56 @@ static void checkSequenceOptions(const CLI::App& app, bool sequence) {
 
 int RenderCommand::run() {
   const RenderArgs& a = *args_;
+  cluster::MpiSession* mpi = cluster::currentMpiSession();
+  const bool onCluster = mpi && mpi->size() > 1;
+  if (onCluster && mpi->rank() != 0) return serveCluster();
+  if (!onCluster) return runLocal();
+  // Rank 0 of a cluster render: anything that stops it before the scene is sent releases the
+  // other ranks first.
+  try {
+    if (!a.frames.empty())
+      throw UsageError(
+          "--frames under mpirun: frame sequences across ranks are not built yet; "
+          "run the sequence without mpirun, or give each run its own frames "
+          "(--frames 0-49, --frames 50-99)");
+    return runLocal();
+  } catch (...) {
+    if (!sceneSent_) {
+      std::vector<uint8_t> none;
+      mpi->broadcast(none, false);
+    }
+    throw;
+  }
+}
+
+// A rank other than 0: the scene from rank 0, then its tasks until rank 0 says stop.
+int RenderCommand::serveCluster() {
+  const RenderArgs& a = *args_;
+  cluster::MpiSession& mpi = *cluster::currentMpiSession();
+  std::vector<uint8_t> bytes;
+  if (!mpi.broadcast(bytes, true)) return kExitOk;  // rank 0 stopped (and said why)
+  if (bytes.size() != sizeof(CompiledScene))
+    throw cluster::ClusterError("rank " + std::to_string(mpi.rank()) + " got a scene of " +
+                                std::to_string(bytes.size()) +
+                                " bytes from rank 0 (a different build?)");
+  auto scene = std::make_shared<CompiledScene>();
+  std::memcpy(scene.get(), bytes.data(), sizeof(CompiledScene));
+  Backend backend = *parseBackend(a.backend);
+  for (const std::string& name : a.disable)
+    if (name == kDisableSimd) backend = Backend::CpuScalar;
+  const RendererChoice choice = chooseRenderer(a, backend);
+  const std::unique_ptr<Renderer> renderer = makeRenderer(choice.backend, choice.options);
+  schedule::DecomposeOptions local;  // each task split into tiles for this rank's threads
+  local.tileSize = 16;
+  installSignalHandlers();
+  if (!cluster::serveTasks(mpi.transport(), *renderer, wholeImageJob(scene, local), 3600.0,
+                           &interruptFlag()))
+    throw cluster::ClusterError("rank 0 sent nothing for an hour");
+  return kExitOk;
+}
+
+int RenderCommand::runLocal() {
+  const RenderArgs& a = *args_;
   checkSequenceOptions(*a.app, !a.frames.empty());
   if (!a.frames.empty()) return runSequence();
   // 1. The scene.
@@ -407,9 +460,24 @@ int RenderCommand::run() {
   // 4. Memory: the film and what writing needs (and the GPU's host copy), against what there is.
   if (!enoughMemory(a, s, choice.onGpu ? 2 : 1)) return kExitResources;
 
-  // 5. The render.
-  const RenderJob job = wholeImageJob(compiled, choice.decompose);
+  // 5. The render (across the ranks under mpirun).
+  cluster::MpiSession* mpi = cluster::currentMpiSession();
+  const bool onCluster = mpi && mpi->size() > 1;
+  schedule::DecomposeOptions decompose = choice.decompose;
+  if (onCluster && a.decompose == "auto") {
+    // Tasks for ranks: larger than a thread's tiles, most expensive first.
+    decompose.strategy = schedule::Strategy::Guided;
+    if (a.app->count("--tile") == 0) decompose.tileSize = 64;
+  }
+  const RenderJob job = wholeImageJob(compiled, decompose);
   FilmRegion film = filmFor(job);
+  std::vector<cluster::RankStats> rankStats;
+  if (onCluster) {
+    std::vector<uint8_t> bytes(sizeof(CompiledScene));
+    std::memcpy(bytes.data(), compiled.get(), sizeof(CompiledScene));
+    sceneSent_ = true;
+    mpi->broadcast(bytes, true);
+  }
   const ProgressMode mode = progressMode(a);
   const int64_t pixels = static_cast<int64_t>(s.width) * s.height;
   Progress progress(mode, pixels, pixels * s.spp);
@@ -417,7 +485,15 @@ int RenderCommand::run() {
   RenderControl control;
   control.progress = [&progress](double f) { progress.update(f); };
   control.cancel = &interruptFlag();
-  const RenderStats stats = renderer->render(job, film, control);
+  RenderStats stats;
+  if (onCluster) {
+    cluster::ClusterStats cs =
+        cluster::renderOnCluster(mpi->transport(), *renderer, job, film, {}, control);
+    stats = std::move(cs.render);
+    rankStats = std::move(cs.ranks);
+  } else {
+    stats = renderer->render(job, film, control);
+  }
   if (interruptFlag()) {
     if (mode == ProgressMode::Bar) std::fputc('\n', stderr);
     std::fprintf(stderr, "raymarch: interrupted; nothing was written\n");
@@ -445,8 +521,9 @@ int RenderCommand::run() {
     }
     if (!a.tileTimes.empty()) io::writeTextFile(a.tileTimes, taskTimesCsv(stats.tasks), cancel);
     if (a.stats) printStats(stats, *compiled);
+    if (a.stats && !rankStats.empty()) printRankStats(rankStats);
     if (!a.statsJson.empty()) {
-      const std::string json = statsJson(stats, *compiled);
+      const std::string json = statsJson(stats, *compiled, rankStats);
       if (a.statsJson == "-") {
         io::checkCancel(cancel);
         io::writeAll(STDOUT_FILENO, json.data(), json.size());

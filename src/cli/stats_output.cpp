@@ -29,7 +29,8 @@ std::string jsonEscape(const std::string& s) {
 
 }  // namespace
 
-std::string statsJson(const RenderStats& s, const CompiledScene& scene) {
+std::string statsJson(const RenderStats& s, const CompiledScene& scene,
+                      const std::vector<cluster::RankStats>& ranks) {
   const RayCounters& c = s.counters;
   const RenderSettings& r = scene.settings;
   const double pixels = static_cast<double>(r.width) * r.height;
@@ -52,7 +53,41 @@ std::string statsJson(const RenderStats& s, const CompiledScene& scene) {
       static_cast<double>(c.primaryEvals) / pixels, u(c.nonFinite), s.laneUtilization(),
       s.laneWidth, featureList(scene.program.features).c_str(), jsonEscape(s.device).c_str(),
       s.deviceSeconds, s.kernelSeconds);
-  return buf;
+  std::string out = buf;
+  if (!ranks.empty()) {
+    // Before the closing brace: "ranks": [{...}, ...].
+    out.erase(out.size() - 2);
+    out += ",\n  \"ranks\": [";
+    for (size_t i = 0; i < ranks.size(); ++i) {
+      const cluster::RankStats& r = ranks[i];
+      char line[512];
+      std::snprintf(
+          line, sizeof line,
+          "%s\n    {\"rank\": %d, \"host\": \"%s\", \"tasks\": %d, \"busy_seconds\": %.6f, "
+          "\"bytes_sent\": %llu, \"messages_sent\": %llu, \"bytes_received\": %llu, "
+          "\"messages_received\": %llu}",
+          i ? "," : "", r.rank, jsonEscape(r.host).c_str(), r.tasks, r.busySeconds,
+          static_cast<unsigned long long>(r.bytesSent),
+          static_cast<unsigned long long>(r.messagesSent),
+          static_cast<unsigned long long>(r.bytesReceived),
+          static_cast<unsigned long long>(r.messagesReceived));
+      out += line;
+    }
+    out += "\n  ]\n}\n";
+  }
+  return out;
+}
+
+void printRankStats(const std::vector<cluster::RankStats>& ranks) {
+  for (const cluster::RankStats& r : ranks)
+    std::fprintf(stderr,
+                 "rank %-3d         %s: %d tasks, %.3f s busy, sent %llu bytes in %llu messages, "
+                 "received %llu bytes in %llu\n",
+                 r.rank, r.host.c_str(), r.tasks, r.busySeconds,
+                 static_cast<unsigned long long>(r.bytesSent),
+                 static_cast<unsigned long long>(r.messagesSent),
+                 static_cast<unsigned long long>(r.bytesReceived),
+                 static_cast<unsigned long long>(r.messagesReceived));
 }
 
 std::string frameStatsJsonLine(const FrameStats& f, const CompiledScene& scene) {

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "cluster/cluster_render.h"
 #include "engine/sequence.h"
 #include "engine/stats.h"
 #include "render/compiled_scene.h"
@@ -12,7 +13,10 @@ namespace rm::cli {
 // "bounds,polynomial,..." of the Feature bits, or "none".
 std::string featureList(uint32_t features);
 
-std::string statsJson(const RenderStats& stats, const CompiledScene& scene);
+// ranks: a cluster render's per-rank figures (empty: a single process).
+std::string statsJson(const RenderStats& stats, const CompiledScene& scene,
+                      const std::vector<cluster::RankStats>& ranks = {});
+void printRankStats(const std::vector<cluster::RankStats>& ranks);
 // One compact JSON line for a frame of a sequence: the frame's number, time and pipeline figures
 // (prepare, overlap, wait, whose costs split it) and the fields of statsJson.
 std::string frameStatsJsonLine(const FrameStats& frame, const CompiledScene& scene);

@@ -1,0 +1,202 @@
+#include "cluster/cluster_render.h"
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "cluster/protocol.h"
+#include "engine/tasks.h"
+
+namespace rm::cluster {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::vector<uint8_t> textBytes(const std::string& s) { return {s.begin(), s.end()}; }
+
+}  // namespace
+
+bool serveTasks(Transport& t, Renderer& local, const RenderJob& base, double timeout,
+                const std::atomic<bool>* cancel) {
+  // A heartbeat while serving, so that rank 0 tells a long task from a lost rank.
+  std::mutex mutex;
+  std::condition_variable wake;
+  bool finished = false;
+  std::thread heartbeat;
+  if (t.rank() != 0)
+    heartbeat = std::thread([&] {
+      std::unique_lock<std::mutex> lock(mutex);
+      while (!wake.wait_for(lock, std::chrono::duration<double>(kHeartbeatSeconds),
+                            [&] { return finished; }))
+        t.send(0, kTagHeartbeat, {});
+    });
+  struct Join {
+    std::mutex& m;
+    std::condition_variable& w;
+    bool& f;
+    std::thread& h;
+    ~Join() {
+      {
+        std::lock_guard<std::mutex> lock(m);
+        f = true;
+      }
+      w.notify_all();
+      if (h.joinable()) h.join();
+    }
+  } join{mutex, wake, finished, heartbeat};
+  bool started = false;
+  Clock::time_point t0{};
+  for (;;) {
+    std::optional<Message> m = t.receive({kTagTask, kTagStop}, timeout);
+    if (!m) return false;
+    if (m->tag == kTagStop) return true;
+    try {
+      const TaskMessage task = decodeTask(m->data);
+      if (!started) {
+        t0 = Clock::now();
+        started = true;
+      }
+      RenderJob job = base;
+      job.region = task.rect;
+      job.tasks.clear();
+      ResultMessage r;
+      r.id = task.id;
+      r.film = filmFor(job);
+      r.start = since(t0);
+      RenderControl control;
+      control.cancel = cancel;
+      const RenderStats s = local.render(job, r.film, control);
+      r.end = since(t0);
+      r.counters = s.counters;
+      t.send(m->source, kTagResult, encodeResult(r));
+    } catch (const std::exception& e) {
+      t.send(m->source, kTagError, textBytes(e.what()));
+      return true;
+    }
+  }
+}
+
+ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job, FilmRegion& film,
+                             const ClusterOptions& o, const RenderControl& control) {
+  validateJob(job, film);
+  const Clock::time_point t0 = Clock::now();
+  ClusterStats out;
+  RenderStats& stats = out.render;
+  stats.backend = std::string("mpi+") + local.name();
+  stats.workerKind = "ranks";
+  stats.threads = t.size();
+  std::vector<schedule::Task> tasks = planTasks(job, local.threads());
+  stats.decomposeSeconds = since(t0);
+  const Clock::time_point r0 = Clock::now();
+  stats.tasks.resize(tasks.size());
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    stats.tasks[i].rect = tasks[i].rect;
+    stats.tasks[i].estimate = tasks[i].estimate;
+  }
+  const int n = t.size();
+  out.ranks.resize(static_cast<size_t>(n));
+  for (int r = 0; r < n; ++r) {
+    out.ranks[static_cast<size_t>(r)].rank = r;
+    out.ranks[static_cast<size_t>(r)].host = t.host(r);
+  }
+  std::vector<double> firstSent(static_cast<size_t>(n), -1.0);  // when a rank got its first task
+  std::vector<int> outstanding(static_cast<size_t>(n), 0);
+  std::vector<Clock::time_point> lastHeard(static_cast<size_t>(n), Clock::now());
+  std::vector<int> workers;
+  for (int r = 0; r < n; ++r)
+    if (r != 0 || o.rankZeroRenders || n == 1) workers.push_back(r);
+
+  // Rank 0's own worker, on a thread of its own (the queue runs here).
+  std::atomic<bool> stopLocal{false};
+  std::thread localWorker;
+  const bool localWorks = std::find(workers.begin(), workers.end(), 0) != workers.end();
+  if (localWorks)
+    localWorker = std::thread([&] { serveTasks(t, local, job, 1e9, control.cancel); });
+
+  size_t next = 0, done = 0;
+  auto sendTask = [&](int r) {
+    if (next >= tasks.size()) return;
+    const TaskMessage m{static_cast<int32_t>(next), tasks[next].rect, tasks[next].estimate};
+    const std::vector<uint8_t> bytes = encodeTask(m);
+    if (firstSent[static_cast<size_t>(r)] < 0) firstSent[static_cast<size_t>(r)] = since(r0);
+    t.send(r, kTagTask, bytes);
+    RankStats& rs = out.ranks[static_cast<size_t>(r)];
+    rs.bytesReceived += bytes.size();
+    ++rs.messagesReceived;
+    stats.tasks[next].worker = r;
+    ++outstanding[static_cast<size_t>(r)];
+    lastHeard[static_cast<size_t>(r)] = Clock::now();
+    ++next;
+  };
+  auto stopAll = [&] {
+    for (int r = 0; r < n; ++r) t.send(r, kTagStop, {});
+    if (localWorker.joinable()) localWorker.join();
+  };
+  try {
+    for (int k = 0; k < o.inFlight; ++k)
+      for (int r : workers) sendTask(r);
+    while (done < tasks.size()) {
+      if (control.cancel && control.cancel->load()) {
+        stats.cancelled = true;
+        break;
+      }
+      std::optional<Message> m = t.receive({kTagResult, kTagError, kTagHeartbeat}, 0.25);
+      if (!m) {
+        for (int r : workers)
+          if (outstanding[static_cast<size_t>(r)] > 0 &&
+              std::chrono::duration<double>(Clock::now() - lastHeard[static_cast<size_t>(r)])
+                      .count() > o.timeoutSeconds)
+            throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) +
+                               " sent nothing for " +
+                               std::to_string(static_cast<int>(o.timeoutSeconds)) +
+                               " s while rendering; it is lost (the job stops)");
+        continue;
+      }
+      const int r = m->source;
+      if (r < 0 || r >= n) throw ClusterError("a message from rank " + std::to_string(r));
+      lastHeard[static_cast<size_t>(r)] = Clock::now();
+      RankStats& rs = out.ranks[static_cast<size_t>(r)];
+      rs.bytesSent += m->data.size();
+      ++rs.messagesSent;
+      if (m->tag == kTagHeartbeat) continue;
+      if (m->tag == kTagError)
+        throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) + ": " +
+                           std::string(m->data.begin(), m->data.end()));
+      ResultMessage res = decodeResult(m->data, film.imageWidth(), film.imageHeight());
+      if (res.id < 0 || static_cast<size_t>(res.id) >= tasks.size() ||
+          stats.tasks[static_cast<size_t>(res.id)].done ||
+          res.film.rect() != tasks[static_cast<size_t>(res.id)].rect)
+        throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) +
+                           " sent a result for a task it was not given");
+      film.merge(res.film);
+      TaskRecord& rec = stats.tasks[static_cast<size_t>(res.id)];
+      rec.worker = r;
+      rec.start = firstSent[static_cast<size_t>(r)] + res.start;
+      rec.end = firstSent[static_cast<size_t>(r)] + res.end;
+      rec.evaluations = res.counters.evaluations();
+      rec.done = true;
+      stats.counters.add(res.counters);
+      ++rs.tasks;
+      rs.busySeconds += res.end - res.start;
+      --outstanding[static_cast<size_t>(r)];
+      ++done;
+      if (control.progress) control.progress(static_cast<double>(done) / tasks.size());
+      sendTask(r);
+    }
+  } catch (...) {
+    stopAll();
+    throw;
+  }
+  stopAll();
+  stats.seconds = since(r0);
+  return out;
+}
+
+}  // namespace rm::cluster

@@ -1,0 +1,49 @@
+// Rendering one image across the ranks of a cluster (the 2016 RAYMARCHING proposal's sub-domains
+// over MPI): rank 0 keeps a dynamic task queue on a thread of its own, tasks from the job's
+// decomposition (the proposal's recursive split, guided largest-first, uniform or tiles), a few
+// in flight per rank to hide the network's latency; every rank (rank 0 too) renders the tasks it
+// is sent with its local renderer and sends back the task's film, which rank 0 merges exactly into
+// the image (FilmRegion::merge), so the image has the bytes of a single-process render.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cluster/transport.h"
+#include "engine/renderer.h"
+
+namespace rm::cluster {
+
+struct ClusterOptions {
+  int inFlight = 2;              // tasks sent ahead to each rank
+  double timeoutSeconds = 60.0;  // a rank with work that sends nothing for this long is lost
+  bool rankZeroRenders = true;   // rank 0 renders tasks too (besides keeping the queue)
+};
+
+struct RankStats {
+  int rank = 0;
+  std::string host;
+  int tasks = 0;
+  double busySeconds = 0.0;  // rendering its tasks
+  // Rank 0's view: what the rank sent to the queue and what the queue sent it.
+  uint64_t bytesSent = 0, messagesSent = 0, bytesReceived = 0, messagesReceived = 0;
+};
+
+struct ClusterStats {
+  RenderStats render;  // tasks with worker = rank, the counters of every rank
+  std::vector<RankStats> ranks;
+};
+
+// On rank 0: renders `job` across the cluster into `film` (which holds the job's region). Throws
+// ClusterError naming the rank and host when a rank fails or stops answering (after
+// options.timeoutSeconds), after telling every other rank to stop.
+ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job, FilmRegion& film,
+                             const ClusterOptions& options, const RenderControl& control = {});
+
+// On every other rank: renders the tasks rank 0 sends, each as a job for the task's rectangle with
+// `base`'s scene, samples and decomposition (which splits it for the local threads), until rank 0
+// says stop. Returns false when rank 0 sent nothing for timeoutSeconds (it is gone).
+bool serveTasks(Transport& t, Renderer& local, const RenderJob& base, double timeoutSeconds,
+                const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace rm::cluster

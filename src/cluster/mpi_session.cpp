@@ -1,0 +1,144 @@
+#include "cluster/mpi_session.h"
+
+#include <mpi.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <thread>
+
+namespace rm::cluster {
+namespace {
+
+MpiSession* g_session = nullptr;
+
+std::string mpiMessage(int code) {
+  char text[MPI_MAX_ERROR_STRING];
+  int len = 0;
+  MPI_Error_string(code, text, &len);
+  return std::string(text, static_cast<size_t>(len));
+}
+
+void check(int code, const char* what) {
+  if (code != MPI_SUCCESS) throw ClusterError(std::string(what) + ": " + mpiMessage(code));
+}
+
+class MpiTransport : public Transport {
+ public:
+  MpiTransport() {
+    check(MPI_Comm_rank(MPI_COMM_WORLD, &rank_), "MPI_Comm_rank");
+    check(MPI_Comm_size(MPI_COMM_WORLD, &size_), "MPI_Comm_size");
+    char name[MPI_MAX_PROCESSOR_NAME] = {};
+    int len = 0;
+    check(MPI_Get_processor_name(name, &len), "MPI_Get_processor_name");
+    std::vector<char> all(static_cast<size_t>(size_) * MPI_MAX_PROCESSOR_NAME);
+    check(MPI_Allgather(name, MPI_MAX_PROCESSOR_NAME, MPI_CHAR, all.data(), MPI_MAX_PROCESSOR_NAME,
+                        MPI_CHAR, MPI_COMM_WORLD),
+          "MPI_Allgather");
+    for (int r = 0; r < size_; ++r)
+      hosts_.emplace_back(&all[static_cast<size_t>(r) * MPI_MAX_PROCESSOR_NAME]);
+  }
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  std::string host(int r) const override {
+    return r >= 0 && r < size_ ? hosts_[static_cast<size_t>(r)] : "?";
+  }
+  void send(int to, int tag, const std::vector<uint8_t>& data) override {
+    // Non-blocking and waited for by polling, so that a send to a rank that died fails by the
+    // error handler rather than blocking forever in a rendezvous.
+    MPI_Request req;
+    check(MPI_Isend(data.data(), static_cast<int>(data.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD,
+                    &req),
+          ("sending to rank " + std::to_string(to) + " on " + host(to)).c_str());
+    int done = 0;
+    while (!done) {
+      check(MPI_Test(&req, &done, MPI_STATUS_IGNORE),
+            ("sending to rank " + std::to_string(to) + " on " + host(to)).c_str());
+      if (!done) std::this_thread::sleep_for(std::chrono::microseconds(50));
+    }
+    bytesSent += data.size();
+    ++messagesSent;
+  }
+  std::optional<Message> receive(const std::vector<int>& tags, double timeout) override {
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(timeout));
+    for (;;) {
+      for (int tag : tags) {
+        int flag = 0;
+        MPI_Message msg;
+        MPI_Status status;
+        check(MPI_Improbe(MPI_ANY_SOURCE, tag, MPI_COMM_WORLD, &flag, &msg, &status),
+              "MPI_Improbe");
+        if (!flag) continue;
+        int count = 0;
+        check(MPI_Get_count(&status, MPI_BYTE, &count), "MPI_Get_count");
+        Message m;
+        m.source = status.MPI_SOURCE;
+        m.tag = status.MPI_TAG;
+        m.data.resize(static_cast<size_t>(count));
+        check(MPI_Mrecv(m.data.data(), count, MPI_BYTE, &msg, MPI_STATUS_IGNORE), "MPI_Mrecv");
+        bytesReceived += m.data.size();
+        ++messagesReceived;
+        return m;
+      }
+      if (std::chrono::steady_clock::now() >= until) return std::nullopt;
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    }
+  }
+
+ private:
+  int rank_ = 0, size_ = 1;
+  std::vector<std::string> hosts_;
+};
+
+bool launchedByMpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+}  // namespace
+
+bool mpiBuilt() { return true; }
+MpiSession* currentMpiSession() { return g_session; }
+
+std::unique_ptr<MpiSession> MpiSession::startIfLaunched(int& argc, char**& argv) {
+  if (!launchedByMpi()) return nullptr;
+  int provided = 0;
+  check(MPI_Init_thread(&argc, &argv, MPI_THREAD_MULTIPLE, &provided), "MPI_Init_thread");
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  if (provided < MPI_THREAD_MULTIPLE) {
+    MPI_Finalize();
+    throw ClusterError(
+        "the MPI library does not support MPI_THREAD_MULTIPLE, which raymarch's queue thread "
+        "needs (OpenMPI and MPICH builds from Debian do)");
+  }
+  std::unique_ptr<MpiSession> s(new MpiSession());
+  g_session = s.get();
+  return s;
+}
+
+MpiSession::MpiSession() : transport_(std::make_unique<MpiTransport>()) {}
+
+MpiSession::~MpiSession() {
+  g_session = nullptr;
+  transport_.reset();
+  MPI_Finalize();
+}
+
+bool MpiSession::broadcast(std::vector<uint8_t>& bytes, bool ok) {
+  long long header[2] = {ok ? 1 : 0, static_cast<long long>(bytes.size())};
+  check(MPI_Bcast(header, 2, MPI_LONG_LONG, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  if (!header[0]) return false;
+  bytes.resize(static_cast<size_t>(header[1]));
+  check(MPI_Bcast(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, MPI_COMM_WORLD),
+        "MPI_Bcast");
+  return true;
+}
+
+void MpiSession::abort(int status) {
+  MPI_Abort(MPI_COMM_WORLD, status);
+  std::_Exit(status);
+}
+
+}  // namespace rm::cluster

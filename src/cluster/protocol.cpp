@@ -1,0 +1,87 @@
+#include "cluster/protocol.h"
+
+#include <cstring>
+#include <type_traits>
+
+#include "cluster/transport.h"
+
+namespace rm::cluster {
+namespace {
+
+static_assert(std::is_trivially_copyable_v<FilmPixel>);
+static_assert(std::is_trivially_copyable_v<RayCounters>);
+
+struct TaskWire {
+  int32_t id, x0, y0, x1, y1, pad;
+  double estimate;
+};
+struct ResultWire {
+  int32_t id, x0, y0, x1, y1, pad;
+  double start, end;
+  RayCounters counters;
+};
+
+template <class T>
+void append(std::vector<uint8_t>& out, const T& v) {
+  const size_t at = out.size();
+  out.resize(at + sizeof(T));
+  std::memcpy(out.data() + at, &v, sizeof(T));
+}
+
+}  // namespace
+
+std::vector<uint8_t> encodeTask(const TaskMessage& t) {
+  const TaskWire w{t.id, t.rect.x0, t.rect.y0, t.rect.x1, t.rect.y1, 0, t.estimate};
+  std::vector<uint8_t> out;
+  append(out, w);
+  return out;
+}
+
+TaskMessage decodeTask(const std::vector<uint8_t>& bytes) {
+  if (bytes.size() != sizeof(TaskWire))
+    throw ClusterError("a task message of " + std::to_string(bytes.size()) + " bytes (expected " +
+                       std::to_string(sizeof(TaskWire)) + ")");
+  TaskWire w;
+  std::memcpy(&w, bytes.data(), sizeof w);
+  return {w.id, {w.x0, w.y0, w.x1, w.y1}, w.estimate};
+}
+
+std::vector<uint8_t> encodeResult(const ResultMessage& r) {
+  const schedule::Rect& q = r.film.rect();
+  const ResultWire w{r.id, q.x0, q.y0, q.x1, q.y1, 0, r.start, r.end, r.counters};
+  std::vector<uint8_t> out;
+  out.reserve(sizeof w + static_cast<size_t>(q.area()) * sizeof(FilmPixel));
+  append(out, w);
+  for (int y = q.y0; y < q.y1; ++y)
+    for (int x = q.x0; x < q.x1; ++x) append(out, r.film.at(x, y));
+  return out;
+}
+
+ResultMessage decodeResult(const std::vector<uint8_t>& bytes, int imageWidth, int imageHeight) {
+  if (bytes.size() < sizeof(ResultWire))
+    throw ClusterError("a result message of " + std::to_string(bytes.size()) + " bytes");
+  ResultWire w;
+  std::memcpy(&w, bytes.data(), sizeof w);
+  const schedule::Rect q{w.x0, w.y0, w.x1, w.y1};
+  if (q.x0 < 0 || q.y0 < 0 || q.x1 > imageWidth || q.y1 > imageHeight || q.x1 <= q.x0 ||
+      q.y1 <= q.y0)
+    throw ClusterError("a result for " + schedule::describe(q) + ", outside the " +
+                       std::to_string(imageWidth) + " x " + std::to_string(imageHeight) + " image");
+  const size_t pixels = static_cast<size_t>(q.area());
+  if (bytes.size() != sizeof w + pixels * sizeof(FilmPixel))
+    throw ClusterError("a result message of " + std::to_string(bytes.size()) + " bytes for " +
+                       std::to_string(pixels) + " pixels");
+  ResultMessage r;
+  r.id = w.id;
+  r.start = w.start;
+  r.end = w.end;
+  r.counters = w.counters;
+  r.film = FilmRegion(imageWidth, imageHeight, q);
+  const uint8_t* p = bytes.data() + sizeof w;
+  for (int y = q.y0; y < q.y1; ++y)
+    for (int x = q.x0; x < q.x1; ++x, p += sizeof(FilmPixel))
+      std::memcpy(&r.film.at(x, y), p, sizeof(FilmPixel));
+  return r;
+}
+
+}  // namespace rm::cluster

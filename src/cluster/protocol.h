@@ -1,0 +1,49 @@
+// The messages of a cluster render, as bytes: rank 0's queue sends tasks (a rectangle of the
+// image), workers send back the task's film (the per-pixel sums, FilmPixel as it is in memory: the
+// ranks of one job run one build on one architecture) with the task's counters and times, or an
+// error. Decoding checks every size, so a malformed message is an error, never a bad read.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/film.h"
+#include "render/counters.h"
+#include "schedule/decomposition.h"
+
+namespace rm::cluster {
+
+enum Tag : int {
+  kTagTask = 1,       // queue -> worker: render this task
+  kTagStop = 2,       // queue -> worker: no more tasks
+  kTagResult = 3,     // worker -> queue: a task's film
+  kTagError = 4,      // worker -> queue: the worker failed (text)
+  kTagHeartbeat = 5,  // worker -> queue: still here (every kHeartbeatSeconds while serving)
+};
+
+constexpr double kHeartbeatSeconds = 1.0;
+
+struct TaskMessage {
+  int32_t id = 0;  // index in the job's task list
+  schedule::Rect rect{0, 0, 0, 0};
+  double estimate = 0.0;
+};
+
+struct ResultMessage {
+  int32_t id = 0;
+  double start = 0.0, end = 0.0;  // seconds on the worker, from its first task's arrival
+  RayCounters counters{};
+  FilmRegion film;  // the task's rectangle
+};
+
+std::vector<uint8_t> encodeTask(const TaskMessage& t);
+// Throws ClusterError when the bytes are not a task.
+TaskMessage decodeTask(const std::vector<uint8_t>& bytes);
+
+std::vector<uint8_t> encodeResult(const ResultMessage& r);
+// The film is rebuilt for an image of imageWidth x imageHeight; throws ClusterError when the bytes
+// are not a result, or its rectangle is not inside the image.
+ResultMessage decodeResult(const std::vector<uint8_t>& bytes, int imageWidth, int imageHeight);
+
+}  // namespace rm::cluster

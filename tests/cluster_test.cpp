@@ -1,0 +1,151 @@
+// Cluster rendering in one process: ranks as threads over the in-process transport, the same
+// queue and workers as under MPI. Images are bit-identical to a single-process render for every
+// decomposition and rank count; a failing or silent rank ends the job with its rank and host named.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "backends/backends.h"
+#include "cluster/cluster_render.h"
+#include "cluster/protocol.h"
+#include "film_compare.h"
+#include "scene/overrides.h"
+#include "scene/scene.h"
+#include "source_dir.h"
+
+namespace {
+
+using namespace rm;
+using namespace rm::cluster;
+
+std::shared_ptr<CompiledScene> small(const std::string& name, int w = 48, int h = 40) {
+  Scene s = loadScene((rm::test::sourceDir() / "examples" / (name + ".yaml")).string());
+  SceneOverrides o;
+  o.width = w;
+  o.height = h;
+  o.spp = 2;
+  applyOverrides(s, o);
+  return compileScene(s);
+}
+
+// Renders job on `ranks` in-process ranks (rank 0 keeps the queue and renders too).
+ClusterStats renderLocally(const RenderJob& job, FilmRegion& film, int ranks,
+                           const ClusterOptions& options = {}) {
+  std::vector<std::unique_ptr<Transport>> t = localCluster(ranks);
+  std::vector<std::thread> workers;
+  schedule::DecomposeOptions local;
+  local.tileSize = 8;
+  const RenderJob base = wholeImageJob(job.scene, local);
+  for (int r = 1; r < ranks; ++r)
+    workers.emplace_back([&, r] {
+      const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
+      serveTasks(*t[static_cast<size_t>(r)], *cpu, base, 30.0);
+    });
+  const std::unique_ptr<Renderer> cpu0 = makeRenderer(Backend::Cpu, 1);
+  ClusterStats s;
+  try {
+    s = renderOnCluster(*t[0], *cpu0, job, film, options);
+  } catch (...) {
+    for (std::thread& w : workers) w.join();
+    throw;
+  }
+  for (std::thread& w : workers) w.join();
+  return s;
+}
+
+TEST(ClusterProtocol, TasksAndResultsRoundTripAndMalformedBytesAreRefused) {
+  const TaskMessage t{7, {4, 8, 20, 24}, 0.5};
+  const TaskMessage u = decodeTask(encodeTask(t));
+  EXPECT_EQ(u.id, 7);
+  EXPECT_EQ(u.rect, t.rect);
+  EXPECT_EQ(u.estimate, 0.5);
+  EXPECT_THROW(decodeTask({1, 2, 3}), ClusterError);
+
+  ResultMessage r;
+  r.id = 3;
+  r.start = 1.0;
+  r.end = 2.5;
+  r.counters.primaryEvals = 42;
+  r.film = FilmRegion(64, 48, {8, 4, 12, 6});
+  r.film.at(9, 5).color[1] = 0.25;
+  r.film.at(9, 5).weight = 2;
+  std::vector<uint8_t> bytes = encodeResult(r);
+  const ResultMessage back = decodeResult(bytes, 64, 48);
+  EXPECT_EQ(back.id, 3);
+  EXPECT_EQ(back.end, 2.5);
+  EXPECT_EQ(back.counters.primaryEvals, 42u);
+  EXPECT_EQ(back.film.rect(), r.film.rect());
+  EXPECT_EQ(rm::test::differingPixels(back.film, r.film), 0);
+  EXPECT_THROW(decodeResult(bytes, 10, 10), ClusterError);  // outside a smaller image
+  bytes.pop_back();
+  EXPECT_THROW(decodeResult(bytes, 64, 48), ClusterError);  // truncated
+}
+
+TEST(ClusterRender, EveryStrategyAndRankCountGivesTheSingleProcessImage) {
+  for (const char* name : {"mandelbulb", "depth_of_field"}) {
+    SCOPED_TRACE(name);
+    const auto scene = small(name);
+    const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 2);
+    const RenderJob single = wholeImageJob(scene);
+    FilmRegion want = filmFor(single);
+    cpu->render(single, want);
+    for (schedule::Strategy st : schedule::allStrategies())
+      for (int ranks : {1, 2, 3}) {
+        SCOPED_TRACE(std::string(schedule::strategyName(st)) + " on " + std::to_string(ranks));
+        schedule::DecomposeOptions d;
+        d.strategy = st;
+        d.tileSize = 16;
+        d.uniformGrid = 3;
+        const RenderJob job = wholeImageJob(scene, d);
+        FilmRegion got = filmFor(job);
+        const ClusterStats s = renderLocally(job, got, ranks);
+        EXPECT_EQ(rm::test::differingPixels(got, want), 0);
+        int tasks = 0;
+        for (const RankStats& r : s.ranks) tasks += r.tasks;
+        EXPECT_EQ(tasks, static_cast<int>(s.render.tasks.size()));
+        for (const TaskRecord& t : s.render.tasks) EXPECT_TRUE(t.done);
+        EXPECT_EQ(s.render.counters.primaryRays, 48u * 40u * 2u);
+      }
+  }
+}
+
+TEST(ClusterRender, ARankThatStopsAnsweringEndsTheJobWithItsName) {
+  const auto scene = small("mandelbulb", 32, 32);
+  const RenderJob job = wholeImageJob(scene);
+  FilmRegion film = filmFor(job);
+  std::vector<std::unique_ptr<Transport>> t = localCluster(2);  // rank 1 never answers
+  const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
+  ClusterOptions o;
+  o.timeoutSeconds = 0.5;
+  o.rankZeroRenders = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    renderOnCluster(*t[0], *cpu, job, film, o);
+    FAIL() << "no error";
+  } catch (const ClusterError& e) {
+    EXPECT_NE(std::string(e.what()).find("rank 1 on local-1 sent nothing for"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+}
+
+TEST(ClusterRender, AWorkersErrorReachesRankZero) {
+  const auto scene = small("mandelbulb", 32, 32);
+  const RenderJob job = wholeImageJob(scene);
+  FilmRegion film = filmFor(job);
+  std::vector<std::unique_ptr<Transport>> t = localCluster(2);
+  // Rank 1 answers its first task with garbage.
+  std::thread bad([&] {
+    std::optional<Message> m = t[1]->receive({kTagTask}, 10.0);
+    if (m) t[1]->send(0, kTagResult, {1, 2, 3, 4});
+    t[1]->receive({kTagStop}, 10.0);
+  });
+  const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
+  ClusterOptions o;
+  o.rankZeroRenders = false;
+  EXPECT_THROW(renderOnCluster(*t[0], *cpu, job, film, o), ClusterError);
+  bad.join();
+}
+
+}  // namespace

@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# Cluster renders under mpirun (tests/CMakeLists.txt registers each case when MPI is built):
+# tests/mpi_behaviour.sh RAYMARCH SOURCE_DIR WORK_DIR CASE. Ranks run on this machine
+# (--oversubscribe); each case prints what it checks and exits non-zero on the first failure.
+set -u
+R=$1
+SRC=$2
+WORK=$3/$4
+CASE=$4
+rm -rf "$WORK" && mkdir -p "$WORK" && cd "$WORK" || exit 1
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+MPIRUN=(mpirun --oversubscribe)
+fail() {
+  echo "FAIL ($CASE): $*" >&2
+  exit 1
+}
+SCENE=$SRC/examples/menger.yaml
+
+case $CASE in
+images)
+  # 1, 2 and 3 ranks, every decomposition: the bytes of the single-process render.
+  "$R" render "$SCENE" --width 96 --threads 1 -q -o single.png || fail "single-process render"
+  for np in 1 2 3; do
+    for d in auto uniform recursive dynamic guided; do
+      "${MPIRUN[@]}" -np $np "$R" render "$SCENE" --width 96 --threads 1 -q --decompose $d \
+        --grid 3 --tile 24 -o "np$np-$d.png" || fail "np $np, $d: exit status $?"
+      cmp -s single.png "np$np-$d.png" || fail "np $np, $d: a different image"
+    done
+  done
+  # The DOF example with 16 samples a pixel and a 16-bit PNG. (EXR headers name the backend,
+  # mpi+cpu, so their bytes differ; the films' equality to the bit is tests/cluster_test.cpp's.)
+  "$R" render "$SRC/examples/depth_of_field.yaml" --width 64 --threads 1 -q -o dof.png --bit-depth 16
+  "${MPIRUN[@]}" -np 3 "$R" render "$SRC/examples/depth_of_field.yaml" --width 64 --threads 1 -q \
+    -o dof-np3.png --bit-depth 16 || fail "np 3 depth of field"
+  cmp -s dof.png dof-np3.png || fail "np 3: a different depth-of-field image"
+  ;;
+stats)
+  "${MPIRUN[@]}" -np 2 "$R" render "$SCENE" --width 96 --threads 1 -q -o s.png \
+    --stats-json s.json --tile-times t.csv || fail "render"
+  python3 - <<'PY' || fail "stats"
+import csv, json
+s = json.load(open("s.json"))
+assert s["backend"] == "mpi+cpu", s["backend"]
+ranks = s["ranks"]
+assert [r["rank"] for r in ranks] == [0, 1], ranks
+assert sum(r["tasks"] for r in ranks) == s["tasks"], (ranks, s["tasks"])
+assert all(r["bytes_sent"] > 0 and r["messages_sent"] == r["tasks"] for r in ranks), ranks
+rows = list(csv.DictReader(open("t.csv")))
+assert len(rows) == s["tasks"]
+assert {r["worker"] for r in rows} == {"0", "1"}, {r["worker"] for r in rows}
+PY
+  ;;
+errors)
+  # A bad scene: one message (rank 0's), exit status 1, nothing written.
+  printf 'object: {sphere: {radius: -1}}\n' >bad.yaml
+  out=$("${MPIRUN[@]}" -np 2 "$R" render bad.yaml -o x.png 2>&1)
+  rc=$?
+  [ $rc = 1 ] || fail "bad scene: exit status $rc: $out"
+  [ "$(grep -c 'expected a number greater than 0' <<<"$out")" = 1 ] || fail "bad scene: $out"
+  [ ! -e x.png ] || fail "bad scene: a file was written"
+  out=$("${MPIRUN[@]}" -np 2 "$R" render "$SRC/examples/mandelbulb_orbit.yaml" --frames 0-3 -o f%d.png 2>&1)
+  [ $? = 2 ] || fail "--frames under mpirun: $out"
+  grep -q "frame sequences across ranks are not built yet" <<<"$out" || fail "--frames: $out"
+  ;;
+kill_worker)
+  # A worker killed (SIGKILL) mid-render ends the job, within a bounded time, with no image file.
+  "${MPIRUN[@]}" -np 2 "$R" render "$SRC/examples/mandelbulb.yaml" --width 400 --spp 16 --threads 1 \
+    -q -o killed.png >log.txt 2>&1 &
+  job=$!
+  worker=""
+  for _ in $(seq 1 200); do
+    for p in $(pgrep -f "raymarch render .*killed.png"); do
+      if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1'; then
+        worker=$p
+      fi
+    done
+    [ -n "$worker" ] && break
+    sleep 0.05
+  done
+  [ -n "$worker" ] || fail "no worker process found"
+  sleep 0.3
+  kill -9 "$worker"
+  for _ in $(seq 1 600); do
+    kill -0 $job 2>/dev/null || break
+    sleep 0.1
+  done
+  kill -0 $job 2>/dev/null && { kill -9 $job; fail "the job still runs 60 s after a worker died"; }
+  wait $job
+  rc=$?
+  [ $rc != 0 ] || fail "exit status 0 after a worker died"
+  [ ! -e killed.png ] || fail "an image was written after a worker died"
+  ls -a | grep -E '\.tmp$|^\.raymarch-' && fail "temporary files left"
+  ;;
+*)
+  fail "no such case"
+  ;;
+esac
+echo "ok ($CASE)"
