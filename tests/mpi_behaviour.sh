@@ -35,7 +35,7 @@ images)
   cmp -s dof.png dof-np3.png || fail "np 3: a different depth-of-field image"
   ;;
 stats)
-  "${MPIRUN[@]}" -np 2 "$R" render "$SCENE" --width 96 --threads 1 -q -o s.png \
+  "${MPIRUN[@]}" -np 2 "$R" render "$SCENE" --width 96 --threads 1 -q -o s.png --tile 24 \
     --stats-json s.json --tile-times t.csv || fail "render"
   python3 - <<'PY' || fail "stats"
 import csv, json

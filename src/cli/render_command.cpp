@@ -467,7 +467,7 @@ int RenderCommand::runLocal() {
   if (onCluster && a.decompose == "auto") {
     // Tasks for ranks: larger than a thread's tiles, most expensive first.
     decompose.strategy = schedule::Strategy::Guided;
-    if (a.app->count("--tile") == 0) decompose.tileSize = 64;
+    if (a.app->count("--tile") == 0) decompose.tileSize = 128;
   }
   const RenderJob job = wholeImageJob(compiled, decompose);
   FilmRegion film = filmFor(job);

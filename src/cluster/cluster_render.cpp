@@ -124,11 +124,11 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
   auto sendTask = [&](int r) {
     if (next >= tasks.size()) return;
     const TaskMessage m{static_cast<int32_t>(next), tasks[next].rect, tasks[next].estimate};
-    const std::vector<uint8_t> bytes = encodeTask(m);
+    std::vector<uint8_t> bytes = encodeTask(m);
     if (firstSent[static_cast<size_t>(r)] < 0) firstSent[static_cast<size_t>(r)] = since(r0);
-    t.send(r, kTagTask, bytes);
     RankStats& rs = out.ranks[static_cast<size_t>(r)];
     rs.bytesReceived += bytes.size();
+    t.send(r, kTagTask, std::move(bytes));
     ++rs.messagesReceived;
     stats.tasks[next].worker = r;
     ++outstanding[static_cast<size_t>(r)];

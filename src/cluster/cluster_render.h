@@ -15,7 +15,7 @@
 namespace rm::cluster {
 
 struct ClusterOptions {
-  int inFlight = 2;              // tasks sent ahead to each rank
+  int inFlight = 3;              // tasks sent ahead to each rank
   double timeoutSeconds = 60.0;  // a rank with work that sends nothing for this long is lost
   bool rankZeroRenders = true;   // rank 0 renders tasks too (besides keeping the queue)
 };

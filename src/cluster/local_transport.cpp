@@ -22,16 +22,16 @@ class LocalTransport : public Transport {
   int rank() const override { return rank_; }
   int size() const override { return static_cast<int>(boxes_.size()); }
   std::string host(int rank) const override { return "local-" + std::to_string(rank); }
-  void send(int to, int tag, const std::vector<uint8_t>& data) override {
+  void send(int to, int tag, std::vector<uint8_t> data) override {
     if (to < 0 || to >= size())
       throw ClusterError("send to rank " + std::to_string(to) + ": no such rank");
     Mailbox& box = *boxes_[static_cast<size_t>(to)];
     {
       std::lock_guard<std::mutex> lock(box.mutex);
-      box.messages.push_back({rank_, tag, data});
+      bytesSent += data.size();
+      box.messages.push_back({rank_, tag, std::move(data)});
     }
     box.arrived.notify_all();
-    bytesSent += data.size();
     ++messagesSent;
   }
   std::optional<Message> receive(const std::vector<int>& tags, double timeout) override {

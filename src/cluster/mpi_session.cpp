@@ -2,8 +2,11 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <list>
+#include <mutex>
 #include <thread>
 
 namespace rm::cluster {
@@ -42,26 +45,46 @@ class MpiTransport : public Transport {
   std::string host(int r) const override {
     return r >= 0 && r < size_ ? hosts_[static_cast<size_t>(r)] : "?";
   }
-  void send(int to, int tag, const std::vector<uint8_t>& data) override {
-    // Non-blocking and waited for by polling, so that a send to a rank that died fails by the
-    // error handler rather than blocking forever in a rendezvous.
-    MPI_Request req;
-    check(MPI_Isend(data.data(), static_cast<int>(data.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD,
-                    &req),
+  // Non-blocking: the data is copied and sent while the caller goes on (a worker renders its
+  // next task while the last one's film travels); completed sends are reaped on every call, and
+  // flush() waits for the rest.
+  void send(int to, int tag, std::vector<uint8_t> data) override {
+    std::lock_guard<std::mutex> lock(sendMutex_);
+    reap();
+    const size_t bytes = data.size();
+    pending_.push_back({MPI_REQUEST_NULL, std::move(data), to});
+    Pending& p = pending_.back();
+    check(MPI_Isend(p.data.data(), static_cast<int>(p.data.size()), MPI_BYTE, to, tag,
+                    MPI_COMM_WORLD, &p.request),
           ("sending to rank " + std::to_string(to) + " on " + host(to)).c_str());
-    int done = 0;
-    while (!done) {
-      check(MPI_Test(&req, &done, MPI_STATUS_IGNORE),
-            ("sending to rank " + std::to_string(to) + " on " + host(to)).c_str());
-      if (!done) std::this_thread::sleep_for(std::chrono::microseconds(50));
-    }
-    bytesSent += data.size();
+    bytesSent += bytes;
     ++messagesSent;
   }
+  void flush() {
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> lock(sendMutex_);
+        reap();
+        if (pending_.empty()) return;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(50));
+    }
+  }
+  ~MpiTransport() override {
+    try {
+      flush();
+    } catch (...) {
+    }
+  }
   std::optional<Message> receive(const std::vector<int>& tags, double timeout) override {
+    {
+      std::lock_guard<std::mutex> lock(sendMutex_);
+      reap();
+    }
     const auto until = std::chrono::steady_clock::now() +
                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                            std::chrono::duration<double>(timeout));
+    int wait = 20;
     for (;;) {
       for (int tag : tags) {
         int flag = 0;
@@ -82,13 +105,33 @@ class MpiTransport : public Transport {
         return m;
       }
       if (std::chrono::steady_clock::now() >= until) return std::nullopt;
-      std::this_thread::sleep_for(std::chrono::microseconds(100));
+      // Polling backs off from 20 us to 1 ms while nothing comes, so that a waiting queue thread
+      // costs the rank's renderer next to nothing (with tasks in flight, latency is hidden).
+      std::this_thread::sleep_for(std::chrono::microseconds(wait));
+      wait = std::min(wait * 2, 1000);
     }
   }
 
  private:
+  struct Pending {
+    MPI_Request request;
+    std::vector<uint8_t> data;
+    int to;
+  };
+  // Drops the sends that completed (sendMutex_ held).
+  void reap() {
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      int done = 0;
+      check(MPI_Test(&it->request, &done, MPI_STATUS_IGNORE),
+            ("sending to rank " + std::to_string(it->to) + " on " + host(it->to)).c_str());
+      it = done ? pending_.erase(it) : std::next(it);
+    }
+  }
+
   int rank_ = 0, size_ = 1;
   std::vector<std::string> hosts_;
+  std::mutex sendMutex_;
+  std::list<Pending> pending_;  // stable addresses: MPI holds the buffers
 };
 
 bool launchedByMpi() {

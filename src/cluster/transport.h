@@ -34,8 +34,9 @@ class Transport {
   virtual int size() const = 0;
   // The host a rank runs on, for messages and statistics.
   virtual std::string host(int rank) const = 0;
-  // Sends data to rank `to` (this rank too); returns when `data` may be reused.
-  virtual void send(int to, int tag, const std::vector<uint8_t>& data) = 0;
+  // Sends data to rank `to` (this rank too). It may return before the data has left: the transport
+  // owns the bytes (move them in to save a copy).
+  virtual void send(int to, int tag, std::vector<uint8_t> data) = 0;
   // The next message carrying one of `tags`, from any rank, waiting at most timeoutSeconds;
   // nullopt when none came. Threads may receive at once if they ask for different tags.
   virtual std::optional<Message> receive(const std::vector<int>& tags, double timeoutSeconds) = 0;
