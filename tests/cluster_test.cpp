@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstring>
 #include <thread>
 
 #include "backends/backends.h"
 #include "cluster/cluster_render.h"
 #include "cluster/protocol.h"
+#include "engine/sequence.h"
 #include "film_compare.h"
 #include "scene/overrides.h"
 #include "scene/scene.h"
@@ -34,35 +36,49 @@ ClusterStats renderLocally(const RenderJob& job, FilmRegion& film, int ranks,
                            const ClusterOptions& options = {}) {
   std::vector<std::unique_ptr<Transport>> t = localCluster(ranks);
   std::vector<std::thread> workers;
-  schedule::DecomposeOptions local;
-  local.tileSize = 8;
-  const RenderJob base = wholeImageJob(job.scene, local);
   for (int r = 1; r < ranks; ++r)
     workers.emplace_back([&, r] {
       const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
-      serveTasks(*t[static_cast<size_t>(r)], *cpu, base, 30.0);
+      serveTasks(*t[static_cast<size_t>(r)], *cpu, 30.0);
     });
   const std::unique_ptr<Renderer> cpu0 = makeRenderer(Backend::Cpu, 1);
   ClusterStats s;
   try {
     s = renderOnCluster(*t[0], *cpu0, job, film, options);
   } catch (...) {
+    stopWorkers(*t[0]);
     for (std::thread& w : workers) w.join();
     throw;
   }
+  stopWorkers(*t[0]);
   for (std::thread& w : workers) w.join();
   return s;
 }
 
 TEST(ClusterProtocol, TasksAndResultsRoundTripAndMalformedBytesAreRefused) {
-  const TaskMessage t{7, {4, 8, 20, 24}, 0.5};
+  const TaskMessage t{2, 7, {4, 8, 20, 24}, 0.5};
   const TaskMessage u = decodeTask(encodeTask(t));
+  EXPECT_EQ(u.job, 2);
   EXPECT_EQ(u.id, 7);
   EXPECT_EQ(u.rect, t.rect);
   EXPECT_EQ(u.estimate, 0.5);
   EXPECT_THROW(decodeTask({1, 2, 3}), ClusterError);
 
+  JobMessage j;
+  j.job = 5;
+  j.samples = {1, 3};
+  j.tileSize = 12;
+  j.scene = small("mandelbulb");
+  const JobMessage k = decodeJob(encodeJob(j));
+  EXPECT_EQ(k.job, 5);
+  EXPECT_EQ(k.samples.begin, 1);
+  EXPECT_EQ(k.samples.end, 3);
+  EXPECT_EQ(k.tileSize, 12);
+  EXPECT_EQ(std::memcmp(k.scene.get(), j.scene.get(), sizeof(CompiledScene)), 0);
+  EXPECT_THROW(decodeJob({1, 2, 3}), ClusterError);
+
   ResultMessage r;
+  r.job = 5;
   r.id = 3;
   r.start = 1.0;
   r.end = 2.5;
@@ -110,6 +126,74 @@ TEST(ClusterRender, EveryStrategyAndRankCountGivesTheSingleProcessImage) {
   }
 }
 
+// The same workers serve job after job (a sequence's frames through the engine's sequence driver,
+// sample ranges): every frame is the single-process one.
+TEST(ClusterRender, ASequenceOnTheClusterRendererGivesTheSingleProcessFrames) {
+  std::vector<std::unique_ptr<Transport>> t = localCluster(3);
+  std::vector<std::thread> workers;
+  for (int r = 1; r < 3; ++r)
+    workers.emplace_back([&, r] {
+      const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
+      serveTasks(*t[static_cast<size_t>(r)], *cpu, 30.0);
+    });
+  ClusterRenderer cluster(*t[0], makeRenderer(Backend::Cpu, 1));
+  const std::unique_ptr<Renderer> single = makeRenderer(Backend::Cpu, 2);
+  const std::string path = (rm::test::sourceDir() / "examples" / "mandelbulb.yaml").string();
+  SequenceSpec spec;
+  spec.first = 0;
+  spec.last = 3;
+  spec.sceneAt = [&](int frame, double) -> std::shared_ptr<const CompiledScene> {
+    Scene s = loadScene(path, {{"object.mandelbulb.power", std::to_string(6 + frame), "t"},
+                               {"render.width", "40", "t"},
+                               {"render.height", "32", "t"}});
+    return compileScene(s);
+  };
+  spec.base.decompose.strategy = schedule::Strategy::Guided;
+  spec.base.decompose.tileSize = 8;
+  std::vector<FilmRegion> got, want;
+  renderSequence(cluster, spec, [&](const FrameStats&, const FilmRegion& f) { got.push_back(f); });
+  renderSequence(*single, spec, [&](const FrameStats&, const FilmRegion& f) { want.push_back(f); });
+  ASSERT_EQ(got.size(), 4u);
+  for (size_t i = 0; i < got.size(); ++i) EXPECT_EQ(rm::test::differingPixels(got[i], want[i]), 0);
+  EXPECT_EQ(cluster.lastRanks().size(), 3u);
+  // A sample range of a job: the samples [1, 2) only.
+  RenderJob part = wholeImageJob(spec.sceneAt(2, 0.0));
+  part.samples = {1, 2};
+  FilmRegion a = filmFor(part), b = filmFor(part);
+  cluster.render(part, a);
+  single->render(part, b);
+  EXPECT_EQ(rm::test::differingPixels(a, b), 0);
+  stopWorkers(*t[0]);
+  for (std::thread& w : workers) w.join();
+}
+
+// Messages of different tags keep no order under MPI: a task that arrives before its job waits.
+TEST(ClusterRender, ATaskThatOvertakesItsJobWaitsForIt) {
+  std::vector<std::unique_ptr<Transport>> t = localCluster(2);
+  const auto scene = small("mandelbulb", 16, 16);
+  JobMessage j;
+  j.job = 9;
+  j.samples = {0, -1};
+  j.scene = scene;
+  t[0]->send(1, kTagTask, encodeTask({9, 0, {0, 0, 16, 16}, 0.0}));
+  t[0]->send(1, kTagJob, encodeJob(j));
+  std::thread worker([&] {
+    const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
+    serveTasks(*t[1], *cpu, 30.0);
+  });
+  std::optional<Message> m = t[0]->receive({kTagResult, kTagError}, 30.0);
+  stopWorkers(*t[0]);
+  worker.join();
+  ASSERT_TRUE(m);
+  ASSERT_EQ(m->tag, kTagResult) << std::string(m->data.begin(), m->data.end());
+  const ResultMessage r = decodeResult(m->data, 16, 16);
+  const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
+  const RenderJob whole = wholeImageJob(scene);
+  FilmRegion want = filmFor(whole);
+  cpu->render(whole, want);
+  EXPECT_EQ(rm::test::differingPixels(r.film, want), 0);
+}
+
 TEST(ClusterRender, ARankThatStopsAnsweringEndsTheJobWithItsName) {
   const auto scene = small("mandelbulb", 32, 32);
   const RenderJob job = wholeImageJob(scene);
@@ -145,6 +229,7 @@ TEST(ClusterRender, AWorkersErrorReachesRankZero) {
   ClusterOptions o;
   o.rankZeroRenders = false;
   EXPECT_THROW(renderOnCluster(*t[0], *cpu, job, film, o), ClusterError);
+  stopWorkers(*t[0]);
   bad.join();
 }
 

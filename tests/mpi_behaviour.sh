@@ -58,9 +58,20 @@ errors)
   [ $rc = 1 ] || fail "bad scene: exit status $rc: $out"
   [ "$(grep -c 'expected a number greater than 0' <<<"$out")" = 1 ] || fail "bad scene: $out"
   [ ! -e x.png ] || fail "bad scene: a file was written"
-  out=$("${MPIRUN[@]}" -np 2 "$R" render "$SRC/examples/mandelbulb_orbit.yaml" --frames 0-3 -o f%d.png 2>&1)
-  [ $? = 2 ] || fail "--frames under mpirun: $out"
-  grep -q "frame sequences across ranks are not built yet" <<<"$out" || fail "--frames: $out"
+  # A usage mistake: once, exit status 2.
+  out=$("${MPIRUN[@]}" -np 3 "$R" render "$SCENE" --frames 0-3 -o f%d.png 2>&1)
+  [ $? = 2 ] || fail "--frames without an animation: $out"
+  [ "$(grep -c 'has no animation section' <<<"$out")" = 1 ] || fail "--frames: $out"
+  ;;
+sequence)
+  # An animation under mpirun: each frame across the ranks, the files of a single-process run.
+  O=$SRC/examples/mandelbulb_orbit.yaml
+  "$R" render "$O" --frames 0-95:16 --width 48 --spp 1 --threads 1 -q -o one_%02d.png || fail "single"
+  "${MPIRUN[@]}" -np 3 "$R" render "$O" --frames 0-95:16 --width 48 --spp 1 --threads 1 -q \
+    -o mpi_%02d.png --tile 16 --stats-json seq.jsonl || fail "mpirun: exit status $?"
+  for f in one_*.png; do cmp -s "$f" "mpi_${f#one_}" || fail "frame ${f#one_} differs"; done
+  [ "$(wc -l <seq.jsonl)" = 6 ] || fail "expected 6 JSON lines"
+  grep -q '"backend": "mpi+cpu"' seq.jsonl || fail "the frames were not rendered across the ranks"
   ;;
 kill_worker)
   # A worker killed (SIGKILL) mid-render ends the job, within a bounded time, with no image file.

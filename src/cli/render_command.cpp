@@ -351,6 +351,13 @@ struct RendererChoice {
 
 }  // namespace
 
+// Under mpirun (rank 0): the local renderer wrapped to render every job across the ranks.
+static std::unique_ptr<Renderer> clusterOr(std::unique_ptr<Renderer> local) {
+  cluster::MpiSession* mpi = cluster::currentMpiSession();
+  if (!mpi || mpi->size() < 2) return local;
+  return std::make_unique<cluster::ClusterRenderer>(mpi->transport(), std::move(local));
+}
+
 static int nonFiniteStatus(const RenderArgs& a, uint64_t nonFinite);
 static ProgressMode progressMode(const RenderArgs& a);
 static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend);
@@ -372,46 +379,31 @@ int RenderCommand::run() {
   const bool onCluster = mpi && mpi->size() > 1;
   if (onCluster && mpi->rank() != 0) return serveCluster();
   if (!onCluster) return runLocal();
-  // Rank 0 of a cluster render: anything that stops it before the scene is sent releases the
-  // other ranks first.
-  try {
-    if (!a.frames.empty())
-      throw UsageError(
-          "--frames under mpirun: frame sequences across ranks are not built yet; "
-          "run the sequence without mpirun, or give each run its own frames "
-          "(--frames 0-49, --frames 50-99)");
-    return runLocal();
-  } catch (...) {
-    if (!sceneSent_) {
-      std::vector<uint8_t> none;
-      mpi->broadcast(none, false);
+  // Rank 0 of a cluster render: however it ends, the other ranks are told to stop.
+  struct StopWorkers {
+    cluster::Transport& t;
+    ~StopWorkers() {
+      try {
+        cluster::stopWorkers(t);
+      } catch (...) {
+      }
     }
-    throw;
-  }
+  } stop{mpi->transport()};
+  return runLocal();
 }
 
-// A rank other than 0: the scene from rank 0, then its tasks until rank 0 says stop.
+// A rank other than 0: the tasks rank 0 sends (each job brings its compiled scene), until rank 0
+// says stop. Rank 0 reads the scene and reports every mistake; this rank only renders.
 int RenderCommand::serveCluster() {
   const RenderArgs& a = *args_;
   cluster::MpiSession& mpi = *cluster::currentMpiSession();
-  std::vector<uint8_t> bytes;
-  if (!mpi.broadcast(bytes, true)) return kExitOk;  // rank 0 stopped (and said why)
-  if (bytes.size() != sizeof(CompiledScene))
-    throw cluster::ClusterError("rank " + std::to_string(mpi.rank()) + " got a scene of " +
-                                std::to_string(bytes.size()) +
-                                " bytes from rank 0 (a different build?)");
-  auto scene = std::make_shared<CompiledScene>();
-  std::memcpy(scene.get(), bytes.data(), sizeof(CompiledScene));
   Backend backend = *parseBackend(a.backend);
   for (const std::string& name : a.disable)
     if (name == kDisableSimd) backend = Backend::CpuScalar;
   const RendererChoice choice = chooseRenderer(a, backend);
   const std::unique_ptr<Renderer> renderer = makeRenderer(choice.backend, choice.options);
-  schedule::DecomposeOptions local;  // each task split into tiles for this rank's threads
-  local.tileSize = 16;
   installSignalHandlers();
-  if (!cluster::serveTasks(mpi.transport(), *renderer, wholeImageJob(scene, local), 3600.0,
-                           &interruptFlag()))
+  if (!cluster::serveTasks(mpi.transport(), *renderer, 3600.0, &interruptFlag()))
     throw cluster::ClusterError("rank 0 sent nothing for an hour");
   return kExitOk;
 }
@@ -455,7 +447,8 @@ int RenderCommand::runLocal() {
 
   // 3. The renderer (a missing GPU is reported before anything else is spent).
   const RendererChoice choice = chooseRenderer(a, backend);
-  const std::unique_ptr<Renderer> renderer = makeRenderer(choice.backend, choice.options);
+  const std::unique_ptr<Renderer> renderer =
+      clusterOr(makeRenderer(choice.backend, choice.options));
 
   // 4. Memory: the film and what writing needs (and the GPU's host copy), against what there is.
   if (!enoughMemory(a, s, choice.onGpu ? 2 : 1)) return kExitResources;
@@ -472,12 +465,6 @@ int RenderCommand::runLocal() {
   const RenderJob job = wholeImageJob(compiled, decompose);
   FilmRegion film = filmFor(job);
   std::vector<cluster::RankStats> rankStats;
-  if (onCluster) {
-    std::vector<uint8_t> bytes(sizeof(CompiledScene));
-    std::memcpy(bytes.data(), compiled.get(), sizeof(CompiledScene));
-    sceneSent_ = true;
-    mpi->broadcast(bytes, true);
-  }
   const ProgressMode mode = progressMode(a);
   const int64_t pixels = static_cast<int64_t>(s.width) * s.height;
   Progress progress(mode, pixels, pixels * s.spp);
@@ -485,15 +472,8 @@ int RenderCommand::runLocal() {
   RenderControl control;
   control.progress = [&progress](double f) { progress.update(f); };
   control.cancel = &interruptFlag();
-  RenderStats stats;
-  if (onCluster) {
-    cluster::ClusterStats cs =
-        cluster::renderOnCluster(mpi->transport(), *renderer, job, film, {}, control);
-    stats = std::move(cs.render);
-    rankStats = std::move(cs.ranks);
-  } else {
-    stats = renderer->render(job, film, control);
-  }
+  const RenderStats stats = renderer->render(job, film, control);
+  if (onCluster) rankStats = static_cast<cluster::ClusterRenderer&>(*renderer).lastRanks();
   if (interruptFlag()) {
     if (mode == ProgressMode::Bar) std::fputc('\n', stderr);
     std::fprintf(stderr, "raymarch: interrupted; nothing was written\n");
@@ -775,7 +755,8 @@ int RenderCommand::runSequence() {
 
   // 4. The renderer and memory.
   const RendererChoice choice = chooseRenderer(a, backend);
-  const std::unique_ptr<Renderer> renderer = makeRenderer(choice.backend, choice.options);
+  const std::unique_ptr<Renderer> renderer =
+      clusterOr(makeRenderer(choice.backend, choice.options));
   const std::shared_ptr<const CompiledScene> first = animator.compiledAt(frames.front());
   if (!enoughMemory(a, first->settings,
                     (choice.onGpu ? 2 : 1) * std::max(1, renderer->maxInFlight())))

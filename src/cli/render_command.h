@@ -29,7 +29,6 @@ class RenderCommand {
   int runLocal();
   int runSequence();
   int serveCluster();
-  bool sceneSent_ = false;  // rank 0 of a cluster render: the scene went to the other ranks
   std::unique_ptr<RenderArgs> args_;
 };
 

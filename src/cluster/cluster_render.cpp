@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "cluster/protocol.h"
+#include "engine/job.h"
 #include "engine/tasks.h"
 
 namespace rm::cluster {
@@ -23,8 +24,7 @@ std::vector<uint8_t> textBytes(const std::string& s) { return {s.begin(), s.end(
 
 }  // namespace
 
-bool serveTasks(Transport& t, Renderer& local, const RenderJob& base, double timeout,
-                const std::atomic<bool>* cancel) {
+bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic<bool>* cancel) {
   // A heartbeat while serving, so that rank 0 tells a long task from a lost rank.
   std::mutex mutex;
   std::condition_variable wake;
@@ -51,22 +51,50 @@ bool serveTasks(Transport& t, Renderer& local, const RenderJob& base, double tim
       if (h.joinable()) h.join();
     }
   } join{mutex, wake, finished, heartbeat};
-  bool started = false;
-  Clock::time_point t0{};
+  // The jobs announced, by number, each with its arrival time (task times are from it). A task
+  // may overtake its job (messages of different tags keep no order), so it waits for it.
+  std::map<int, std::pair<RenderJob, Clock::time_point>> jobs;
+  std::deque<std::pair<int, TaskMessage>> waiting;  // (source, task) whose job has not come
+  bool failed = false;  // after an error: only waits for rank 0's stop (draining what it sends)
   for (;;) {
-    std::optional<Message> m = t.receive({kTagTask, kTagStop}, timeout);
-    if (!m) return false;
-    if (m->tag == kTagStop) return true;
-    try {
-      const TaskMessage task = decodeTask(m->data);
-      if (!started) {
-        t0 = Clock::now();
-        started = true;
+    std::optional<std::pair<int, TaskMessage>> ready;
+    for (auto it = waiting.begin(); it != waiting.end(); ++it)
+      if (jobs.count(it->second.job)) {
+        ready = *it;
+        waiting.erase(it);
+        break;
       }
+    try {
+      if (!ready) {
+        std::optional<Message> m = t.receive({kTagJob, kTagTask, kTagStop}, timeout);
+        if (!m) return false;
+        if (m->tag == kTagStop) return true;
+        if (failed) continue;
+        if (m->tag == kTagJob) {
+          const JobMessage j = decodeJob(m->data);
+          schedule::DecomposeOptions d;
+          d.tileSize = j.tileSize;
+          RenderJob job = wholeImageJob(j.scene, d);
+          job.samples = j.samples;
+          jobs[j.job] = {std::move(job), Clock::now()};
+          while (jobs.size() > 4) jobs.erase(jobs.begin());  // older jobs are done or dropped
+          continue;
+        }
+        const TaskMessage task = decodeTask(m->data);
+        if (!jobs.count(task.job)) {
+          if (jobs.size() && task.job < jobs.begin()->first) continue;  // of a job long gone
+          waiting.push_back({m->source, task});
+          continue;
+        }
+        ready = std::make_pair(m->source, task);
+      }
+      const auto& [source, task] = *ready;
+      const auto& [base, t0] = jobs.at(task.job);
       RenderJob job = base;
       job.region = task.rect;
       job.tasks.clear();
       ResultMessage r;
+      r.job = task.job;
       r.id = task.id;
       r.film = filmFor(job);
       r.start = since(t0);
@@ -75,10 +103,10 @@ bool serveTasks(Transport& t, Renderer& local, const RenderJob& base, double tim
       const RenderStats s = local.render(job, r.film, control);
       r.end = since(t0);
       r.counters = s.counters;
-      t.send(m->source, kTagResult, encodeResult(r));
+      t.send(source, kTagResult, encodeResult(r));
     } catch (const std::exception& e) {
-      t.send(m->source, kTagError, textBytes(e.what()));
-      return true;
+      t.send(0, kTagError, textBytes(e.what()));
+      failed = true;
     }
   }
 }
@@ -92,6 +120,8 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
   stats.backend = std::string("mpi+") + local.name();
   stats.workerKind = "ranks";
   stats.threads = t.size();
+  static std::atomic<int> jobCounter{0};
+  const int jobId = ++jobCounter;
   std::vector<schedule::Task> tasks = planTasks(job, local.threads());
   stats.decomposeSeconds = since(t0);
   const Clock::time_point r0 = Clock::now();
@@ -113,17 +143,29 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
   for (int r = 0; r < n; ++r)
     if (r != 0 || o.rankZeroRenders || n == 1) workers.push_back(r);
 
-  // Rank 0's own worker, on a thread of its own (the queue runs here).
-  std::atomic<bool> stopLocal{false};
+  // The job to every worker, then rank 0's own worker on a thread of its own (the queue runs
+  // here).
+  {
+    JobMessage jm;
+    jm.job = jobId;
+    jm.samples = job.samples;
+    jm.tileSize = o.workerTile;
+    jm.scene = job.scene;
+    const std::vector<uint8_t> bytes = encodeJob(jm);
+    for (int r : workers) {
+      out.ranks[static_cast<size_t>(r)].bytesReceived += bytes.size();
+      ++out.ranks[static_cast<size_t>(r)].messagesReceived;
+      t.send(r, kTagJob, bytes);
+    }
+  }
   std::thread localWorker;
   const bool localWorks = std::find(workers.begin(), workers.end(), 0) != workers.end();
-  if (localWorks)
-    localWorker = std::thread([&] { serveTasks(t, local, job, 1e9, control.cancel); });
+  if (localWorks) localWorker = std::thread([&] { serveTasks(t, local, 1e9, control.cancel); });
 
   size_t next = 0, done = 0;
   auto sendTask = [&](int r) {
     if (next >= tasks.size()) return;
-    const TaskMessage m{static_cast<int32_t>(next), tasks[next].rect, tasks[next].estimate};
+    const TaskMessage m{jobId, static_cast<int32_t>(next), tasks[next].rect, tasks[next].estimate};
     std::vector<uint8_t> bytes = encodeTask(m);
     if (firstSent[static_cast<size_t>(r)] < 0) firstSent[static_cast<size_t>(r)] = since(r0);
     RankStats& rs = out.ranks[static_cast<size_t>(r)];
@@ -135,9 +177,11 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
     lastHeard[static_cast<size_t>(r)] = Clock::now();
     ++next;
   };
-  auto stopAll = [&] {
-    for (int r = 0; r < n; ++r) t.send(r, kTagStop, {});
-    if (localWorker.joinable()) localWorker.join();
+  auto stopAll = [&] {  // rank 0's own worker; the others serve the next job
+    if (localWorker.joinable()) {
+      t.send(0, kTagStop, {});
+      localWorker.join();
+    }
   };
   try {
     for (int k = 0; k < o.inFlight; ++k)
@@ -170,6 +214,7 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
         throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) + ": " +
                            std::string(m->data.begin(), m->data.end()));
       ResultMessage res = decodeResult(m->data, film.imageWidth(), film.imageHeight());
+      if (res.job != jobId) continue;  // a late result of a cancelled job
       if (res.id < 0 || static_cast<size_t>(res.id) >= tasks.size() ||
           stats.tasks[static_cast<size_t>(res.id)].done ||
           res.film.rect() != tasks[static_cast<size_t>(res.id)].rect)
@@ -197,6 +242,24 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
   stopAll();
   stats.seconds = since(r0);
   return out;
+}
+
+void stopWorkers(Transport& t) {
+  for (int r = 1; r < t.size(); ++r) t.send(r, kTagStop, {});
+}
+
+ClusterRenderer::ClusterRenderer(Transport& t, std::unique_ptr<Renderer> local,
+                                 ClusterOptions options)
+    : t_(t),
+      local_(std::move(local)),
+      options_(options),
+      name_(std::string("mpi+") + local_->name()) {}
+
+RenderStats ClusterRenderer::render(const RenderJob& job, FilmRegion& film,
+                                    const RenderControl& control) {
+  ClusterStats s = renderOnCluster(t_, *local_, job, film, options_, control);
+  ranks_ = std::move(s.ranks);
+  return std::move(s.render);
 }
 
 }  // namespace rm::cluster

@@ -1,11 +1,13 @@
-// Rendering one image across the ranks of a cluster (the 2016 RAYMARCHING proposal's sub-domains
-// over MPI): rank 0 keeps a dynamic task queue on a thread of its own, tasks from the job's
-// decomposition (the proposal's recursive split, guided largest-first, uniform or tiles), a few
-// in flight per rank to hide the network's latency; every rank (rank 0 too) renders the tasks it
-// is sent with its local renderer and sends back the task's film, which rank 0 merges exactly into
-// the image (FilmRegion::merge), so the image has the bytes of a single-process render.
+// Rendering across the ranks of a cluster (the 2016 RAYMARCHING proposal's sub-domains over MPI):
+// rank 0 keeps a dynamic task queue on a thread of its own, tasks from the job's decomposition
+// (the proposal's recursive split, guided largest-first, uniform or tiles), a few in flight per
+// rank to hide the network's latency; every rank (rank 0 too) renders the tasks it is sent with
+// its local renderer and sends back the task's film, which rank 0 merges exactly into the image
+// (FilmRegion::merge), so the image has the bytes of a single-process render. ClusterRenderer
+// wraps it as one more Renderer, so stills and the sequence driver use it unchanged.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,7 @@ struct ClusterOptions {
   int inFlight = 3;              // tasks sent ahead to each rank
   double timeoutSeconds = 60.0;  // a rank with work that sends nothing for this long is lost
   bool rankZeroRenders = true;   // rank 0 renders tasks too (besides keeping the queue)
+  int workerTile = 16;           // a worker splits each task into tiles of this size
 };
 
 struct RankStats {
@@ -36,14 +39,36 @@ struct ClusterStats {
 
 // On rank 0: renders `job` across the cluster into `film` (which holds the job's region). Throws
 // ClusterError naming the rank and host when a rank fails or stops answering (after
-// options.timeoutSeconds), after telling every other rank to stop.
+// options.timeoutSeconds). The other ranks keep serving (stopWorkers ends them).
 ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job, FilmRegion& film,
                              const ClusterOptions& options, const RenderControl& control = {});
 
-// On every other rank: renders the tasks rank 0 sends, each as a job for the task's rectangle with
-// `base`'s scene, samples and decomposition (which splits it for the local threads), until rank 0
-// says stop. Returns false when rank 0 sent nothing for timeoutSeconds (it is gone).
-bool serveTasks(Transport& t, Renderer& local, const RenderJob& base, double timeoutSeconds,
+// On every other rank: renders the tasks rank 0 sends, each as a job for the task's rectangle
+// with its job's scene and samples (split into tiles for the local threads), until rank 0 says
+// stop. Returns false when rank 0 sent nothing for timeoutSeconds (it is gone).
+bool serveTasks(Transport& t, Renderer& local, double timeoutSeconds,
                 const std::atomic<bool>* cancel = nullptr);
+
+// On rank 0, at the end: tells every other rank to stop serving.
+void stopWorkers(Transport& t);
+
+// A Renderer (on rank 0) that renders each job across the cluster.
+class ClusterRenderer : public Renderer {
+ public:
+  ClusterRenderer(Transport& t, std::unique_ptr<Renderer> local, ClusterOptions options = {});
+  const char* name() const override { return name_.c_str(); }
+  int threads() const override { return t_.size(); }
+  RenderStats render(const RenderJob& job, FilmRegion& film,
+                     const RenderControl& control = {}) override;
+  // The last job's per-rank figures.
+  const std::vector<RankStats>& lastRanks() const { return ranks_; }
+
+ private:
+  Transport& t_;
+  std::unique_ptr<Renderer> local_;
+  ClusterOptions options_;
+  std::string name_;
+  std::vector<RankStats> ranks_;
+};
 
 }  // namespace rm::cluster

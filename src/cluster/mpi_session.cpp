@@ -60,12 +60,25 @@ class MpiTransport : public Transport {
     bytesSent += bytes;
     ++messagesSent;
   }
-  void flush() {
+  // Waits for the pending sends, at most `limit` seconds (a rank that stopped early never takes
+  // its last messages); what is left is cancelled.
+  void flush(double limit = 5.0) {
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(limit));
     for (;;) {
       {
         std::lock_guard<std::mutex> lock(sendMutex_);
         reap();
         if (pending_.empty()) return;
+        if (std::chrono::steady_clock::now() >= until) {
+          for (Pending& p : pending_) {
+            MPI_Cancel(&p.request);
+            MPI_Request_free(&p.request);
+          }
+          pending_.clear();
+          return;
+        }
       }
       std::this_thread::sleep_for(std::chrono::microseconds(50));
     }
@@ -167,16 +180,6 @@ MpiSession::~MpiSession() {
   g_session = nullptr;
   transport_.reset();
   MPI_Finalize();
-}
-
-bool MpiSession::broadcast(std::vector<uint8_t>& bytes, bool ok) {
-  long long header[2] = {ok ? 1 : 0, static_cast<long long>(bytes.size())};
-  check(MPI_Bcast(header, 2, MPI_LONG_LONG, 0, MPI_COMM_WORLD), "MPI_Bcast");
-  if (!header[0]) return false;
-  bytes.resize(static_cast<size_t>(header[1]));
-  check(MPI_Bcast(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, MPI_COMM_WORLD),
-        "MPI_Bcast");
-  return true;
 }
 
 void MpiSession::abort(int status) {

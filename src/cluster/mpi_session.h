@@ -23,9 +23,6 @@ class MpiSession {
   Transport& transport() { return *transport_; }
   int rank() const { return transport_->rank(); }
   int size() const { return transport_->size(); }
-  // Rank 0 gives every rank the same bytes (a compiled scene); `ok` false tells them to give up.
-  // Returns the bytes, and whether rank 0 went on.
-  bool broadcast(std::vector<uint8_t>& bytes, bool ok);
   // Ends the job from any rank, when one rank cannot go on (the others are stopped too).
   [[noreturn]] void abort(int status);
 

@@ -9,7 +9,6 @@ bool mpiBuilt() { return false; }
 MpiSession* currentMpiSession() { return nullptr; }
 std::unique_ptr<MpiSession> MpiSession::startIfLaunched(int&, char**&) { return nullptr; }
 MpiSession::~MpiSession() = default;
-bool MpiSession::broadcast(std::vector<uint8_t>&, bool ok) { return ok; }
 void MpiSession::abort(int status) { std::_Exit(status); }
 MpiSession::MpiSession() = default;
 

@@ -1,5 +1,6 @@
 #include "cluster/protocol.h"
 
+#include <cstddef>
 #include <cstring>
 #include <type_traits>
 
@@ -11,12 +12,18 @@ namespace {
 static_assert(std::is_trivially_copyable_v<FilmPixel>);
 static_assert(std::is_trivially_copyable_v<RayCounters>);
 
+static_assert(std::is_trivially_copyable_v<CompiledScene>);
+
+struct JobWire {
+  int32_t job, sampleBegin, sampleEnd, tileSize;
+  CompiledScene scene;
+};
 struct TaskWire {
-  int32_t id, x0, y0, x1, y1, pad;
+  int32_t job, id, x0, y0, x1, y1;
   double estimate;
 };
 struct ResultWire {
-  int32_t id, x0, y0, x1, y1, pad;
+  int32_t job, id, x0, y0, x1, y1;
   double start, end;
   RayCounters counters;
 };
@@ -30,8 +37,37 @@ void append(std::vector<uint8_t>& out, const T& v) {
 
 }  // namespace
 
+std::vector<uint8_t> encodeJob(const JobMessage& j) {
+  const auto w = std::make_unique<JobWire>();
+  w->job = j.job;
+  w->sampleBegin = j.samples.begin;
+  w->sampleEnd = j.samples.end;
+  w->tileSize = j.tileSize;
+  std::memcpy(&w->scene, j.scene.get(), sizeof(CompiledScene));
+  std::vector<uint8_t> out(sizeof(JobWire));
+  std::memcpy(out.data(), w.get(), sizeof(JobWire));
+  return out;
+}
+
+JobMessage decodeJob(const std::vector<uint8_t>& bytes) {
+  if (bytes.size() != sizeof(JobWire))
+    throw ClusterError("a job message of " + std::to_string(bytes.size()) + " bytes (expected " +
+                       std::to_string(sizeof(JobWire)) +
+                       "; are all ranks running the same build of raymarch?)");
+  auto scene = std::make_shared<CompiledScene>();
+  JobMessage j;
+  int32_t head[4];
+  std::memcpy(head, bytes.data(), sizeof head);
+  std::memcpy(scene.get(), bytes.data() + offsetof(JobWire, scene), sizeof(CompiledScene));
+  j.job = head[0];
+  j.samples = {head[1], head[2]};
+  j.tileSize = head[3];
+  j.scene = std::move(scene);
+  return j;
+}
+
 std::vector<uint8_t> encodeTask(const TaskMessage& t) {
-  const TaskWire w{t.id, t.rect.x0, t.rect.y0, t.rect.x1, t.rect.y1, 0, t.estimate};
+  const TaskWire w{t.job, t.id, t.rect.x0, t.rect.y0, t.rect.x1, t.rect.y1, t.estimate};
   std::vector<uint8_t> out;
   append(out, w);
   return out;
@@ -43,12 +79,12 @@ TaskMessage decodeTask(const std::vector<uint8_t>& bytes) {
                        std::to_string(sizeof(TaskWire)) + ")");
   TaskWire w;
   std::memcpy(&w, bytes.data(), sizeof w);
-  return {w.id, {w.x0, w.y0, w.x1, w.y1}, w.estimate};
+  return {w.job, w.id, {w.x0, w.y0, w.x1, w.y1}, w.estimate};
 }
 
 std::vector<uint8_t> encodeResult(const ResultMessage& r) {
   const schedule::Rect& q = r.film.rect();
-  const ResultWire w{r.id, q.x0, q.y0, q.x1, q.y1, 0, r.start, r.end, r.counters};
+  const ResultWire w{r.job, r.id, q.x0, q.y0, q.x1, q.y1, r.start, r.end, r.counters};
   std::vector<uint8_t> out;
   out.reserve(sizeof w + static_cast<size_t>(q.area()) * sizeof(FilmPixel));
   append(out, w);
@@ -72,6 +108,7 @@ ResultMessage decodeResult(const std::vector<uint8_t>& bytes, int imageWidth, in
     throw ClusterError("a result message of " + std::to_string(bytes.size()) + " bytes for " +
                        std::to_string(pixels) + " pixels");
   ResultMessage r;
+  r.job = w.job;
   r.id = w.id;
   r.start = w.start;
   r.end = w.end;

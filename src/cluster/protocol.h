@@ -5,10 +5,12 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/film.h"
+#include "engine/job.h"
 #include "render/counters.h"
 #include "schedule/decomposition.h"
 
@@ -20,22 +22,38 @@ enum Tag : int {
   kTagResult = 3,     // worker -> queue: a task's film
   kTagError = 4,      // worker -> queue: the worker failed (text)
   kTagHeartbeat = 5,  // worker -> queue: still here (every kHeartbeatSeconds while serving)
+  kTagJob = 6,        // queue -> worker: the scene and samples of the tasks that follow
 };
 
 constexpr double kHeartbeatSeconds = 1.0;
 
+// A job as the workers need it: its compiled scene (the plain bytes every backend reads), the
+// samples to render and the tile size a worker splits each task into for its threads.
+struct JobMessage {
+  int32_t job = 0;
+  SampleRange samples;
+  int32_t tileSize = 16;
+  std::shared_ptr<const CompiledScene> scene;
+};
+
 struct TaskMessage {
+  int32_t job = 0;
   int32_t id = 0;  // index in the job's task list
   schedule::Rect rect{0, 0, 0, 0};
   double estimate = 0.0;
 };
 
 struct ResultMessage {
+  int32_t job = 0;
   int32_t id = 0;
   double start = 0.0, end = 0.0;  // seconds on the worker, from its first task's arrival
   RayCounters counters{};
   FilmRegion film;  // the task's rectangle
 };
+
+std::vector<uint8_t> encodeJob(const JobMessage& j);
+// Throws ClusterError when the bytes are not a job (a rank of another build sends another size).
+JobMessage decodeJob(const std::vector<uint8_t>& bytes);
 
 std::vector<uint8_t> encodeTask(const TaskMessage& t);
 // Throws ClusterError when the bytes are not a task.
