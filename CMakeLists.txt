@@ -188,11 +188,12 @@ target_link_libraries(raymarch_backends PUBLIC raymarch_engine raymarch_gpu
 # Cluster rendering: the task protocol, the queue and the workers over a Transport (in-process for
 # tests; MPI when built with it).
 add_library(raymarch_cluster STATIC
+  src/cluster/checkpoint.cpp
   src/cluster/cluster_render.cpp
   src/cluster/local_transport.cpp
   src/cluster/protocol.cpp
 )
-target_link_libraries(raymarch_cluster PUBLIC raymarch_engine)
+target_link_libraries(raymarch_cluster PUBLIC raymarch_engine raymarch_io)
 if(RM_HAVE_MPI)
   add_library(raymarch_mpi STATIC src/cluster/mpi_session.cpp)
   target_link_libraries(raymarch_mpi PUBLIC raymarch_cluster PRIVATE MPI::MPI_CXX)

@@ -73,6 +73,46 @@ sequence)
   [ "$(wc -l <seq.jsonl)" = 6 ] || fail "expected 6 JSON lines"
   grep -q '"backend": "mpi+cpu"' seq.jsonl || fail "the frames were not rendered across the ranks"
   ;;
+resume)
+  # A still killed mid-render (SIGKILL of rank 0, then of a worker) and resumed: only the missing
+  # tasks are rendered, and the image has the bytes of an uninterrupted run.
+  S=$SRC/examples/mandelbulb.yaml
+  ARGS=(--width 600 --spp 64 --threads 1 --tile 32)
+  "${MPIRUN[@]}" -np 2 "$R" render "$S" "${ARGS[@]}" -q -o full.png --stats-json full.json ||
+    fail "uninterrupted render"
+  total=$(python3 -c "import json; print(json.load(open('full.json'))['tasks'])")
+  for victim in 0 1; do
+    rm -f r.png r.png.ckpt
+    "${MPIRUN[@]}" -np 2 "$R" render "$S" "${ARGS[@]}" -q -o r.png >log$victim.txt 2>&1 &
+    job=$!
+    # Wait for the checkpoint to hold some tasks, then kill the rank.
+    for _ in $(seq 1 300); do
+      [ -f r.png.ckpt ] && [ "$(stat -c %s r.png.ckpt)" -gt 2000000 ] && break
+      sleep 0.02
+    done
+    pid=""
+    for p in $(pgrep -f "raymarch render .*-o r.png"); do
+      tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$victim" && pid=$p
+    done
+    [ -n "$pid" ] || fail "rank $victim not found (did the render finish first?)"
+    kill -9 "$pid"
+    wait $job
+    [ ! -e r.png ] || fail "rank $victim killed: an image was written"
+    [ -f r.png.ckpt ] || fail "rank $victim killed: no checkpoint"
+    out=$("${MPIRUN[@]}" -np 2 "$R" render "$S" "${ARGS[@]}" -o r.png --resume --stats-json r.json 2>&1) ||
+      fail "resume after rank $victim: $out"
+    grep -q "resuming: [0-9]* of $total tasks are in 'r.png.ckpt'" <<<"$out" || fail "resume: $out"
+    done_before=$(grep -o "resuming: [0-9]*" <<<"$out" | grep -o "[0-9]*")
+    [ "$done_before" -gt 0 ] || fail "nothing was kept from the killed run"
+    rendered=$(python3 -c "import json; print(json.load(open('r.json'))['tasks'])")
+    [ "$rendered" = $((total - done_before)) ] || fail "rendered $rendered tasks, expected $((total - done_before))"
+    cmp -s full.png r.png || fail "resumed after rank $victim died: a different image"
+    [ ! -e r.png.ckpt ] || fail "the checkpoint was left after a finished render"
+  done
+  # --resume without mpirun is refused.
+  out=$("$R" render "$S" --width 16 -o x.png --resume 2>&1)
+  [ $? = 2 ] && grep -q "for stills rendered under mpirun" <<<"$out" || fail "--resume alone: $out"
+  ;;
 kill_worker)
   # A worker killed (SIGKILL) mid-render ends the job, within a bounded time, with no image file.
   "${MPIRUN[@]}" -np 2 "$R" render "$SRC/examples/mandelbulb.yaml" --width 400 --spp 16 --threads 1 \

@@ -27,10 +27,12 @@
 #include "cli/schedule_output.h"
 #include "cli/signals.h"
 #include "cli/stats_output.h"
+#include "cluster/checkpoint.h"
 #include "cluster/cluster_render.h"
 #include "cluster/mpi_session.h"
 #include "engine/job.h"
 #include "engine/sequence.h"
+#include "engine/tasks.h"
 #include "io/image_io.h"
 #include "io/image_output.h"
 #include "io/video.h"
@@ -112,7 +114,7 @@ struct RenderArgs {
   std::string progress = "auto";
   std::string maxMemory;
   std::string frames, video, contactSheet;
-  bool overwrite = false;
+  bool overwrite = false, resume = false;
   int contactEvery = 0;
   CLI::App* app = nullptr;
   // The scene file's text, read once (standard input can be read only once, and a sequence reads
@@ -219,6 +221,9 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
                   "all; -o then takes a pattern such as frames/bulb_%04d.png. Frames whose file "
                   "exists are skipped, so an interrupted sequence resumes (see --overwrite)")
       ->type_name("SPEC");
+  cmd->add_flag("--resume", a.resume,
+                "Under mpirun: finish an interrupted still from its checkpoint (OUTPUT.ckpt, "
+                "written as tasks finish), rendering only the tasks it lacks");
   cmd->add_flag("--overwrite", a.overwrite,
                 "With --frames: render every frame again, also those whose file exists");
   cmd->add_option("--video", a.video,
@@ -374,7 +379,6 @@ static void checkSequenceOptions(const CLI::App& app, bool sequence) {
 }
 
 int RenderCommand::run() {
-  const RenderArgs& a = *args_;
   cluster::MpiSession* mpi = cluster::currentMpiSession();
   const bool onCluster = mpi && mpi->size() > 1;
   if (onCluster && mpi->rank() != 0) return serveCluster();
@@ -411,6 +415,14 @@ int RenderCommand::serveCluster() {
 int RenderCommand::runLocal() {
   const RenderArgs& a = *args_;
   checkSequenceOptions(*a.app, !a.frames.empty());
+  if (a.resume && !a.frames.empty())
+    throw UsageError(
+        "--resume is for stills: a sequence resumes by itself (frames whose file "
+        "exists are skipped)");
+  if (a.resume && !(cluster::currentMpiSession() && cluster::currentMpiSession()->size() > 1))
+    throw UsageError(
+        "--resume is for stills rendered under mpirun, which keep a checkpoint; a "
+        "single-process still renders whole");
   if (!a.frames.empty()) return runSequence();
   // 1. The scene.
   Scene scene = readScene(a);
@@ -462,9 +474,51 @@ int RenderCommand::runLocal() {
     decompose.strategy = schedule::Strategy::Guided;
     if (a.app->count("--tile") == 0) decompose.tileSize = 128;
   }
-  const RenderJob job = wholeImageJob(compiled, decompose);
+  RenderJob job = wholeImageJob(compiled, decompose);
   FilmRegion film = filmFor(job);
   std::vector<cluster::RankStats> rankStats;
+  // On a cluster, each finished task goes to a checkpoint beside the output; --resume merges
+  // what an interrupted run finished and renders only the rest.
+  std::optional<cluster::CheckpointWriter> checkpoint;
+  bool nothingLeft = false;
+  const std::string checkpointFile = cluster::checkpointPath(a.output);
+  if (onCluster && a.output != "-") {
+    const uint64_t hash = cluster::jobHash(job);
+    std::optional<cluster::LoadedCheckpoint> loaded;
+    if (a.resume) {
+      std::string why;
+      loaded = cluster::loadCheckpoint(checkpointFile, hash, s.width, s.height, &why);
+      if (!loaded && !a.quiet)
+        std::fprintf(stderr, "raymarch: nothing to resume (%s); rendering all of it\n",
+                     why.c_str());
+    }
+    std::vector<schedule::Task> all = loaded ? loaded->tasks : planTasks(job, renderer->threads());
+    std::vector<bool> done(all.size(), false);
+    if (loaded) {
+      for (const auto& [task, taskFilm] : loaded->done) {
+        film.merge(taskFilm);
+        done[static_cast<size_t>(task)] = true;
+      }
+      if (!a.quiet)
+        std::fprintf(stderr, "raymarch: resuming: %zu of %zu tasks are in '%s'%s\n",
+                     loaded->done.size(), all.size(), checkpointFile.c_str(),
+                     loaded->ignoredBytes ? " (a torn last record was dropped)" : "");
+    }
+    std::vector<int> original;  // index in `all` of each task left
+    job.tasks.clear();
+    for (size_t i = 0; i < all.size(); ++i)
+      if (!done[i]) {
+        original.push_back(static_cast<int>(i));
+        job.tasks.push_back(all[i]);
+      }
+    nothingLeft = job.tasks.empty();
+    checkpoint.emplace(checkpointFile, hash, all, loaded.has_value(),
+                       loaded ? loaded->validBytes : 0);
+    static_cast<cluster::ClusterRenderer&>(*renderer).options().taskDone =
+        [&checkpoint, original](int task, const FilmRegion& f) {
+          checkpoint->record(original[static_cast<size_t>(task)], f);
+        };
+  }
   const ProgressMode mode = progressMode(a);
   const int64_t pixels = static_cast<int64_t>(s.width) * s.height;
   Progress progress(mode, pixels, pixels * s.spp);
@@ -472,11 +526,24 @@ int RenderCommand::runLocal() {
   RenderControl control;
   control.progress = [&progress](double f) { progress.update(f); };
   control.cancel = &interruptFlag();
-  const RenderStats stats = renderer->render(job, film, control);
+  RenderStats stats;
+  try {
+    if (!nothingLeft) stats = renderer->render(job, film, control);
+  } catch (const cluster::ClusterError& e) {
+    if (checkpoint)
+      throw cluster::ClusterError(std::string(e.what()) + "; the finished tasks are in '" +
+                                  checkpointFile +
+                                  "': the same command with --resume renders the rest");
+    throw;
+  }
   if (onCluster) rankStats = static_cast<cluster::ClusterRenderer&>(*renderer).lastRanks();
   if (interruptFlag()) {
     if (mode == ProgressMode::Bar) std::fputc('\n', stderr);
-    std::fprintf(stderr, "raymarch: interrupted; nothing was written\n");
+    std::fprintf(stderr, "raymarch: interrupted; nothing was written%s\n",
+                 checkpoint ? ("; the finished tasks are in '" + checkpointFile +
+                               "' (the same command with --resume renders the rest)")
+                                  .c_str()
+                            : "");
     return interruptedStatus();
   }
   progress.finish();
@@ -490,6 +557,7 @@ int RenderCommand::runLocal() {
   try {
     io::writeImage(a.output, film, image);
     imageWritten = true;
+    if (checkpoint) checkpoint->remove();
     if (!a.showSplits.empty()) {
       std::vector<float> rgb = film.displayRgb(s.exposure, s.gamma);
       drawSplits(rgb, film.width(), film.height(), stats.tasks);

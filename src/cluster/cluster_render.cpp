@@ -101,6 +101,8 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
       RenderControl control;
       control.cancel = cancel;
       const RenderStats s = local.render(job, r.film, control);
+      // A cancelled task's film is partial: it must never reach the image or a checkpoint.
+      if (s.cancelled || (cancel && cancel->load())) continue;
       r.end = since(t0);
       r.counters = s.counters;
       t.send(source, kTagResult, encodeResult(r));
@@ -221,6 +223,7 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
         throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) +
                            " sent a result for a task it was not given");
       film.merge(res.film);
+      if (o.taskDone) o.taskDone(res.id, res.film);
       TaskRecord& rec = stats.tasks[static_cast<size_t>(res.id)];
       rec.worker = r;
       rec.start = firstSent[static_cast<size_t>(r)] + res.start;

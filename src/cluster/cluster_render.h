@@ -7,6 +7,7 @@
 // wraps it as one more Renderer, so stills and the sequence driver use it unchanged.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +22,8 @@ struct ClusterOptions {
   double timeoutSeconds = 60.0;  // a rank with work that sends nothing for this long is lost
   bool rankZeroRenders = true;   // rank 0 renders tasks too (besides keeping the queue)
   int workerTile = 16;           // a worker splits each task into tiles of this size
+  // Called on rank 0 with each finished task's index (in the job's task list) and film.
+  std::function<void(int task, const FilmRegion& film)> taskDone;
 };
 
 struct RankStats {
@@ -62,6 +65,7 @@ class ClusterRenderer : public Renderer {
                      const RenderControl& control = {}) override;
   // The last job's per-rank figures.
   const std::vector<RankStats>& lastRanks() const { return ranks_; }
+  ClusterOptions& options() { return options_; }
 
  private:
   Transport& t_;
