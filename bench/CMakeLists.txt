@@ -40,3 +40,7 @@ endif()
 add_executable(raymarch_gpu_bench gpu_bench.cpp)
 target_link_libraries(raymarch_gpu_bench PRIVATE raymarch_scene raymarch_backends raymarch_io
                       CLI11::CLI11)
+
+# Predicted cluster scaling with the simulator's network model (docs/cluster.md).
+add_executable(raymarch_cluster_sim cluster_sim.cpp)
+target_link_libraries(raymarch_cluster_sim PRIVATE raymarch_scene raymarch_backends raymarch_io)

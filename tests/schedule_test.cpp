@@ -527,3 +527,55 @@ TEST(Simulator, PlansADecomposition) {
 }
 
 }  // namespace
+
+namespace {
+
+// The cluster model: closed forms at its limits.
+TEST(ClusterSimulator, WithAFreeNetworkItIsListScheduling) {
+  const std::vector<double> costs = {5, 3, 3, 2, 2, 1, 1, 1};
+  const std::vector<double> bytes(costs.size(), 1e6);
+  rm::schedule::NetworkModel free;
+  free.latency = 0;
+  free.messageOverhead = 0;
+  free.bandwidth = 1e300;
+  for (int nodes : {1, 2, 3, 5}) {
+    const auto c = rm::schedule::simulateCluster(costs, bytes, nodes, free);
+    const auto l = rm::schedule::simulate(costs, nodes);
+    EXPECT_DOUBLE_EQ(c.makespan, l.makespan) << nodes;
+    EXPECT_EQ(c.worker, l.worker) << nodes;
+  }
+}
+
+TEST(ClusterSimulator, TheGatherBoundsTheMakespan) {
+  // 101 tasks of 1 ms on 1000 nodes, 10 MB each over 1 GB/s: node 0's result stays local, the
+  // other 100 take 10 ms each of rank 0's link, in a row.
+  const std::vector<double> costs(101, 1e-3), bytes(101, 1e7);
+  rm::schedule::NetworkModel net;
+  net.latency = 0;
+  net.messageOverhead = 0;
+  net.bandwidth = 1e9;
+  const auto r = rm::schedule::simulateCluster(costs, bytes, 1000, net);
+  EXPECT_NEAR(r.makespan, 1e-3 + 100 * 1e-2, 1e-9);
+  EXPECT_NEAR(r.efficiency, (0.101 / 1000) / r.makespan, 1e-12);
+}
+
+TEST(ClusterSimulator, OneTaskInFlightWaitsARoundTripPerTask) {
+  // Two nodes, 8 tasks of 1 s, latency 0.1 s, no transfer time. Node 0 (rank 0) renders its 4
+  // back to back; node 1 starts at 0.1 s, and with one task in flight each later task starts
+  // after its predecessor's result arrived (0.1 s) and the next task came (0.1 s).
+  const std::vector<double> costs(8, 1.0), bytes(8, 0.0);
+  rm::schedule::NetworkModel net;
+  net.latency = 0.1;
+  net.messageOverhead = 0;
+  net.bandwidth = 1e300;
+  const auto queued = rm::schedule::simulateCluster(costs, bytes, 2, net, 3);
+  const auto single = rm::schedule::simulateCluster(costs, bytes, 2, net, 1);
+  EXPECT_NEAR(queued.makespan, 0.1 + 4.0 + 0.1, 1e-12);
+  EXPECT_EQ(queued.worker, (std::vector<int>{0, 1, 0, 1, 0, 1, 0, 1}));
+  // Node 1 starts at 0.1, 1.3, 2.5, 3.7 (a task ends, its result arrives 0.1 later, the next
+  // task 0.1 after that), node 0 at 0, 1, 2, 3: the last result arrives at 3.7 + 1 + 0.1.
+  EXPECT_NEAR(single.makespan, 4.8, 1e-12);
+  EXPECT_THROW(rm::schedule::simulateCluster(costs, {1.0}, 1, net), std::invalid_argument);
+}
+
+}  // namespace
