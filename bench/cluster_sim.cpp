@@ -65,11 +65,16 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--node-speedup") speedup = std::atof(next());
-    else if (a == "--node-seconds") nodeSeconds = std::atof(next());
-    else if (a == "--csv") csvPath = next();
-    else if (a == "--spp") sppOverride = std::atoi(next());
-    else if (a[0] != '-') scenePath = a;
+    if (a == "--node-speedup")
+      speedup = std::atof(next());
+    else if (a == "--node-seconds")
+      nodeSeconds = std::atof(next());
+    else if (a == "--csv")
+      csvPath = next();
+    else if (a == "--spp")
+      sppOverride = std::atoi(next());
+    else if (a[0] != '-')
+      scenePath = a;
     else {
       std::fprintf(stderr, "cluster_sim: unknown option %s\n", a.c_str());
       return 2;
@@ -90,9 +95,10 @@ int main(int argc, char** argv) {
       best = std::min(best, s.seconds);
     }
     nodeSeconds = best * 16.0 / speedup;
-    std::printf("node: this machine renders the 4K frame in %.3f s (960x540 in %.4f s, x16); a "
-                "node is %.0fx faster: %.4f s a frame\n",
-                best * 16.0, best, speedup, nodeSeconds);
+    std::printf(
+        "node: this machine renders the 4K frame in %.3f s (960x540 in %.4f s, x16); a "
+        "node is %.0fx faster: %.4f s a frame\n",
+        best * 16.0, best, speedup, nodeSeconds);
   } else {
     std::printf("node: %.4f s for the 4K frame (given)\n", nodeSeconds);
   }
@@ -151,9 +157,10 @@ int main(int argc, char** argv) {
     const std::string orbit = "examples/mandelbulb_orbit.yaml";
     std::vector<double> rel;
     for (int f = 0; f < 96; f += 4) {
-      Scene s = loadScene(orbit, {{"object.mandelbulb.power", std::to_string(6.0 + 4.0 * f / 48.0), "sim"},
-                                  {"render.width", "96", "sim"},
-                                  {"render.height", "96", "sim"}});
+      Scene s = loadScene(orbit,
+                          {{"object.mandelbulb.power", std::to_string(6.0 + 4.0 * f / 48.0), "sim"},
+                           {"render.width", "96", "sim"},
+                           {"render.height", "96", "sim"}});
       const auto c = compileScene(s);
       rel.push_back(sampledCostEstimator(*c, 1, 8, false)({0, 0, 96, 96}));
     }
@@ -170,8 +177,9 @@ int main(int argc, char** argv) {
     const sc::SimulationResult r = sc::simulateCluster(frameCosts, frameBytes, n, storage, 2);
     std::printf(" %5d:%5.1f%%", n, 100.0 * r.efficiency);
     char line[256];
-    std::snprintf(line, sizeof line, "1080p-sequence,frames,parallel file system 20 GB/s,0,%d,1000,%.6f,%.4f\n",
-                  n, r.makespan, r.efficiency);
+    std::snprintf(line, sizeof line,
+                  "1080p-sequence,frames,parallel file system 20 GB/s,0,%d,1000,%.6f,%.4f\n", n,
+                  r.makespan, r.efficiency);
     csv += line;
   }
   std::printf("\n");

@@ -3,8 +3,10 @@
 // decomposition and rank count; a failing or silent rank ends the job with its rank and host named.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <mutex>
 #include <thread>
 
 #include "backends/backends.h"
@@ -192,6 +194,67 @@ TEST(ClusterRender, ATaskThatOvertakesItsJobWaitsForIt) {
   FilmRegion want = filmFor(whole);
   cpu->render(whole, want);
   EXPECT_EQ(rm::test::differingPixels(r.film, want), 0);
+}
+
+// Frame-parallel: every frame is dealt once, to ranks as they become free; a rank's failure ends
+// the sequence with its name.
+TEST(ClusterFrames, EveryFrameIsRenderedOnceAndAFailureNamesItsRank) {
+  for (bool fail : {false, true}) {
+    std::vector<std::unique_ptr<Transport>> t = localCluster(3);
+    std::mutex m;
+    std::vector<int> rendered;
+    auto handler = [&](const FrameMessage& f) {
+      if (fail && f.frame == 5) throw std::runtime_error("the disk is full");
+      std::lock_guard<std::mutex> lock(m);
+      rendered.push_back(f.frame);
+      FrameReport r;
+      r.frame = f.frame;
+      r.text = "frame " + std::to_string(f.frame);
+      return r;
+    };
+    std::vector<std::thread> workers;
+    for (int r = 1; r < 3; ++r)
+      workers.emplace_back([&, r] {
+        const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
+        serveTasks(*t[static_cast<size_t>(r)], *cpu, 30.0, nullptr, handler);
+      });
+    const auto scene = small("mandelbulb", 8, 8);
+    std::vector<int> frames;
+    for (int f = 0; f < 12; ++f) frames.push_back(f);
+    std::vector<int> reported, ranks;
+    const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
+    auto run = [&] {
+      dealFrames(
+          *t[0], frames,
+          [&](int f) {
+            return FrameMessage{f, f / 24.0, scene};
+          },
+          *cpu, handler,
+          [&](const FrameReport& r) {
+            reported.push_back(r.frame);
+            ranks.push_back(r.rank);
+            EXPECT_EQ(r.text, "frame " + std::to_string(r.frame));
+          },
+          {}, nullptr);
+    };
+    if (fail) {
+      try {
+        run();
+        ADD_FAILURE() << "no error";
+      } catch (const ClusterError& e) {
+        EXPECT_NE(std::string(e.what()).find("the disk is full"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("rank "), std::string::npos);
+      }
+    } else {
+      run();
+      std::sort(reported.begin(), reported.end());
+      EXPECT_EQ(reported, frames);
+      std::sort(rendered.begin(), rendered.end());
+      EXPECT_EQ(rendered, frames);
+    }
+    stopWorkers(*t[0]);
+    for (std::thread& w : workers) w.join();
+  }
 }
 
 TEST(ClusterRender, ARankThatStopsAnsweringEndsTheJobWithItsName) {

@@ -64,14 +64,43 @@ errors)
   [ "$(grep -c 'has no animation section' <<<"$out")" = 1 ] || fail "--frames: $out"
   ;;
 sequence)
-  # An animation under mpirun: each frame across the ranks, the files of a single-process run.
+  # An animation under mpirun, frame-parallel (whole frames dealt to ranks) and image-parallel
+  # (each frame across the ranks): the files of a single-process run.
   O=$SRC/examples/mandelbulb_orbit.yaml
-  "$R" render "$O" --frames 0-95:16 --width 48 --spp 1 --threads 1 -q -o one_%02d.png || fail "single"
-  "${MPIRUN[@]}" -np 3 "$R" render "$O" --frames 0-95:16 --width 48 --spp 1 --threads 1 -q \
-    -o mpi_%02d.png --tile 16 --stats-json seq.jsonl || fail "mpirun: exit status $?"
-  for f in one_*.png; do cmp -s "$f" "mpi_${f#one_}" || fail "frame ${f#one_} differs"; done
-  [ "$(wc -l <seq.jsonl)" = 6 ] || fail "expected 6 JSON lines"
-  grep -q '"backend": "mpi+cpu"' seq.jsonl || fail "the frames were not rendered across the ranks"
+  F=(--frames 0-95:8 --width 48 --spp 1 --threads 1)
+  "$R" render "$O" "${F[@]}" -q -o one_%02d.png || fail "single"
+  out=$("${MPIRUN[@]}" -np 3 "$R" render "$O" "${F[@]}" --progress none -o frames_%02d.png \
+    --stats-json frames.jsonl 2>&1) || fail "frame-parallel: $out"
+  for r in 0 1 2; do grep -q "rank $r)" <<<"$out" || fail "frame-parallel: rank $r wrote no frame: $out"; done
+  "${MPIRUN[@]}" -np 3 "$R" render "$O" "${F[@]}" -q --distribute tiles -o tiles_%02d.png --tile 16 \
+    --stats-json tiles.jsonl || fail "image-parallel: exit status $?"
+  for f in one_*.png; do
+    cmp -s "$f" "frames_${f#one_}" || fail "frame-parallel: frame ${f#one_} differs"
+    cmp -s "$f" "tiles_${f#one_}" || fail "image-parallel: frame ${f#one_} differs"
+  done
+  [ "$(wc -l <frames.jsonl)" = 12 ] && [ "$(wc -l <tiles.jsonl)" = 12 ] || fail "expected 12 JSON lines"
+  grep -q '"backend": "mpi+cpu"' tiles.jsonl || fail "--distribute tiles did not render across the ranks"
+  # Killed mid-sequence (SIGKILL of a worker) and run again: only the missing frames, same bytes.
+  rm -f frames_*.png
+  "${MPIRUN[@]}" -np 3 "$R" render "$O" --frames 0-95:4 --width 160 --spp 4 --threads 1 -q \
+    -o k_%02d.png >k.txt 2>&1 &
+  job=$!
+  for _ in $(seq 1 400); do
+    [ "$(ls | grep -c '^k_')" -ge 3 ] && break
+    sleep 0.02
+  done
+  for p in $(pgrep -f "raymarch render .*-o k_%02d.png"); do
+    tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=2" && kill -9 "$p"
+  done
+  wait $job
+  n=$(ls | grep -c '^k_')
+  [ "$n" -lt 24 ] || fail "the sequence finished before the kill"
+  ls -a | grep -E '\.tmp$|^\.raymarch-' && fail "temporary files left"
+  out=$("${MPIRUN[@]}" -np 3 "$R" render "$O" --frames 0-95:4 --width 160 --spp 4 --threads 1 \
+    --progress none -o k_%02d.png 2>&1) || fail "the second run: $out"
+  grep -q "$n of 24 frames are already rendered and are skipped" <<<"$out" || fail "resume: $out"
+  "$R" render "$O" --frames 0-95:4 --width 160 --spp 4 --threads 1 -q -o ref_%02d.png
+  for f in ref_*.png; do cmp -s "$f" "k_${f#ref_}" || fail "frame ${f#ref_} differs after the resume"; done
   ;;
 resume)
   # A still killed mid-render (SIGKILL of rank 0, then of a worker) and resumed: only the missing

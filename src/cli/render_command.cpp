@@ -114,6 +114,7 @@ struct RenderArgs {
   std::string progress = "auto";
   std::string maxMemory;
   std::string frames, video, contactSheet;
+  std::string distribute = "auto";
   bool overwrite = false, resume = false;
   int contactEvery = 0;
   CLI::App* app = nullptr;
@@ -224,6 +225,12 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
   cmd->add_flag("--resume", a.resume,
                 "Under mpirun: finish an interrupted still from its checkpoint (OUTPUT.ckpt, "
                 "written as tasks finish), rendering only the tasks it lacks");
+  cmd->add_option("--distribute", a.distribute,
+                  "Under mpirun, a sequence's frames: frames (each rank renders and writes whole "
+                  "frames, dealt as ranks become free), tiles (every frame across all the "
+                  "ranks), or auto: frames while there are at least as many frames as ranks")
+      ->check(CLI::IsMember({"auto", "frames", "tiles"}))
+      ->capture_default_str();
   cmd->add_flag("--overwrite", a.overwrite,
                 "With --frames: render every frame again, also those whose file exists");
   cmd->add_option("--video", a.video,
@@ -364,6 +371,8 @@ static std::unique_ptr<Renderer> clusterOr(std::unique_ptr<Renderer> local) {
 }
 
 static int nonFiniteStatus(const RenderArgs& a, uint64_t nonFinite);
+static cluster::FrameHandler frameHandler(const RenderArgs& a, Renderer& local,
+                                          const schedule::DecomposeOptions& decompose);
 static ProgressMode progressMode(const RenderArgs& a);
 static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend);
 static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films);
@@ -407,7 +416,8 @@ int RenderCommand::serveCluster() {
   const RendererChoice choice = chooseRenderer(a, backend);
   const std::unique_ptr<Renderer> renderer = makeRenderer(choice.backend, choice.options);
   installSignalHandlers();
-  if (!cluster::serveTasks(mpi.transport(), *renderer, 3600.0, &interruptFlag()))
+  if (!cluster::serveTasks(mpi.transport(), *renderer, 3600.0, &interruptFlag(),
+                           frameHandler(a, *renderer, choice.decompose)))
     throw cluster::ClusterError("rank 0 sent nothing for an hour");
   return kExitOk;
 }
@@ -695,6 +705,33 @@ static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& s
   return image;
 }
 
+// Frame-parallel sequences: a rank renders a whole frame with its local renderer and writes the
+// frame's file itself (the ranks share a file system, as on any cluster); the report is the
+// frame's JSON statistics line.
+static cluster::FrameHandler frameHandler(const RenderArgs& a, Renderer& local,
+                                          const schedule::DecomposeOptions& decompose) {
+  return [&a, &local, decompose](const cluster::FrameMessage& f) {
+    RenderJob job = wholeImageJob(f.scene, decompose);
+    job.frame = f.frame;
+    job.time = f.time;
+    FilmRegion film = filmFor(job);
+    RenderControl control;
+    control.cancel = &interruptFlag();
+    FrameStats fs;
+    fs.frame = f.frame;
+    fs.time = f.time;
+    fs.render = local.render(job, film, control);
+    cluster::FrameReport r;
+    r.frame = f.frame;
+    if (fs.render.cancelled) return r;  // not sent (the rank is being stopped)
+    io::writeImage(anim::hasFramePattern(a.output) ? anim::framePath(a.output, f.frame) : a.output,
+                   film, imageOptions(a, *f.scene, fs.render, f.frame));
+    r.nonFinite = fs.render.counters.nonFinite;
+    r.text = frameStatsJsonLine(fs, *f.scene);
+    return r;
+  };
+}
+
 // Whether two output paths name one file (through links, "./" and the like).
 static bool sameFile(const std::string& a, const std::string& b) {
   std::error_code ec;
@@ -869,8 +906,43 @@ int RenderCommand::runSequence() {
     if (!todo.empty()) progress.setFrame(todo[k], static_cast<int>(k + 1), static_cast<int>(n));
     progress.update(f);
   };
+  cluster::MpiSession* mpi = cluster::currentMpiSession();
+  const bool frameParallel =
+      mpi && mpi->size() > 1 && !sheetOnly &&
+      (a.distribute == "frames" ||
+       (a.distribute == "auto" && todo.size() >= static_cast<size_t>(mpi->size())));
   try {
-    if (!todo.empty())
+    if (!todo.empty() && frameParallel) {
+      Renderer& local = static_cast<cluster::ClusterRenderer&>(*renderer).local();
+      cluster::dealFrames(
+          mpi->transport(), todo,
+          [&](int f) {
+            cluster::FrameMessage m;
+            m.frame = f;
+            m.time = f / animator.fps();
+            m.scene = animator.compiledAt(f);
+            return m;
+          },
+          local, frameHandler(a, local, choice.decompose),
+          [&](const cluster::FrameReport& r) {
+            ++done;
+            nonFinite += r.nonFinite;
+            if (!a.statsJson.empty()) {
+              if (a.statsJson == "-") {
+                io::writeAll(STDOUT_FILENO, r.text.data(), r.text.size());
+              } else {
+                statsLines += r.text;
+                io::writeTextFile(a.statsJson, statsLines, cancel);
+              }
+            }
+            progress.setFrame(r.frame, static_cast<int>(done), static_cast<int>(n));
+            progress.update(static_cast<double>(done) / static_cast<double>(n));
+            if (!a.quiet && mode != ProgressMode::Bar)
+              std::fprintf(stderr, "wrote %s (%zu/%zu, rank %d)\n", pathOf(r.frame).c_str(), done,
+                           todo.size(), r.rank);
+          },
+          {}, cancel);
+    } else if (!todo.empty())
       renderSequence(
           *renderer, spec,
           [&](const FrameStats& fs, const FilmRegion& film) {
@@ -921,7 +993,7 @@ int RenderCommand::runSequence() {
     if (sheet) {
       if (!sheetOnly)
         for (const auto& [f, slot] : sheetSlot)
-          if (std::find(todo.begin(), todo.end(), f) == todo.end() &&
+          if ((frameParallel || std::find(todo.begin(), todo.end(), f) == todo.end()) &&
               io::imageFormatOf(pathOf(f)) == io::ImageFormat::Png) {
             const io::Image img = io::readPng(pathOf(f));
             sheet->add(static_cast<int>(slot), img.rgb, img.width, img.height);

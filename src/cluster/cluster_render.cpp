@@ -24,7 +24,8 @@ std::vector<uint8_t> textBytes(const std::string& s) { return {s.begin(), s.end(
 
 }  // namespace
 
-bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic<bool>* cancel) {
+bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic<bool>* cancel,
+                const FrameHandler& frames) {
   // A heartbeat while serving, so that rank 0 tells a long task from a lost rank.
   std::mutex mutex;
   std::condition_variable wake;
@@ -66,10 +67,18 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
       }
     try {
       if (!ready) {
-        std::optional<Message> m = t.receive({kTagJob, kTagTask, kTagStop}, timeout);
+        std::optional<Message> m = t.receive({kTagJob, kTagTask, kTagFrame, kTagStop}, timeout);
         if (!m) return false;
         if (m->tag == kTagStop) return true;
         if (failed) continue;
+        if (m->tag == kTagFrame) {
+          if (!frames) throw ClusterError("a frame, but this rank renders no frames");
+          FrameReport r = frames(decodeFrame(m->data));
+          if (cancel && cancel->load()) continue;
+          r.rank = t.rank();
+          t.send(m->source, kTagFrameDone, encodeFrameReport(r));
+          continue;
+        }
         if (m->tag == kTagJob) {
           const JobMessage j = decodeJob(m->data);
           schedule::DecomposeOptions d;
@@ -245,6 +254,63 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
   stopAll();
   stats.seconds = since(r0);
   return out;
+}
+
+void dealFrames(Transport& t, const std::vector<int>& frames,
+                const std::function<FrameMessage(int)>& prepare, Renderer& local,
+                const FrameHandler& handler, const std::function<void(const FrameReport&)>& onDone,
+                const ClusterOptions& o, const std::atomic<bool>* cancel) {
+  const int n = t.size();
+  std::vector<int> outstanding(static_cast<size_t>(n), 0);
+  std::vector<Clock::time_point> lastHeard(static_cast<size_t>(n), Clock::now());
+  std::thread localWorker([&] { serveTasks(t, local, 1e9, cancel, handler); });
+  auto stopLocal = [&] {
+    t.send(0, kTagStop, {});
+    localWorker.join();
+  };
+  size_t next = 0, done = 0;
+  auto sendFrame = [&](int r) {
+    if (next >= frames.size()) return;
+    t.send(r, kTagFrame, encodeFrame(prepare(frames[next++])));
+    ++outstanding[static_cast<size_t>(r)];
+    lastHeard[static_cast<size_t>(r)] = Clock::now();
+  };
+  try {
+    const int ahead = std::max(1, std::min(o.inFlight, 2));  // frames are large units of work
+    for (int k = 0; k < ahead; ++k)
+      for (int r = 0; r < n; ++r) sendFrame(r);
+    while (done < frames.size()) {
+      if (cancel && cancel->load()) break;
+      std::optional<Message> m = t.receive({kTagFrameDone, kTagError, kTagHeartbeat}, 0.25);
+      if (!m) {
+        for (int r = 0; r < n; ++r)
+          if (outstanding[static_cast<size_t>(r)] > 0 &&
+              std::chrono::duration<double>(Clock::now() - lastHeard[static_cast<size_t>(r)])
+                      .count() > o.timeoutSeconds)
+            throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) +
+                               " sent nothing for " +
+                               std::to_string(static_cast<int>(o.timeoutSeconds)) +
+                               " s while rendering a frame; it is lost (the job stops)");
+        continue;
+      }
+      const int r = m->source;
+      if (r < 0 || r >= n) throw ClusterError("a message from rank " + std::to_string(r));
+      lastHeard[static_cast<size_t>(r)] = Clock::now();
+      if (m->tag == kTagHeartbeat) continue;
+      if (m->tag == kTagError)
+        throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) + ": " +
+                           std::string(m->data.begin(), m->data.end()));
+      const FrameReport report = decodeFrameReport(m->data);
+      --outstanding[static_cast<size_t>(r)];
+      ++done;
+      onDone(report);
+      sendFrame(r);
+    }
+  } catch (...) {
+    stopLocal();
+    throw;
+  }
+  stopLocal();
 }
 
 void stopWorkers(Transport& t) {

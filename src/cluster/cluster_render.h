@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cluster/protocol.h"
 #include "cluster/transport.h"
 #include "engine/renderer.h"
 
@@ -49,8 +50,20 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
 // On every other rank: renders the tasks rank 0 sends, each as a job for the task's rectangle
 // with its job's scene and samples (split into tiles for the local threads), until rank 0 says
 // stop. Returns false when rank 0 sent nothing for timeoutSeconds (it is gone).
+// frames: renders and writes a whole frame (frame-parallel sequences), returning its report;
+// without it, a frame message is an error.
+using FrameHandler = std::function<FrameReport(const FrameMessage&)>;
 bool serveTasks(Transport& t, Renderer& local, double timeoutSeconds,
-                const std::atomic<bool>* cancel = nullptr);
+                const std::atomic<bool>* cancel = nullptr, const FrameHandler& frames = {});
+
+// On rank 0: a frame-parallel sequence. Deals `frames` to every rank (`inFlight` each, rank 0's
+// own `local` handler on a thread of its own), prepare(frame) making each frame's message (on
+// this thread, in order); onDone(report) on this thread as each frame is written. Throws
+// ClusterError naming the rank when one fails or stops answering; stops when `cancel` is set.
+void dealFrames(Transport& t, const std::vector<int>& frames,
+                const std::function<FrameMessage(int)>& prepare, Renderer& local,
+                const FrameHandler& handler, const std::function<void(const FrameReport&)>& onDone,
+                const ClusterOptions& options, const std::atomic<bool>* cancel);
 
 // On rank 0, at the end: tells every other rank to stop serving.
 void stopWorkers(Transport& t);
@@ -66,6 +79,7 @@ class ClusterRenderer : public Renderer {
   // The last job's per-rank figures.
   const std::vector<RankStats>& lastRanks() const { return ranks_; }
   ClusterOptions& options() { return options_; }
+  Renderer& local() { return *local_; }
 
  private:
   Transport& t_;

@@ -66,6 +66,61 @@ JobMessage decodeJob(const std::vector<uint8_t>& bytes) {
   return j;
 }
 
+struct FrameWire {
+  int32_t frame, pad;
+  double time;
+  CompiledScene scene;
+};
+struct ReportWire {
+  int32_t frame, rank;
+  uint64_t nonFinite;
+};
+
+std::vector<uint8_t> encodeFrame(const FrameMessage& f) {
+  const auto w = std::make_unique<FrameWire>();
+  w->frame = f.frame;
+  w->pad = 0;
+  w->time = f.time;
+  std::memcpy(&w->scene, f.scene.get(), sizeof(CompiledScene));
+  std::vector<uint8_t> out(sizeof(FrameWire));
+  std::memcpy(out.data(), w.get(), sizeof(FrameWire));
+  return out;
+}
+
+FrameMessage decodeFrame(const std::vector<uint8_t>& bytes) {
+  if (bytes.size() != sizeof(FrameWire))
+    throw ClusterError("a frame message of " + std::to_string(bytes.size()) + " bytes (expected " +
+                       std::to_string(sizeof(FrameWire)) + ")");
+  FrameMessage f;
+  std::memcpy(&f.frame, bytes.data() + offsetof(FrameWire, frame), sizeof f.frame);
+  std::memcpy(&f.time, bytes.data() + offsetof(FrameWire, time), sizeof f.time);
+  auto scene = std::make_shared<CompiledScene>();
+  std::memcpy(scene.get(), bytes.data() + offsetof(FrameWire, scene), sizeof(CompiledScene));
+  f.scene = std::move(scene);
+  return f;
+}
+
+std::vector<uint8_t> encodeFrameReport(const FrameReport& r) {
+  const ReportWire w{r.frame, r.rank, r.nonFinite};
+  std::vector<uint8_t> out;
+  append(out, w);
+  out.insert(out.end(), r.text.begin(), r.text.end());
+  return out;
+}
+
+FrameReport decodeFrameReport(const std::vector<uint8_t>& bytes) {
+  if (bytes.size() < sizeof(ReportWire))
+    throw ClusterError("a frame report of " + std::to_string(bytes.size()) + " bytes");
+  ReportWire w;
+  std::memcpy(&w, bytes.data(), sizeof w);
+  FrameReport r;
+  r.frame = w.frame;
+  r.rank = w.rank;
+  r.nonFinite = w.nonFinite;
+  r.text.assign(bytes.begin() + sizeof w, bytes.end());
+  return r;
+}
+
 std::vector<uint8_t> encodeTask(const TaskMessage& t) {
   const TaskWire w{t.job, t.id, t.rect.x0, t.rect.y0, t.rect.x1, t.rect.y1, t.estimate};
   std::vector<uint8_t> out;

@@ -23,6 +23,8 @@ enum Tag : int {
   kTagError = 4,      // worker -> queue: the worker failed (text)
   kTagHeartbeat = 5,  // worker -> queue: still here (every kHeartbeatSeconds while serving)
   kTagJob = 6,        // queue -> worker: the scene and samples of the tasks that follow
+  kTagFrame = 7,      // queue -> worker: render and write this whole frame (frame-parallel)
+  kTagFrameDone = 8,  // worker -> queue: the frame is written (its report)
 };
 
 constexpr double kHeartbeatSeconds = 1.0;
@@ -54,6 +56,25 @@ struct ResultMessage {
 std::vector<uint8_t> encodeJob(const JobMessage& j);
 // Throws ClusterError when the bytes are not a job (a rank of another build sends another size).
 JobMessage decodeJob(const std::vector<uint8_t>& bytes);
+
+// Frame-parallel sequences: a whole frame for one rank, which renders it and writes its file.
+struct FrameMessage {
+  int32_t frame = 0;
+  double time = 0.0;
+  std::shared_ptr<const CompiledScene> scene;
+};
+// What the rank says when the frame is written: free text (its statistics line) and the count of
+// non-finite samples.
+struct FrameReport {
+  int32_t frame = 0;
+  int32_t rank = 0;
+  uint64_t nonFinite = 0;
+  std::string text;
+};
+std::vector<uint8_t> encodeFrame(const FrameMessage& f);
+FrameMessage decodeFrame(const std::vector<uint8_t>& bytes);
+std::vector<uint8_t> encodeFrameReport(const FrameReport& r);
+FrameReport decodeFrameReport(const std::vector<uint8_t>& bytes);
 
 std::vector<uint8_t> encodeTask(const TaskMessage& t);
 // Throws ClusterError when the bytes are not a task.

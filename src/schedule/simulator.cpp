@@ -64,8 +64,7 @@ SimulationResult simulateCluster(const std::vector<double>& costs, const std::ve
   using Slot = std::pair<double, int>;
   std::priority_queue<Slot, std::vector<Slot>, std::greater<Slot>> free;
   free.emplace(0.0, 0);
-  for (int w = 1; w < nodes; ++w)
-    free.emplace(net.latency + net.messageOverhead * inFlight * w, w);
+  for (int w = 1; w < nodes; ++w) free.emplace(net.latency + net.messageOverhead * inFlight * w, w);
   double link = 0.0;  // when rank 0's link is next free
   for (size_t i = 0; i < n; ++i) {
     const double c = costs[i];

@@ -29,11 +29,12 @@ struct NetworkModel {
 };
 
 // Master-worker list scheduling on `nodes` (node 0 is rank 0, which renders too and whose results
-// stay local) with `inFlight` tasks queued at each node: a node takes the next task in list order when it becomes free; with inFlight >= 2
-// the next task is already there, with 1 it waits for its result to reach rank 0 and a task to
-// come back. A result of bytes[i] leaves when its task ends, after `latency` takes rank 0's link
-// for messageOverhead + bytes / bandwidth (results queue for the link), and the task counts as done
-// when it has arrived. The makespan is the last arrival; efficiency is totalWork / nodes over it.
+// stay local) with `inFlight` tasks queued at each node: a node takes the next task in list order
+// when it becomes free; with inFlight >= 2 the next task is already there, with 1 it waits for its
+// result to reach rank 0 and a task to come back. A result of bytes[i] leaves when its task ends,
+// after `latency` takes rank 0's link for messageOverhead + bytes / bandwidth (results queue for
+// the link), and the task counts as done when it has arrived. The makespan is the last arrival;
+// efficiency is totalWork / nodes over it.
 SimulationResult simulateCluster(const std::vector<double>& costs, const std::vector<double>& bytes,
                                  int nodes, const NetworkModel& network, int inFlight = 3);
 
