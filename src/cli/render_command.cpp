@@ -225,10 +225,12 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
   cmd->add_flag("--resume", a.resume,
                 "Under mpirun: finish an interrupted still from its checkpoint (OUTPUT.ckpt, "
                 "written as tasks finish), rendering only the tasks it lacks");
-  cmd->add_option("--distribute", a.distribute,
-                  "Under mpirun, a sequence's frames: frames (each rank renders and writes whole "
-                  "frames, dealt as ranks become free), tiles (every frame across all the "
-                  "ranks), or auto: frames while there are at least as many frames as ranks")
+  cmd->add_option(
+         "--distribute", a.distribute,
+         "Under mpirun, a sequence's frames: frames (each rank renders and writes whole "
+         "frames, dealt as ranks become free), tiles (every frame across all the "
+         "ranks), or auto: frames, the last few (fewer than the ranks) each across all the "
+         "ranks")
       ->check(CLI::IsMember({"auto", "frames", "tiles"}))
       ->capture_default_str();
   cmd->add_flag("--overwrite", a.overwrite,
@@ -911,11 +913,18 @@ int RenderCommand::runSequence() {
       mpi && mpi->size() > 1 && !sheetOnly &&
       (a.distribute == "frames" ||
        (a.distribute == "auto" && todo.size() >= static_cast<size_t>(mpi->size())));
+  // With auto, the last frames, fewer than the ranks, are rendered each across all the ranks.
+  std::vector<int> dealt = frameParallel ? todo : std::vector<int>{}, tail;
+  if (frameParallel && a.distribute == "auto") {
+    const size_t k = todo.size() % static_cast<size_t>(mpi->size());
+    tail.assign(todo.end() - static_cast<long>(k), todo.end());
+    dealt.resize(todo.size() - k);
+  }
   try {
-    if (!todo.empty() && frameParallel) {
+    if (!dealt.empty()) {
       Renderer& local = static_cast<cluster::ClusterRenderer&>(*renderer).local();
       cluster::dealFrames(
-          mpi->transport(), todo,
+          mpi->transport(), dealt,
           [&](int f) {
             cluster::FrameMessage m;
             m.frame = f;
@@ -942,7 +951,9 @@ int RenderCommand::runSequence() {
                            todo.size(), r.rank);
           },
           {}, cancel);
-    } else if (!todo.empty())
+    }
+    spec.frames = frameParallel ? tail : todo;
+    if (!spec.frames.empty())
       renderSequence(
           *renderer, spec,
           [&](const FrameStats& fs, const FilmRegion& film) {
