@@ -202,7 +202,7 @@ set_tests_properties(CliBehaviour.sequence_resume CliBehaviour.video_and_contact
 # Cluster renders under mpirun (tests/mpi_behaviour.sh), when MPI is built and mpirun is there.
 find_program(RM_MPIRUN NAMES mpirun)
 if(RM_HAVE_MPI AND RM_MPIRUN)
-  foreach(case images stats errors sequence resume kill_worker)
+  foreach(case images stats errors sequence resume netns kill_worker)
     add_test(NAME CliMpi.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_behaviour.sh
              $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi-behaviour ${case})
     set_tests_properties(CliMpi.${case} PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)

@@ -142,6 +142,51 @@ resume)
   out=$("$R" render "$S" --width 16 -o x.png --resume 2>&1)
   [ $? = 2 ] && grep -q "for stills rendered under mpirun" <<<"$out" || fail "--resume alone: $out"
   ;;
+netns)
+  # Two "hosts": network namespaces joined by a veth pair, rank 1 launched in the second through an
+  # rsh agent (with a hostname of its own), MPI over TCP only, so the task films really cross a
+  # network interface. Needs root (ip netns); says so and passes without it.
+  h1=rm$$a h2=rm$$b
+  if ! ip netns add "$h1" 2>/dev/null; then
+    echo "skipped: cannot create network namespaces here (needs root and ip netns)"
+    exit 0
+  fi
+  trap 'ip netns del "$h1" 2>/dev/null; ip netns del "$h2" 2>/dev/null' EXIT
+  ip netns add "$h2" || fail "ip netns add"
+  ip link add "v$h1" type veth peer name "v$h2" || fail "veth"
+  ip link set "v$h1" netns "$h1" && ip link set "v$h2" netns "$h2" || fail "veth into namespaces"
+  ip -n "$h1" addr add 10.77.0.1/24 dev "v$h1" && ip -n "$h2" addr add 10.77.0.2/24 dev "v$h2" ||
+    fail "addresses"
+  for n in "$h1" "$h2"; do ip -n "$n" link set lo up; done
+  ip -n "$h1" link set "v$h1" up && ip -n "$h2" link set "v$h2" up || fail "links up"
+  cat >rsh.sh <<EOF2
+#!/bin/sh
+host=\$1; shift
+case \$host in
+  10.77.0.2) exec ip netns exec $h2 unshare --uts sh -c 'hostname second-host; exec sh -c "\$0"' "\$*" ;;
+  *) exec sh -c "\$*" ;;
+esac
+EOF2
+  chmod +x rsh.sh
+  printf '10.77.0.1 slots=1\n10.77.0.2 slots=1\n' >hosts
+  "$R" render "$SCENE" --width 160 --threads 1 -q -o single.png || fail "single"
+  before=$(ip netns exec "$h2" cat "/sys/class/net/v$h2/statistics/tx_bytes")
+  timeout 120 ip netns exec "$h1" mpirun --hostfile hosts -np 2 --mca plm_rsh_agent "$PWD/rsh.sh" \
+    --mca plm_rsh_no_tree_spawn 1 --mca btl self,tcp --mca btl_tcp_if_include 10.77.0.0/24 \
+    --mca oob_tcp_if_include 10.77.0.0/24 "$R" render "$SCENE" --width 160 --threads 1 -q \
+    --tile 32 -o two.png --stats-json two.json || fail "mpirun across namespaces: exit status $?"
+  after=$(ip netns exec "$h2" cat "/sys/class/net/v$h2/statistics/tx_bytes")
+  cmp -s single.png two.png || fail "a different image across the namespaces"
+  python3 - "$((after - before))" <<'PY' || fail "traffic"
+import json, sys
+veth = int(sys.argv[1])
+ranks = json.load(open("two.json"))["ranks"]
+assert ranks[1]["host"] == "second-host", ranks
+assert ranks[1]["tasks"] > 0 and ranks[1]["bytes_sent"] > 0, ranks
+assert veth >= ranks[1]["bytes_sent"], (veth, ranks[1]["bytes_sent"])
+print("rank 1 on %s sent %d bytes of task films; the veth carried %d" % (ranks[1]["host"], ranks[1]["bytes_sent"], veth))
+PY
+  ;;
 kill_worker)
   # A worker killed (SIGKILL) mid-render ends the job, within a bounded time, with no image file.
   "${MPIRUN[@]}" -np 2 "$R" render "$SRC/examples/mandelbulb.yaml" --width 400 --spp 16 --threads 1 \
