@@ -140,11 +140,10 @@ TaskMessage decodeTask(const std::vector<uint8_t>& bytes) {
 std::vector<uint8_t> encodeResult(const ResultMessage& r) {
   const schedule::Rect& q = r.film.rect();
   const ResultWire w{r.job, r.id, q.x0, q.y0, q.x1, q.y1, r.start, r.end, r.counters};
-  std::vector<uint8_t> out;
-  out.reserve(sizeof w + static_cast<size_t>(q.area()) * sizeof(FilmPixel));
-  append(out, w);
-  for (int y = q.y0; y < q.y1; ++y)
-    for (int x = q.x0; x < q.x1; ++x) append(out, r.film.at(x, y));
+  const size_t pixels = static_cast<size_t>(q.area()) * sizeof(FilmPixel);
+  std::vector<uint8_t> out(sizeof w + pixels);
+  std::memcpy(out.data(), &w, sizeof w);
+  std::memcpy(out.data() + sizeof w, r.film.data(), pixels);  // the film is contiguous
   return out;
 }
 
@@ -169,10 +168,7 @@ ResultMessage decodeResult(const std::vector<uint8_t>& bytes, int imageWidth, in
   r.end = w.end;
   r.counters = w.counters;
   r.film = FilmRegion(imageWidth, imageHeight, q);
-  const uint8_t* p = bytes.data() + sizeof w;
-  for (int y = q.y0; y < q.y1; ++y)
-    for (int x = q.x0; x < q.x1; ++x, p += sizeof(FilmPixel))
-      std::memcpy(&r.film.at(x, y), p, sizeof(FilmPixel));
+  std::memcpy(r.film.data(), bytes.data() + sizeof w, pixels * sizeof(FilmPixel));
   return r;
 }
 

@@ -31,6 +31,9 @@ class FilmRegion {
   FilmPixel& at(int x, int y) { return pixels_[index(x, y)]; }
   const FilmPixel& at(int x, int y) const { return pixels_[index(x, y)]; }
   PixelResult pixel(int x, int y) const { return resolvePixel(at(x, y)); }
+  // The pixels, rows of rect() top to bottom, contiguous (for sending a film as bytes).
+  FilmPixel* data() { return pixels_.data(); }
+  const FilmPixel* data() const { return pixels_.data(); }
 
   // Adds `other`'s pixels to this film's; other.rect() must lie inside rect() (same image size).
   void merge(const FilmRegion& other);
