@@ -115,7 +115,7 @@ struct RenderArgs {
   std::string maxMemory;
   std::string frames, video, contactSheet;
   std::string distribute = "auto";
-  bool overwrite = false, resume = false;
+  bool overwrite = false, resume = false, noCheckpoint = false;
   int contactEvery = 0;
   CLI::App* app = nullptr;
   // The scene file's text, read once (standard input can be read only once, and a sequence reads
@@ -233,6 +233,9 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
          "ranks")
       ->check(CLI::IsMember({"auto", "frames", "tiles"}))
       ->capture_default_str();
+  cmd->add_flag("--no-checkpoint", a.noCheckpoint,
+                "Under mpirun: keep no checkpoint of a still (a little faster; a killed job "
+                "starts over)");
   cmd->add_flag("--overwrite", a.overwrite,
                 "With --frames: render every frame again, also those whose file exists");
   cmd->add_option("--video", a.video,
@@ -427,6 +430,8 @@ int RenderCommand::serveCluster() {
 int RenderCommand::runLocal() {
   const RenderArgs& a = *args_;
   checkSequenceOptions(*a.app, !a.frames.empty());
+  if (a.resume && a.noCheckpoint)
+    throw UsageError("--resume and --no-checkpoint: a resumed still needs its checkpoint");
   if (a.resume && !a.frames.empty())
     throw UsageError(
         "--resume is for stills: a sequence resumes by itself (frames whose file "
@@ -494,7 +499,7 @@ int RenderCommand::runLocal() {
   std::optional<cluster::CheckpointWriter> checkpoint;
   bool nothingLeft = false;
   const std::string checkpointFile = cluster::checkpointPath(a.output);
-  if (onCluster && a.output != "-") {
+  if (onCluster && a.output != "-" && !a.noCheckpoint) {
     const uint64_t hash = cluster::jobHash(job);
     std::optional<cluster::LoadedCheckpoint> loaded;
     if (a.resume) {
@@ -527,8 +532,8 @@ int RenderCommand::runLocal() {
     checkpoint.emplace(checkpointFile, hash, all, loaded.has_value(),
                        loaded ? loaded->validBytes : 0);
     static_cast<cluster::ClusterRenderer&>(*renderer).options().taskDone =
-        [&checkpoint, original](int task, const FilmRegion& f) {
-          checkpoint->record(original[static_cast<size_t>(task)], f);
+        [&checkpoint, original](int task, const std::vector<uint8_t>& result) {
+          checkpoint->recordEncoded(original[static_cast<size_t>(task)], result);
         };
   }
   const ProgressMode mode = progressMode(a);

@@ -1,6 +1,7 @@
 #include "cluster/checkpoint.h"
 
 #include <fcntl.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -17,10 +18,20 @@ namespace {
 constexpr char kMagic[8] = {'R', 'M', 'C', 'K', 'P', 'T', '1', 0};
 constexpr uint32_t kRecordMagic = 0x4b434d52;  // "RMCK"
 
+// A 64-bit checksum eight bytes at a time (FNV-style multiply and a rotation; several GB/s, so
+// that checkpointing a task's film costs little beside rendering it). Not cryptographic: it
+// catches torn and damaged records.
 uint64_t fnv(const void* data, size_t n, uint64_t h = 1469598103934665603ull) {
   const auto* p = static_cast<const uint8_t*>(data);
-  for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  return h;
+  size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    uint64_t w;
+    std::memcpy(&w, p + i, 8);
+    h = (h ^ w) * 0x100000001b3ull;
+    h ^= h >> 29;
+  }
+  for (; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+  return h ^ (h >> 32);
 }
 
 template <class T>
@@ -89,15 +100,35 @@ void CheckpointWriter::record(int task, const FilmRegion& film) {
   ResultMessage r;
   r.id = task;
   r.film = film;
-  const std::vector<uint8_t> body = encodeResult(r);
-  std::vector<uint8_t> rec;
-  rec.reserve(body.size() + 24);
-  put(rec, kRecordMagic);
-  put(rec, static_cast<uint32_t>(task));
-  put(rec, static_cast<uint64_t>(body.size()));
-  rec.insert(rec.end(), body.begin(), body.end());
-  put(rec, fnv(body.data(), body.size()));
-  writeAllOrThrow(fd_, rec, path_);  // one write: the page cache keeps it if the process dies
+  recordEncoded(task, encodeResult(r));
+}
+
+void CheckpointWriter::recordEncoded(int task, const std::vector<uint8_t>& body) {
+  // Head, body and checksum in one writev (the body is not copied): the page cache keeps the
+  // record if the process dies.
+  std::vector<uint8_t> head;
+  put(head, kRecordMagic);
+  put(head, static_cast<uint32_t>(task));
+  put(head, static_cast<uint64_t>(body.size()));
+  const uint64_t sum = fnv(body.data(), body.size());
+  iovec parts[3] = {{head.data(), head.size()},
+                    {const_cast<uint8_t*>(body.data()), body.size()},
+                    {const_cast<uint64_t*>(&sum), sizeof sum}};
+  size_t total = head.size() + body.size() + sizeof sum, done = 0;
+  int first = 0;
+  while (done < total) {
+    const ssize_t n = ::writev(fd_, parts + first, 3 - first);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw io::FileError("cannot write the checkpoint '" + path_ + "': " + std::strerror(errno));
+    done += static_cast<size_t>(n);
+    size_t left = static_cast<size_t>(n);
+    while (first < 3 && left >= parts[first].iov_len) left -= parts[first++].iov_len;
+    if (first < 3) {
+      parts[first].iov_base = static_cast<uint8_t*>(parts[first].iov_base) + left;
+      parts[first].iov_len -= left;
+    }
+  }
 }
 
 void CheckpointWriter::remove() {

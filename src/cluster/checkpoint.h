@@ -34,6 +34,8 @@ class CheckpointWriter {
   CheckpointWriter& operator=(const CheckpointWriter&) = delete;
   // Appends a finished task's film.
   void record(int task, const FilmRegion& film);
+  // The same from a result message's bytes (encodeResult), as a rank sent them.
+  void recordEncoded(int task, const std::vector<uint8_t>& result);
   // The image is written: the checkpoint goes.
   void remove();
 

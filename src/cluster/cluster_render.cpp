@@ -232,7 +232,7 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
         throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) +
                            " sent a result for a task it was not given");
       film.merge(res.film);
-      if (o.taskDone) o.taskDone(res.id, res.film);
+      if (o.taskDone) o.taskDone(res.id, m->data);
       TaskRecord& rec = stats.tasks[static_cast<size_t>(res.id)];
       rec.worker = r;
       rec.start = firstSent[static_cast<size_t>(r)] + res.start;

@@ -23,8 +23,9 @@ struct ClusterOptions {
   double timeoutSeconds = 60.0;  // a rank with work that sends nothing for this long is lost
   bool rankZeroRenders = true;   // rank 0 renders tasks too (besides keeping the queue)
   int workerTile = 16;           // a worker splits each task into tiles of this size
-  // Called on rank 0 with each finished task's index (in the job's task list) and film.
-  std::function<void(int task, const FilmRegion& film)> taskDone;
+  // Called on rank 0 with each finished task's index (in the job's task list) and its result as
+  // it came (the bytes of a ResultMessage, as decodeResult reads them).
+  std::function<void(int task, const std::vector<uint8_t>& result)> taskDone;
 };
 
 struct RankStats {
