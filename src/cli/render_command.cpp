@@ -375,6 +375,18 @@ static std::unique_ptr<Renderer> clusterOr(std::unique_ptr<Renderer> local) {
   return std::make_unique<cluster::ClusterRenderer>(mpi->transport(), std::move(local));
 }
 
+// The backend --backend names, or the scalar one for --disable simd; the other --disable names
+// go into the overrides.
+static Backend backendAndDisabled(const RenderArgs& a, SceneOverrides& o) {
+  Backend backend = *parseBackend(a.backend);
+  for (const std::string& name : a.disable) {
+    if (name == kDisableSimd) backend = Backend::CpuScalar;
+    for (const auto& f : kFeatureNames)
+      if (name == f.name) o.disabledFeatures |= f.bit;
+  }
+  return backend;
+}
+
 static int nonFiniteStatus(const RenderArgs& a, uint64_t nonFinite);
 static cluster::FrameHandler frameHandler(const RenderArgs& a, Renderer& local,
                                           const schedule::DecomposeOptions& decompose);
@@ -415,9 +427,8 @@ int RenderCommand::run() {
 int RenderCommand::serveCluster() {
   const RenderArgs& a = *args_;
   cluster::MpiSession& mpi = *cluster::currentMpiSession();
-  Backend backend = *parseBackend(a.backend);
-  for (const std::string& name : a.disable)
-    if (name == kDisableSimd) backend = Backend::CpuScalar;
+  SceneOverrides unused;
+  const Backend backend = backendAndDisabled(a, unused);
   const RendererChoice choice = chooseRenderer(a, backend);
   const std::unique_ptr<Renderer> renderer = makeRenderer(choice.backend, choice.options);
   installSignalHandlers();
@@ -444,12 +455,7 @@ int RenderCommand::runLocal() {
   // 1. The scene.
   Scene scene = readScene(a);
   SceneOverrides o;
-  Backend backend = *parseBackend(a.backend);
-  for (const std::string& name : a.disable) {
-    if (name == kDisableSimd) backend = Backend::CpuScalar;
-    for (const auto& f : kFeatureNames)
-      if (name == f.name) o.disabledFeatures |= f.bit;
-  }
+  const Backend backend = backendAndDisabled(a, o);
   applyOverrides(scene, o);
   if (scene.animation && !a.quiet)
     std::fprintf(stderr,
@@ -760,12 +766,7 @@ int RenderCommand::runSequence() {
         "frames/bulb_%04d.png");
   // 1. The animation, and the frames it asks for.
   SceneOverrides o;
-  Backend backend = *parseBackend(a.backend);
-  for (const std::string& name : a.disable) {
-    if (name == kDisableSimd) backend = Backend::CpuScalar;
-    for (const auto& f : kFeatureNames)
-      if (name == f.name) o.disabledFeatures |= f.bit;
-  }
+  const Backend backend = backendAndDisabled(a, o);
   Scene base = readScene(a);
   if (!base.animation)
     throw UsageError(

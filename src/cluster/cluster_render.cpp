@@ -22,6 +22,20 @@ double since(Clock::time_point t0) {
 
 std::vector<uint8_t> textBytes(const std::string& s) { return {s.begin(), s.end()}; }
 
+// Throws when a rank with work outstanding has sent nothing for `timeout` seconds.
+void checkForLostRanks(const Transport& t, const std::vector<int>& ranks,
+                       const std::vector<int>& outstanding,
+                       const std::vector<Clock::time_point>& lastHeard, double timeout,
+                       const char* doing) {
+  for (int r : ranks)
+    if (outstanding[static_cast<size_t>(r)] > 0 &&
+        std::chrono::duration<double>(Clock::now() - lastHeard[static_cast<size_t>(r)]).count() >
+            timeout)
+      throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) + " sent nothing for " +
+                         std::to_string(static_cast<int>(timeout)) + " s while " + doing +
+                         "; it is lost (the job stops)");
+}
+
 }  // namespace
 
 bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic<bool>* cancel,
@@ -204,14 +218,7 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
       }
       std::optional<Message> m = t.receive({kTagResult, kTagError, kTagHeartbeat}, 0.25);
       if (!m) {
-        for (int r : workers)
-          if (outstanding[static_cast<size_t>(r)] > 0 &&
-              std::chrono::duration<double>(Clock::now() - lastHeard[static_cast<size_t>(r)])
-                      .count() > o.timeoutSeconds)
-            throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) +
-                               " sent nothing for " +
-                               std::to_string(static_cast<int>(o.timeoutSeconds)) +
-                               " s while rendering; it is lost (the job stops)");
+        checkForLostRanks(t, workers, outstanding, lastHeard, o.timeoutSeconds, "rendering");
         continue;
       }
       const int r = m->source;
@@ -261,7 +268,8 @@ void dealFrames(Transport& t, const std::vector<int>& frames,
                 const FrameHandler& handler, const std::function<void(const FrameReport&)>& onDone,
                 const ClusterOptions& o, const std::atomic<bool>* cancel) {
   const int n = t.size();
-  std::vector<int> outstanding(static_cast<size_t>(n), 0);
+  std::vector<int> outstanding(static_cast<size_t>(n), 0), ranks;
+  for (int r = 0; r < n; ++r) ranks.push_back(r);
   std::vector<Clock::time_point> lastHeard(static_cast<size_t>(n), Clock::now());
   std::thread localWorker([&] { serveTasks(t, local, 1e9, cancel, handler); });
   auto stopLocal = [&] {
@@ -283,14 +291,7 @@ void dealFrames(Transport& t, const std::vector<int>& frames,
       if (cancel && cancel->load()) break;
       std::optional<Message> m = t.receive({kTagFrameDone, kTagError, kTagHeartbeat}, 0.25);
       if (!m) {
-        for (int r = 0; r < n; ++r)
-          if (outstanding[static_cast<size_t>(r)] > 0 &&
-              std::chrono::duration<double>(Clock::now() - lastHeard[static_cast<size_t>(r)])
-                      .count() > o.timeoutSeconds)
-            throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) +
-                               " sent nothing for " +
-                               std::to_string(static_cast<int>(o.timeoutSeconds)) +
-                               " s while rendering a frame; it is lost (the job stops)");
+        checkForLostRanks(t, ranks, outstanding, lastHeard, o.timeoutSeconds, "rendering a frame");
         continue;
       }
       const int r = m->source;
