@@ -202,9 +202,14 @@ set_tests_properties(CliBehaviour.sequence_resume CliBehaviour.video_and_contact
 # Cluster renders under mpirun (tests/mpi_behaviour.sh), when MPI is built and mpirun is there.
 find_program(RM_MPIRUN NAMES mpirun)
 if(RM_HAVE_MPI AND RM_MPIRUN)
+  # Compares two EXR files' pixels (their headers name the backend).
+  add_executable(exr_same_pixels exr_same_pixels.cpp)
+  target_link_libraries(exr_same_pixels PRIVATE OpenEXR::OpenEXR)
   foreach(case images stats errors sequence resume netns kill_worker)
     add_test(NAME CliMpi.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_behaviour.sh
              $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi-behaviour ${case})
+    set_tests_properties(CliMpi.${case} PROPERTIES
+                         ENVIRONMENT "RM_EXR_SAME_PIXELS=$<TARGET_FILE:exr_same_pixels>")
     set_tests_properties(CliMpi.${case} PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
   endforeach()
 endif()

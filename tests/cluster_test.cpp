@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <mutex>
 #include <thread>
@@ -98,6 +99,97 @@ TEST(ClusterProtocol, TasksAndResultsRoundTripAndMalformedBytesAreRefused) {
   EXPECT_THROW(decodeResult(bytes, 10, 10), ClusterError);  // outside a smaller image
   bytes.pop_back();
   EXPECT_THROW(decodeResult(bytes, 64, 48), ClusterError);  // truncated
+}
+
+// A film whose columns need every code of the packed form: one value, bytes, 16-bit counts,
+// floats held in doubles, and values only their own type holds (0.1, -0, NaN, infinity).
+FilmRegion awkwardFilm() {
+  FilmRegion f(64, 48, {3, 5, 40, 28});  // 851 pixels: more than one chunk, and a partial one
+  int i = 0;
+  for (int y = 5; y < 28; ++y)
+    for (int x = 3; x < 40; ++x, ++i) {
+      FilmPixel& p = f.at(x, y);
+      p.color[0] = static_cast<float>(i) * 0.37f;   // exact in float
+      p.color[1] = i == 400 ? 0.1 : 0.5 * (i % 7);  // one value that is not
+      p.color[2] = i == 17 ? -0.0 : 0.0;            // -0 must stay -0
+      p.steps = (i * 97) % 60000;                   // 16-bit counts
+      p.weight = 4.0f;                              // one value
+      p.hits = static_cast<float>(i % 5);           // bytes
+      p.firstSample = i % 3 ? 0 : kNoSample;
+      p.depth = i % 11 == 0 ? INFINITY : (i == 5 ? NAN : 0.01f * i);
+      p.normal[0] = 1.0f / (1 + i), p.normal[1] = -0.5f, p.normal[2] = i == 9 ? -0.0f : 0.0f;
+      p.iterations = 0.25f * (i % 40);
+    }
+  return f;
+}
+
+TEST(ClusterProtocol, PackedFilmsGiveBackEveryBitAndLeaveOutWhatTheOutputDoesNotUse) {
+  ResultMessage r;
+  r.job = 1;
+  r.id = 2;
+  r.film = awkwardFilm();
+  const std::vector<uint8_t> bytes = encodeResult(r);
+  EXPECT_LT(bytes.size(), 851 * sizeof(FilmPixel));
+  const ResultMessage back = decodeResult(bytes, 64, 48);
+  EXPECT_EQ(rm::test::differingPixels(back.film, r.film), 0);
+  // Merged straight into a film, as the queue does: the same as merging the decoded film.
+  FilmRegion whole(64, 48), viaFilm(64, 48);
+  whole.at(3, 5).color[0] = 1.0;  // pixels already there add up
+  viaFilm.at(3, 5).color[0] = 1.0;
+  const ResultHead head = mergeResult(bytes, whole);
+  viaFilm.merge(back.film);
+  EXPECT_EQ(head.rect, r.film.rect());
+  EXPECT_EQ(head.id, 2);
+  EXPECT_EQ(rm::test::differingPixels(whole, viaFilm), 0);
+  FilmRegion tooSmall(64, 48, {0, 0, 20, 20});
+  EXPECT_THROW(mergeResult(bytes, tooSmall), ClusterError);
+
+  // Without the auxiliary fields: colour, weight and hits exact, the rest an empty pixel's.
+  const ResultMessage lean = decodeResult(encodeResult(r, false), 64, 48);
+  const FilmPixel empty = emptyFilmPixel();
+  int wrong = 0;
+  for (int y = 5; y < 28; ++y)
+    for (int x = 3; x < 40; ++x) {
+      const FilmPixel &a = lean.film.at(x, y), &b = r.film.at(x, y);
+      wrong += std::memcmp(a.color, b.color, sizeof a.color) != 0 || a.weight != b.weight ||
+               a.hits != b.hits || a.firstSample != empty.firstSample || a.steps != 0.0 ||
+               !std::isinf(a.depth) || a.normal[0] != 0.0f || a.iterations != 0.0f;
+    }
+  EXPECT_EQ(wrong, 0);
+
+  // Malformed: an unknown column code, bytes left over, bytes missing.
+  std::vector<uint8_t> bad = bytes;
+  bad.push_back(0);
+  EXPECT_THROW(decodeResult(bad, 64, 48), ClusterError);
+  bad = bytes;
+  bad.resize(bad.size() - 3);
+  EXPECT_THROW(decodeResult(bad, 64, 48), ClusterError);
+  EXPECT_THROW(mergeResult(bad, whole), ClusterError);
+  // A one-pixel film: every column is one value, so the message ends with the 12 fields' codes
+  // and values (4 doubles, 8 four-byte fields); an unknown code in the first is refused.
+  ResultMessage one;
+  one.film = FilmRegion(64, 48, {1, 1, 2, 2});
+  bad = encodeResult(one);
+  ASSERT_NO_THROW(decodeResult(bad, 64, 48));
+  const size_t firstCode = bad.size() - 12 - (4 * 8 + 8 * 4);
+  EXPECT_EQ(bad[firstCode], 1);  // one value
+  bad[firstCode] = 0xee;
+  EXPECT_THROW(decodeResult(bad, 64, 48), ClusterError);
+}
+
+TEST(ClusterProtocol, AOneSampleFrameForAPngTravelsInUnderAQuarterOfItsFilm) {
+  const auto scene = small("mandelbulb", 64, 64);
+  RenderJob job = wholeImageJob(scene);
+  job.samples = {0, 1};
+  FilmRegion film = filmFor(job);
+  makeRenderer(Backend::Cpu, 1)->render(job, film);
+  ResultMessage r;
+  r.film = film;
+  const size_t lean = encodeResult(r, false).size(), full = encodeResult(r).size();
+  const size_t raw = film.width() * film.height() * sizeof(FilmPixel);
+  EXPECT_LT(lean, raw / 4);  // colour in floats, alpha in bytes, weight one value
+  EXPECT_LT(full, raw * 2 / 3);
+  EXPECT_EQ(rm::test::differingPixels(decodeResult(encodeResult(r), 64, 64).film, film), 0);
 }
 
 TEST(ClusterRender, EveryStrategyAndRankCountGivesTheSingleProcessImage) {

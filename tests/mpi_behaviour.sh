@@ -33,6 +33,12 @@ images)
   "${MPIRUN[@]}" -np 3 "$R" render "$SRC/examples/depth_of_field.yaml" --width 64 --threads 1 -q \
     -o dof-np3.png --bit-depth 16 || fail "np 3 depth of field"
   cmp -s dof.png dof-np3.png || fail "np 3: a different depth-of-field image"
+  # An EXR needs the films' auxiliary fields (depth, normal, steps, iterations), which the ranks
+  # send only for it: every channel the same, bit for bit.
+  "$R" render "$SRC/examples/depth_of_field.yaml" --width 64 --threads 1 -q -o dof.exr
+  "${MPIRUN[@]}" -np 3 "$R" render "$SRC/examples/depth_of_field.yaml" --width 64 --threads 1 -q \
+    -o dof-np3.exr || fail "np 3 depth of field, EXR"
+  "${RM_EXR_SAME_PIXELS:?}" dof.exr dof-np3.exr || fail "np 3: a different EXR"
   ;;
 stats)
   "${MPIRUN[@]}" -np 2 "$R" render "$SCENE" --width 96 --threads 1 -q -o s.png --tile 24 \

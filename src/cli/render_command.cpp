@@ -368,11 +368,15 @@ struct RendererChoice {
 
 }  // namespace
 
-// Under mpirun (rank 0): the local renderer wrapped to render every job across the ranks.
-static std::unique_ptr<Renderer> clusterOr(std::unique_ptr<Renderer> local) {
+// Under mpirun (rank 0): the local renderer wrapped to render every job across the ranks. The
+// ranks send the film's auxiliary fields only for outputs that write them (EXR).
+static std::unique_ptr<Renderer> clusterOr(std::unique_ptr<Renderer> local,
+                                           const std::string& output) {
   cluster::MpiSession* mpi = cluster::currentMpiSession();
   if (!mpi || mpi->size() < 2) return local;
-  return std::make_unique<cluster::ClusterRenderer>(mpi->transport(), std::move(local));
+  cluster::ClusterOptions o;
+  o.auxiliary = io::imageFormatOf(output).value_or(io::ImageFormat::Png) == io::ImageFormat::Exr;
+  return std::make_unique<cluster::ClusterRenderer>(mpi->transport(), std::move(local), o);
 }
 
 // The backend --backend names, or the scalar one for --disable simd; the other --disable names
@@ -483,7 +487,7 @@ int RenderCommand::runLocal() {
   // 3. The renderer (a missing GPU is reported before anything else is spent).
   const RendererChoice choice = chooseRenderer(a, backend);
   const std::unique_ptr<Renderer> renderer =
-      clusterOr(makeRenderer(choice.backend, choice.options));
+      clusterOr(makeRenderer(choice.backend, choice.options), a.output);
 
   // 4. Memory: the film and what writing needs (and the GPU's host copy), against what there is.
   if (!enoughMemory(a, s, choice.onGpu ? 2 : 1)) return kExitResources;
@@ -506,7 +510,8 @@ int RenderCommand::runLocal() {
   bool nothingLeft = false;
   const std::string checkpointFile = cluster::checkpointPath(a.output);
   if (onCluster && a.output != "-" && !a.noCheckpoint) {
-    const uint64_t hash = cluster::jobHash(job);
+    const uint64_t hash = cluster::jobHash(
+        job, static_cast<cluster::ClusterRenderer&>(*renderer).options().auxiliary);
     std::optional<cluster::LoadedCheckpoint> loaded;
     if (a.resume) {
       std::string why;
@@ -869,7 +874,7 @@ int RenderCommand::runSequence() {
   // 4. The renderer and memory.
   const RendererChoice choice = chooseRenderer(a, backend);
   const std::unique_ptr<Renderer> renderer =
-      clusterOr(makeRenderer(choice.backend, choice.options));
+      clusterOr(makeRenderer(choice.backend, choice.options), a.output);
   const std::shared_ptr<const CompiledScene> first = animator.compiledAt(frames.front());
   if (!enoughMemory(a, first->settings,
                     (choice.onGpu ? 2 : 1) * std::max(1, renderer->maxInFlight())))

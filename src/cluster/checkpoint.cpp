@@ -15,7 +15,7 @@
 namespace rm::cluster {
 namespace {
 
-constexpr char kMagic[8] = {'R', 'M', 'C', 'K', 'P', 'T', '1', 0};
+constexpr char kMagic[8] = {'R', 'M', 'C', 'K', 'P', 'T', '2', 0};
 constexpr uint32_t kRecordMagic = 0x4b434d52;  // "RMCK"
 
 // A 64-bit checksum eight bytes at a time (FNV-style multiply and a rotation; several GB/s, so
@@ -71,11 +71,13 @@ void writeAllOrThrow(int fd, const std::vector<uint8_t>& b, const std::string& p
 
 }  // namespace
 
-uint64_t jobHash(const RenderJob& job) {
+uint64_t jobHash(const RenderJob& job, bool auxiliary) {
   uint64_t h = fnv(job.scene.get(), sizeof(CompiledScene));
   const SampleRange s = jobSamples(job);
   h = fnv(&s.begin, sizeof s.begin, h);
-  return fnv(&s.end, sizeof s.end, h);
+  h = fnv(&s.end, sizeof s.end, h);
+  const uint8_t aux = auxiliary ? 1 : 0;
+  return fnv(&aux, 1, h);
 }
 
 std::string checkpointPath(const std::string& output) { return output + ".ckpt"; }

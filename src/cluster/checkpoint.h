@@ -17,8 +17,9 @@
 
 namespace rm::cluster {
 
-// The job's identity: its compiled scene's bytes and its sample range.
-uint64_t jobHash(const RenderJob& job);
+// The job's identity: its compiled scene's bytes, its sample range and whether the films carry
+// their auxiliary fields (a checkpoint of a PNG's render cannot finish an EXR).
+uint64_t jobHash(const RenderJob& job, bool auxiliary = true);
 
 std::string checkpointPath(const std::string& output);
 

@@ -68,7 +68,12 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
   } join{mutex, wake, finished, heartbeat};
   // The jobs announced, by number, each with its arrival time (task times are from it). A task
   // may overtake its job (messages of different tags keep no order), so it waits for it.
-  std::map<int, std::pair<RenderJob, Clock::time_point>> jobs;
+  struct KnownJob {
+    RenderJob job;
+    Clock::time_point arrived;
+    bool auxiliary = true;
+  };
+  std::map<int, KnownJob> jobs;
   std::deque<std::pair<int, TaskMessage>> waiting;  // (source, task) whose job has not come
   bool failed = false;  // after an error: only waits for rank 0's stop (draining what it sends)
   for (;;) {
@@ -99,7 +104,7 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
           d.tileSize = j.tileSize;
           RenderJob job = wholeImageJob(j.scene, d);
           job.samples = j.samples;
-          jobs[j.job] = {std::move(job), Clock::now()};
+          jobs[j.job] = {std::move(job), Clock::now(), j.auxiliary};
           while (jobs.size() > 4) jobs.erase(jobs.begin());  // older jobs are done or dropped
           continue;
         }
@@ -112,8 +117,9 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
         ready = std::make_pair(m->source, task);
       }
       const auto& [source, task] = *ready;
-      const auto& [base, t0] = jobs.at(task.job);
-      RenderJob job = base;
+      const KnownJob& known = jobs.at(task.job);
+      const Clock::time_point t0 = known.arrived;
+      RenderJob job = known.job;
       job.region = task.rect;
       job.tasks.clear();
       ResultMessage r;
@@ -128,7 +134,7 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
       if (s.cancelled || (cancel && cancel->load())) continue;
       r.end = since(t0);
       r.counters = s.counters;
-      t.send(source, kTagResult, encodeResult(r));
+      t.send(source, kTagResult, encodeResult(r, known.auxiliary));
     } catch (const std::exception& e) {
       t.send(0, kTagError, textBytes(e.what()));
       failed = true;
@@ -175,6 +181,7 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
     jm.job = jobId;
     jm.samples = job.samples;
     jm.tileSize = o.workerTile;
+    jm.auxiliary = o.auxiliary;
     jm.scene = job.scene;
     const std::vector<uint8_t> bytes = encodeJob(jm);
     for (int r : workers) {
@@ -231,14 +238,14 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
       if (m->tag == kTagError)
         throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) + ": " +
                            std::string(m->data.begin(), m->data.end()));
-      ResultMessage res = decodeResult(m->data, film.imageWidth(), film.imageHeight());
+      const ResultHead res = decodeResultHead(m->data, film.imageWidth(), film.imageHeight());
       if (res.job != jobId) continue;  // a late result of a cancelled job
       if (res.id < 0 || static_cast<size_t>(res.id) >= tasks.size() ||
           stats.tasks[static_cast<size_t>(res.id)].done ||
-          res.film.rect() != tasks[static_cast<size_t>(res.id)].rect)
+          res.rect != tasks[static_cast<size_t>(res.id)].rect)
         throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) +
                            " sent a result for a task it was not given");
-      film.merge(res.film);
+      mergeResult(m->data, film);
       if (o.taskDone) o.taskDone(res.id, m->data);
       TaskRecord& rec = stats.tasks[static_cast<size_t>(res.id)];
       rec.worker = r;

@@ -23,6 +23,9 @@ struct ClusterOptions {
   double timeoutSeconds = 60.0;  // a rank with work that sends nothing for this long is lost
   bool rankZeroRenders = true;   // rank 0 renders tasks too (besides keeping the queue)
   int workerTile = 16;           // a worker splits each task into tiles of this size
+  // Results carry the film's auxiliary fields (steps, depth, normal, iterations): false when the
+  // outputs show only colour and alpha (a PNG), which sends a third of the bytes.
+  bool auxiliary = true;
   // Called on rank 0 with each finished task's index (in the job's task list) and its result as
   // it came (the bytes of a ResultMessage, as decodeResult reads them).
   std::function<void(int task, const std::vector<uint8_t>& result)> taskDone;

@@ -1,7 +1,13 @@
 // The messages of a cluster render, as bytes: rank 0's queue sends tasks (a rectangle of the
-// image), workers send back the task's film (the per-pixel sums, FilmPixel as it is in memory: the
-// ranks of one job run one build on one architecture) with the task's counters and times, or an
-// error. Decoding checks every size, so a malformed message is an error, never a bad read.
+// image), workers send back the task's film with the task's counters and times, or an error.
+// Decoding checks every size, so a malformed message is an error, never a bad read.
+//
+// A film travels packed, losslessly: each of FilmPixel's fields is a column coded in the
+// smallest form that gives back its exact bits (one value for the whole task, bytes or 16-bit
+// integers for counts, floats for sums that are exact in float, else the field's own type), and
+// the auxiliary fields (steps, depth, normal, iterations and the sample they are from) are left
+// out of jobs whose outputs do not use them (a PNG). A 1-sample 1024² frame is 13 MB rather than
+// 64 MB of FilmPixel.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +41,7 @@ struct JobMessage {
   int32_t job = 0;
   SampleRange samples;
   int32_t tileSize = 16;
+  bool auxiliary = true;  // results carry the auxiliary fields (see above)
   std::shared_ptr<const CompiledScene> scene;
 };
 
@@ -45,10 +52,18 @@ struct TaskMessage {
   double estimate = 0.0;
 };
 
-struct ResultMessage {
+struct ResultHead {
   int32_t job = 0;
   int32_t id = 0;
   double start = 0.0, end = 0.0;  // seconds on the worker, from its first task's arrival
+  RayCounters counters{};
+  schedule::Rect rect{0, 0, 0, 0};  // the task's
+};
+
+struct ResultMessage {
+  int32_t job = 0;
+  int32_t id = 0;
+  double start = 0.0, end = 0.0;
   RayCounters counters{};
   FilmRegion film;  // the task's rectangle
 };
@@ -80,9 +95,16 @@ std::vector<uint8_t> encodeTask(const TaskMessage& t);
 // Throws ClusterError when the bytes are not a task.
 TaskMessage decodeTask(const std::vector<uint8_t>& bytes);
 
-std::vector<uint8_t> encodeResult(const ResultMessage& r);
-// The film is rebuilt for an image of imageWidth x imageHeight; throws ClusterError when the bytes
-// are not a result, or its rectangle is not inside the image.
+// auxiliary: false leaves the auxiliary fields out (they decode as an empty pixel's).
+std::vector<uint8_t> encodeResult(const ResultMessage& r, bool auxiliary = true);
+// The head of a result for an image of imageWidth x imageHeight; throws ClusterError when the
+// bytes are not a result (every column's size is checked), or its rectangle is not inside the
+// image.
+ResultHead decodeResultHead(const std::vector<uint8_t>& bytes, int imageWidth, int imageHeight);
+// Adds a result's pixels into `film` (FilmRegion::merge), which must contain its rectangle, with
+// no film of its own in between. Throws like decodeResultHead.
+ResultHead mergeResult(const std::vector<uint8_t>& bytes, FilmRegion& film);
+// The result with its film rebuilt.
 ResultMessage decodeResult(const std::vector<uint8_t>& bytes, int imageWidth, int imageHeight);
 
 }  // namespace rm::cluster
