@@ -194,9 +194,16 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
   const bool localWorks = std::find(workers.begin(), workers.end(), 0) != workers.end();
   if (localWorks) localWorker = std::thread([&] { serveTasks(t, local, 1e9, control.cancel); });
 
-  size_t next = 0, done = 0;
+  // Tasks go out most expensive first (by their estimates; a stable order for equal ones), so the
+  // last to finish are small ones: the ranks end together.
+  std::vector<size_t> order(tasks.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return tasks[a].estimate > tasks[b].estimate; });
+  size_t sent = 0, done = 0;
   auto sendTask = [&](int r) {
-    if (next >= tasks.size()) return;
+    if (sent >= tasks.size()) return;
+    const size_t next = order[sent++];
     const TaskMessage m{jobId, static_cast<int32_t>(next), tasks[next].rect, tasks[next].estimate};
     std::vector<uint8_t> bytes = encodeTask(m);
     if (firstSent[static_cast<size_t>(r)] < 0) firstSent[static_cast<size_t>(r)] = since(r0);
@@ -207,7 +214,6 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
     stats.tasks[next].worker = r;
     ++outstanding[static_cast<size_t>(r)];
     lastHeard[static_cast<size_t>(r)] = Clock::now();
-    ++next;
   };
   auto stopAll = [&] {  // rank 0's own worker; the others serve the next job
     if (localWorker.joinable()) {
