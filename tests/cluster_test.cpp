@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <mutex>
 #include <thread>
 
@@ -15,6 +17,7 @@
 #include "cluster/protocol.h"
 #include "engine/sequence.h"
 #include "film_compare.h"
+#include "io/image_output.h"
 #include "scene/overrides.h"
 #include "scene/scene.h"
 #include "source_dir.h"
@@ -24,12 +27,12 @@ namespace {
 using namespace rm;
 using namespace rm::cluster;
 
-std::shared_ptr<CompiledScene> small(const std::string& name, int w = 48, int h = 40) {
+std::shared_ptr<CompiledScene> small(const std::string& name, int w = 48, int h = 40, int spp = 2) {
   Scene s = loadScene((rm::test::sourceDir() / "examples" / (name + ".yaml")).string());
   SceneOverrides o;
   o.width = w;
   o.height = h;
-  o.spp = 2;
+  o.spp = spp;
   applyOverrides(s, o);
   return compileScene(s);
 }
@@ -190,6 +193,43 @@ TEST(ClusterProtocol, AOneSampleFrameForAPngTravelsInUnderAQuarterOfItsFilm) {
   EXPECT_LT(lean, raw / 4);  // colour in floats, alpha in bytes, weight one value
   EXPECT_LT(full, raw * 2 / 3);
   EXPECT_EQ(rm::test::differingPixels(decodeResult(encodeResult(r), 64, 64).film, film), 0);
+}
+
+std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// What a rank sends for a PNG, each pixel collapsed to its mean: the PNG has the same bytes (8 and
+// 16 bits, with and without alpha), for 16 samples a pixel with depth of field.
+TEST(ClusterProtocol, CollapsedFilmsWriteTheSamePng) {
+  const auto scene = small("depth_of_field", 40, 32, 16);
+  RenderJob job = wholeImageJob(scene);
+  FilmRegion film = filmFor(job);
+  makeRenderer(Backend::Cpu, 1)->render(job, film);
+  ResultMessage r;
+  r.film = film;
+  r.film.collapseSamples();
+  const FilmRegion lean = decodeResult(encodeResult(r, false), 40, 32).film;
+  EXPECT_GT(rm::test::differingPixels(lean, film), 0);  // the sums are not what travelled
+  const std::string dir = ::testing::TempDir();
+  int compared = 0;
+  for (int bits : {8, 16})
+    for (bool alpha : {false, true}) {
+      io::ImageOptions o;
+      o.bitDepth = bits;
+      o.alpha = alpha;
+      o.gamma = 2.2f;
+      io::writeImage(dir + "/full.png", film, o);
+      io::writeImage(dir + "/lean.png", lean, o);
+      EXPECT_EQ(fileBytes(dir + "/full.png"), fileBytes(dir + "/lean.png"))
+          << bits << " bits, alpha " << alpha;
+      ++compared;
+    }
+  EXPECT_EQ(compared, 4);
+  // And the encoded size: colour and coverage in floats (bytes where every pixel is covered or
+  // not), weight one value.
+  EXPECT_LE(encodeResult(r, false).size(), 40u * 32u * 16u + 256u);
 }
 
 TEST(ClusterRender, EveryStrategyAndRankCountGivesTheSingleProcessImage) {

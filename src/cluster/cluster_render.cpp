@@ -134,6 +134,9 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
       if (s.cancelled || (cancel && cancel->load())) continue;
       r.end = since(t0);
       r.counters = s.counters;
+      // For a PNG, each pixel as its mean (all its samples are in this task): <= 16 bytes a
+      // pixel at any sample count, and the same image.
+      if (!known.auxiliary) r.film.collapseSamples();
       t.send(source, kTagResult, encodeResult(r, known.auxiliary));
     } catch (const std::exception& e) {
       t.send(0, kTagError, textBytes(e.what()));

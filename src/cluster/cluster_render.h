@@ -23,8 +23,10 @@ struct ClusterOptions {
   double timeoutSeconds = 60.0;  // a rank with work that sends nothing for this long is lost
   bool rankZeroRenders = true;   // rank 0 renders tasks too (besides keeping the queue)
   int workerTile = 16;           // a worker splits each task into tiles of this size
-  // Results carry the film's auxiliary fields (steps, depth, normal, iterations): false when the
-  // outputs show only colour and alpha (a PNG), which sends a third of the bytes.
+  // Results carry the whole film (sums and the auxiliary fields: steps, depth, normal,
+  // iterations). false, for outputs that show only colour and alpha (a PNG): each pixel travels
+  // as its mean colour and coverage, <= 16 bytes at any sample count, and the PNG is the same;
+  // the film then no longer adds up with other samples of its pixels (no job here does that).
   bool auxiliary = true;
   // Called on rank 0 with each finished task's index (in the job's task list) and its result as
   // it came (the bytes of a ResultMessage, as decodeResult reads them).

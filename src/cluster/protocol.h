@@ -6,8 +6,10 @@
 // smallest form that gives back its exact bits (one value for the whole task, bytes or 16-bit
 // integers for counts, floats for sums that are exact in float, else the field's own type), and
 // the auxiliary fields (steps, depth, normal, iterations and the sample they are from) are left
-// out of jobs whose outputs do not use them (a PNG). A 1-sample 1024² frame is 13 MB rather than
-// 64 MB of FilmPixel.
+// out of jobs whose outputs do not use them (a PNG), whose workers also collapse each pixel's
+// samples to the mean a PNG shows (FilmRegion::collapseSamples). A pixel for a PNG is then at most
+// 16 bytes at any sample count (13 where coverage is 0 or 1 everywhere, less where the sky is one
+// colour) rather than FilmPixel's 64.
 #pragma once
 
 #include <cstdint>
@@ -41,7 +43,7 @@ struct JobMessage {
   int32_t job = 0;
   SampleRange samples;
   int32_t tileSize = 16;
-  bool auxiliary = true;  // results carry the auxiliary fields (see above)
+  bool auxiliary = true;  // results carry the whole film (see above; false: for a PNG)
   std::shared_ptr<const CompiledScene> scene;
 };
 

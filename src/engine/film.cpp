@@ -48,6 +48,10 @@ void FilmRegion::merge(const FilmRegion& other) {
     for (int x = r.x0; x < r.x1; ++x) mergePixel(at(x, y), other.at(x, y));
 }
 
+void FilmRegion::collapseSamples() {
+  for (FilmPixel& p : pixels_) p = collapsedPixel(p);
+}
+
 std::vector<float> FilmRegion::linearRgb(float exposure) const {
   const int w = width();
   std::vector<float> out(pixels_.size() * 3);

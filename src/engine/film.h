@@ -37,6 +37,10 @@ class FilmRegion {
 
   // Adds `other`'s pixels to this film's; other.rect() must lie inside rect() (same image size).
   void merge(const FilmRegion& other);
+  // Each pixel as one sample a PNG shows the same (collapsedPixel): what a cluster rank sends
+  // for a PNG, a pixel's samples all being in one task. The film no longer adds up with others of
+  // the same pixels.
+  void collapseSamples();
 
   // The region's pixels, interleaved RGB, rows top to bottom: linear colour times exposure, and
   // display values (exposure, clamped to [0, 1], gamma-encoded with 1 / gamma).

@@ -107,4 +107,18 @@ RM_HD inline PixelResult resolvePixel(const FilmPixel& p) {
   return r;
 }
 
+// The pixel as one sample that a PNG shows the same: its mean colour (as meanColor gives it) and
+// coverage (hits / weight, as the PNG writer takes it) with weight 1; the auxiliary values are
+// kept. It no longer adds up with other samples of the pixel.
+RM_HD inline FilmPixel collapsedPixel(const FilmPixel& p) {
+  if (!(p.weight > 0.0f)) return p;
+  FilmPixel q = p;
+  const Vec3f c = meanColor(p);
+  q.color[0] = c.x, q.color[1] = c.y, q.color[2] = c.z;
+  q.steps = p.steps * (1.0 / static_cast<double>(p.weight));
+  q.hits = p.hits / p.weight;
+  q.weight = 1.0f;
+  return q;
+}
+
 }  // namespace rm
