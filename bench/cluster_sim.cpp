@@ -6,7 +6,8 @@
 // deterministic), scaled so that a node renders the whole frame in --node-seconds (default: this
 // machine's measured time for the frame, divided by --node-speedup, 16: a 32-core node). The
 // networks are stated below with their sources; results are 64 bytes a pixel (today's task films)
-// or 8 (a compact transfer of resolved pixels, not built).
+// or 16 (what a rank sends for a PNG: each pixel collapsed to its mean colour and coverage, packed;
+// at most 16 bytes at any sample count).
 //
 // Usage: raymarch_cluster_sim [SCENE.yaml] [--spp N] [--node-speedup K] [--node-seconds S]
 //                             [--csv FILE]
@@ -125,18 +126,18 @@ int main(int argc, char** argv) {
     const std::vector<sc::Task> tasks = sc::decompose(W, H, p.d, estimate);
     double total = 0.0;
     for (const sc::Task& t : tasks) total += t.estimate;
-    std::vector<double> costs, bytes64, bytes8;
+    std::vector<double> costs, bytes64, bytes16;
     for (const sc::Task& t : tasks) {
       costs.push_back(t.estimate / total * nodeSeconds);
       bytes64.push_back(88.0 + 64.0 * static_cast<double>(t.rect.area()));
-      bytes8.push_back(88.0 + 8.0 * static_cast<double>(t.rect.area()));
+      bytes16.push_back(88.0 + 16.0 * static_cast<double>(t.rect.area()));
     }
     for (const Network& net : kNetworks)
-      for (int bpp : {64, 8}) {
+      for (int bpp : {64, 16}) {
         std::printf("  %-18s %zu tasks, %-34s %2d B/px:", p.name, tasks.size(), net.name, bpp);
         for (int n : nodeCounts) {
           const sc::SimulationResult r =
-              sc::simulateCluster(costs, bpp == 64 ? bytes64 : bytes8, n, net.model, 3);
+              sc::simulateCluster(costs, bpp == 64 ? bytes64 : bytes16, n, net.model, 3);
           std::printf(" %5d:%5.1f%%", n, 100.0 * r.efficiency);
           char line[256];
           std::snprintf(line, sizeof line, "4k-frame,%s,%s,%d,%d,%zu,%.6f,%.4f\n", p.name, net.name,

@@ -136,7 +136,8 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
       r.counters = s.counters;
       // For a PNG, each pixel as its mean (all its samples are in this task): <= 16 bytes a
       // pixel at any sample count, and the same image.
-      if (!known.auxiliary) r.film.collapseSamples();
+      const SampleRange samples = jobSamples(job);
+      if (!known.auxiliary && samples.end - samples.begin > 1) r.film.collapseSamples();
       t.send(source, kTagResult, encodeResult(r, known.auxiliary));
     } catch (const std::exception& e) {
       t.send(0, kTagError, textBytes(e.what()));
