@@ -10,6 +10,12 @@ endif()
 
 option(RAYMARCH_TESTS "Build the tests" ON)
 option(RAYMARCH_BENCH "Build the benchmarks (Google Benchmark)" ON)
+# The Python package's native module (raymarch._core, nanobind): `pip install .` turns it on
+# (pyproject.toml); the libraries are then compiled position-independent to link into it.
+option(RAYMARCH_PYTHON "Build the Python module (pip install . does)" OFF)
+if(RAYMARCH_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 # The CPU instruction set, and so the SIMD packet width (xsimd's best for the target): native
 # (this machine, the default for a local build), avx512 (x86-64-v4, 16 lanes), avx2 (x86-64-v3,
 # 8 lanes: the baseline for a package meant for other machines), sse4 (x86-64-v2, 4 lanes). The
@@ -143,8 +149,11 @@ add_library(raymarch_engine STATIC
   src/engine/renderer.cpp
   src/engine/tasks.cpp
   src/engine/sequence.cpp
+  src/engine/field.cpp
 )
 target_link_libraries(raymarch_engine PUBLIC raymarch_kernel raymarch_schedule)
+set_source_files_properties(src/engine/field.cpp PROPERTIES
+                            COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")
 
 # The CPU backend (OpenMP threads; scalar and SIMD packet renderers).
 add_library(raymarch_cpu STATIC
@@ -234,6 +243,20 @@ install(TARGETS raymarch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples FILES_MATCHING PATTERN "*.yaml")
+
+# The Python module: one more driver of the engine (src/python/module.cpp), installed into the
+# wheel's raymarch/ beside the pure-Python package (python/raymarch/).
+if(RAYMARCH_PYTHON)
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+                  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+  find_package(nanobind CONFIG REQUIRED)
+  nanobind_add_module(_core NB_STATIC src/python/module.cpp)
+  target_link_libraries(_core PRIVATE raymarch_scene raymarch_animator raymarch_backends raymarch_io
+                        yaml-cpp)
+  target_compile_definitions(_core PRIVATE RAYMARCH_VERSION="${PROJECT_VERSION}")
+  install(TARGETS _core LIBRARY DESTINATION raymarch COMPONENT python)
+endif()
 
 if(RAYMARCH_BENCH)
   add_subdirectory(bench)

@@ -69,7 +69,6 @@ void writePngTo(int fd, const PngSpec& spec, const RowSource& rows,
   // The encoded values already carry the display gamma; say it is sRGB-like.
   png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
   png_write_info(png, info);
-  const float maxValue = spec.bitDepth == 16 ? 65535.0f : 255.0f;
   for (int y = 0; y < spec.height; ++y) {
     if (cancel && cancel->load(std::memory_order_relaxed)) {
       cancelled = true;
@@ -77,9 +76,7 @@ void writePngTo(int fd, const PngSpec& spec, const RowSource& rows,
     }
     rows(y, values.data());
     for (size_t i = 0; i < rowValues; ++i) {
-      float v = values[i];
-      if (!(v >= 0.0f)) v = 0.0f;  // also NaN
-      const unsigned q = static_cast<unsigned>(std::lround(std::min(v, 1.0f) * maxValue));
+      const unsigned q = pngSample(values[i], spec.bitDepth);
       if (spec.bitDepth == 8) {
         row[i] = static_cast<unsigned char>(q);
       } else {

@@ -4,7 +4,9 @@
 // for PNG, to an open descriptor such as standard output.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <utility>
@@ -22,6 +24,13 @@ struct PngSpec {
   int channels = 3;  // 3: RGB, 4: RGBA (straight alpha)
   int bitDepth = 8;  // 8 or 16
 };
+
+// A display value as a PNG sample of bitDepth bits: clamped to [0, 1] (NaN to 0), rounded.
+inline unsigned pngSample(float v, int bitDepth) {
+  if (!(v >= 0.0f)) v = 0.0f;  // also NaN
+  return static_cast<unsigned>(
+      std::lround(std::min(v, 1.0f) * (bitDepth == 16 ? 65535.0f : 255.0f)));
+}
 
 // To `path` atomically, or to the open descriptor `fd` (not closed). `cancel`: checked each row.
 void writePng(const std::string& path, const PngSpec& spec, const RowSource& rows,

@@ -136,4 +136,17 @@ size_t imageWriteBytes(int width, int height, ImageFormat format) {
          static_cast<size_t>(height) * 16;
 }
 
+std::vector<uint16_t> pngSamples(const FilmRegion& film, const ImageOptions& o) {
+  const size_t rowValues = static_cast<size_t>(film.width()) * (o.alpha ? 4 : 3);
+  std::vector<uint16_t> out(rowValues * static_cast<size_t>(film.height()));
+  std::vector<float> row(rowValues);
+  for (int y = 0; y < film.height(); ++y) {
+    pngRow(film, o, y, row.data());
+    for (size_t i = 0; i < rowValues; ++i)
+      out[static_cast<size_t>(y) * rowValues + i] =
+          static_cast<uint16_t>(pngSample(row[i], o.bitDepth));
+  }
+  return out;
+}
+
 }  // namespace rm::io

@@ -1,0 +1,491 @@
+"""Scenes in Python: shapes, combinations, transforms, materials, camera, lights and settings.
+
+Everything here builds the tree of the scene format (docs/scene-format.md) that the engine's
+parser reads; the engine checks and compiles it, so a scene built in Python and the same scene
+written as YAML are the same program (the tests compare the bytes).
+"""
+
+import copy
+import math
+import numbers
+import os
+
+from . import _core
+from . import _yaml
+
+COMBINATIONS = ("union", "intersection", "subtraction")
+# A node's transforms apply in this order, innermost first, whatever order they are written in.
+_TRANSFORM_ORDER = ("repeat", "mirror", "scale", "rotate", "translate")
+_MODIFIERS = _TRANSFORM_ORDER + ("material", "blend")
+
+
+class SceneError(ValueError):
+    """A scene that cannot be read or compiled: the message names the file (or "<string>" for
+    text, "<python>" for a scene built here), the line and the column, and what was expected."""
+
+    def __init__(self, message, file="", line=0, column=0):
+        super().__init__(message)
+        self.file = file
+        self.line = line
+        self.column = column
+
+
+_core._set_scene_error(SceneError)
+
+
+def _number(name, v):
+    if isinstance(v, bool) or not isinstance(v, numbers.Real):
+        raise TypeError(f"{name}: expected a number, got {v!r}")
+    v = float(v) if not isinstance(v, numbers.Integral) else int(v)
+    if isinstance(v, float) and not math.isfinite(v):
+        raise ValueError(f"{name}: expected a finite number, got {v!r}")
+    return v
+
+
+def _vector(name, v, n=3):
+    if isinstance(v, numbers.Real) and not isinstance(v, bool):
+        return [_number(name, v)] * n  # a scalar stands for all components
+    try:
+        items = list(v)
+    except TypeError:
+        raise TypeError(f"{name}: expected {n} numbers, got {v!r}") from None
+    if len(items) != n:
+        raise ValueError(f"{name}: expected {n} numbers, got {len(items)}")
+    return [_number(f"{name}[{i}]", x) for i, x in enumerate(items)]
+
+
+def _plain(v):
+    """numpy arrays and scalars, tuples: into lists and Python numbers."""
+    if hasattr(v, "tolist"):
+        return v.tolist()
+    if isinstance(v, tuple):
+        return [_plain(x) for x in v]
+    if isinstance(v, list):
+        return [_plain(x) for x in v]
+    if isinstance(v, dict):
+        return {k: _plain(x) for k, x in v.items()}
+    return v
+
+
+class Material:
+    """A material: color, specular, shininess, coloring (solid, orbit_trap, iterations), color2,
+    color_scale, color_offset, and any key the scene format has (docs/scene-format.md). Given a
+    name, scenes refer to it by name (Scene.materials); without one it is written inline."""
+
+    def __init__(self, name=None, **keys):
+        self.name = name
+        self.keys = {k: _plain(v) for k, v in keys.items()}
+
+    def to_tree(self):
+        return dict(self.keys)
+
+    def __repr__(self):
+        args = ", ".join(f"{k}={v!r}" for k, v in self.keys.items())
+        return f"Material({self.name!r}, {args})" if self.name else f"Material({args})"
+
+
+class Node:
+    """A node of the distance field: a shape (primitive or fractal) or a combination, with
+    transforms and a material. Combine with | (union), & (intersection) and - (subtraction);
+    transform with .translate() .rotate() .scale() .repeat() .mirror(); .smooth(k) blends a
+    combination's children. Each transform applies after the ones before it in the chain."""
+
+    def __init__(self, kind, params=None, children=None, modifiers=None):
+        self.kind = kind
+        self.params = params  # shapes: {name: value}
+        self.children = children  # combinations: [Node]
+        self.modifiers = dict(modifiers or {})
+
+    # -- combinations -------------------------------------------------------------------------
+    def _combine(self, kind, other):
+        if not isinstance(other, Node):
+            return NotImplemented
+        if self.kind == kind and not self.modifiers:  # a | b | c: one union of three
+            return Node(kind, children=self.children + [other])
+        return Node(kind, children=[self, other])
+
+    def __or__(self, other):
+        return self._combine("union", other)
+
+    def __and__(self, other):
+        return self._combine("intersection", other)
+
+    def __sub__(self, other):
+        return self._combine("subtraction", other)
+
+    def smooth(self, k):
+        """The combination with its children joined smoothly over about k (the scene format's
+        blend)."""
+        if self.kind not in COMBINATIONS:
+            raise TypeError(f"smooth() is for combinations (union, intersection, subtraction), "
+                            f"not a {self.kind}")
+        k = _number("smooth", k)
+        if k < 0:
+            raise ValueError(f"smooth: expected a number at least 0, got {k}")
+        n = self._copy()
+        n.modifiers["blend"] = k
+        return n
+
+    # -- transforms ---------------------------------------------------------------------------
+    def _copy(self):
+        return Node(self.kind, copy.deepcopy(self.params), self.children and list(self.children),
+                    self.modifiers)
+
+    def _with(self, key, value):
+        # The scene format applies a node's transforms in a fixed order; a transform that must
+        # come after one already on the node goes on a new node around it.
+        rank = _TRANSFORM_ORDER.index(key)
+        later = [k for k in self.modifiers if k in _TRANSFORM_ORDER and _TRANSFORM_ORDER.index(k) >= rank]
+        n = Node("union", children=[self]) if later else self._copy()
+        n.modifiers[key] = value
+        return n
+
+    def translate(self, *v):
+        """Moves the node: translate(x, y, z) or translate([x, y, z])."""
+        return self._with("translate", _vector("translate", v[0] if len(v) == 1 else v))
+
+    def rotate(self, *angles, axis=None, angle=None):
+        """Rotates the node about its origin, in degrees: rotate(x, y, z) (about x, then y, then
+        z) or rotate(axis=[x, y, z], angle=a)."""
+        if axis is not None or angle is not None:
+            if angles or axis is None or angle is None:
+                raise TypeError("rotate: give either three angles or both axis= and angle=")
+            return self._with("rotate", {"axis": _vector("rotate.axis", axis),
+                                         "angle": _number("rotate.angle", angle)})
+        return self._with("rotate", _vector("rotate", angles[0] if len(angles) == 1 else angles))
+
+    def scale(self, s):
+        """Scales the node uniformly about its origin (s > 0)."""
+        s = _number("scale", s)
+        if s <= 0:
+            raise ValueError(f"scale: expected a number greater than 0, got {s}")
+        return self._with("scale", s)
+
+    def mirror(self, *axes):
+        """Makes the node symmetric across the planes x = 0, y = 0 and/or z = 0:
+        mirror("x"), mirror("x", "z")."""
+        if len(axes) == 1 and isinstance(axes[0], (list, tuple)):
+            axes = tuple(axes[0])
+        if not axes or any(a not in ("x", "y", "z") for a in axes):
+            raise ValueError(f"mirror: expected axes among 'x', 'y', 'z', got {axes!r}")
+        return self._with("mirror", axes[0] if len(axes) == 1 else list(axes))
+
+    def repeat(self, period, limit=None):
+        """Repeats the node on a grid of the given period (0 on an axis: no repetition), limit
+        copies on each side along each axis (None: unlimited)."""
+        r = {"period": _vector("repeat.period", period)}
+        if limit is not None:
+            lim = _vector("repeat.limit", limit)
+            if any(not float(x).is_integer() for x in lim):
+                raise ValueError(f"repeat.limit: expected whole numbers, got {limit!r}")
+            r["limit"] = [int(x) for x in lim]
+        return self._with("repeat", r)
+
+    def material(self, m=None, **keys):
+        """The node's material: a Material, the name of one in Scene.materials, or its keys
+        (material(color=[1, 0, 0]))."""
+        if m is None and not keys:
+            raise TypeError("material: give a Material, a name, or material keys")
+        if keys:
+            m = Material(**keys) if m is None else m
+        n = self._copy()
+        n.modifiers["material"] = m
+        return n
+
+    # -- the scene format ---------------------------------------------------------------------
+    def to_tree(self):
+        t = {}
+        if self.kind in COMBINATIONS:
+            t[self.kind] = [c.to_tree() for c in self.children]
+        else:
+            t[self.kind] = dict(self.params)
+        for k, v in self.modifiers.items():
+            if isinstance(v, Material):
+                v = v.name if v.name else v.to_tree()
+            t[k] = _plain(v)
+        return t
+
+    @staticmethod
+    def from_tree(t):
+        if not isinstance(t, dict):
+            raise TypeError(f"a node is a map, not {t!r}")
+        kinds = [k for k in t if k not in _MODIFIERS]
+        if len(kinds) != 1:
+            raise ValueError(f"a node has exactly one kind key, not {kinds}")
+        kind = kinds[0]
+        mods = {k: v for k, v in t.items() if k != kind}
+        if kind in COMBINATIONS:
+            return Node(kind, children=[Node.from_tree(c) for c in t[kind] or []], modifiers=mods)
+        return Node(kind, params=dict(t[kind] or {}), modifiers=mods)
+
+    def __repr__(self):
+        if self.kind in COMBINATIONS:
+            inner = ", ".join(repr(c) for c in self.children)
+        else:
+            inner = ", ".join(f"{k}={v!r}" for k, v in self.params.items())
+        mods = "".join(f".{k}({v!r})" for k, v in self.modifiers.items())
+        return f"{self.kind}({inner}){mods}"
+
+    # -- the field itself ---------------------------------------------------------------------
+    def distance(self, points):
+        """The distance estimate of this node alone at an (N, 3) array of points."""
+        return Scene(self).distance(points)
+
+
+def _shape_factory(spec):
+    name = spec["name"]
+    params = spec["params"]
+
+    def make(*args, **kwargs):
+        if len(args) > len(params):
+            raise TypeError(f"{name}() takes at most {len(params)} positional arguments "
+                            f"({', '.join(p['name'] for p in params)}), got {len(args)}")
+        given = {}
+        for p, a in zip(params, args):
+            given[p["name"]] = a
+        for k, v in kwargs.items():
+            if k in given:
+                raise TypeError(f"{name}(): {k} given twice")
+            given[k] = v
+        known = {p["name"]: p for p in params}
+        out = {}
+        for k, v in given.items():
+            p = known.get(k)
+            if p is None:
+                raise TypeError(f"{name}() has no parameter {k!r} (it has: "
+                                f"{', '.join(known) or 'none'})")
+            where = f"{name}.{k}"
+            if p["type"] == "vec3":
+                v = _vector(where, v, 3)
+            elif p["type"] == "vec4":
+                v = _vector(where, v, 4)
+            else:
+                v = _number(where, v)
+                if p["type"] == "int":
+                    if not float(v).is_integer():
+                        raise ValueError(f"{where}: expected a whole number, got {v}")
+                    v = int(v)
+                lo, hi = p["min"], p["max"]
+                if v < lo or v > hi or (p["exclusive_min"] and v == lo):
+                    low = "greater than" if p["exclusive_min"] else "at least"
+                    raise ValueError(f"{where}: expected a number {low} {lo:g} and at most "
+                                     f"{hi:g}, got {v}")
+            out[k] = v
+        return Node(name, params=out)
+
+    doc = "\n".join(f"  {p['name']} ({p['type']}, default {p['default'] if len(p['default']) > 1 else p['default'][0]:}): {p['doc']}"
+                    for p in params)
+    make.__name__ = name
+    make.__doc__ = f"The {name} shape of the scene format.\n\nParameters, in order:\n{doc}"
+    return make
+
+
+SHAPES = {s["name"]: _shape_factory(s) for s in _core.shapes()}
+
+
+def _combination(kind):
+    def make(*nodes, blend=0):
+        if len(nodes) == 1 and isinstance(nodes[0], (list, tuple)):
+            nodes = tuple(nodes[0])
+        if not nodes or not all(isinstance(n, Node) for n in nodes):
+            raise TypeError(f"{kind}() takes one or more nodes")
+        n = Node(kind, children=list(nodes))
+        return n.smooth(blend) if blend else n
+
+    make.__name__ = kind
+    make.__doc__ = {"union": "Everything in any of the nodes (the minimum of their distances).",
+                    "intersection": "Only what is in every node (the maximum).",
+                    "subtraction": "The first node minus all the others."}[kind]
+    return make
+
+
+union = _combination("union")
+intersection = _combination("intersection")
+subtraction = _combination("subtraction")
+
+
+class Camera:
+    """Where the image is seen from: position, target (or direction), up, fov (vertical, in
+    degrees), aperture and focus_distance for depth of field."""
+
+    def __init__(self, position=None, target=None, *, direction=None, up=None, fov=None,
+                 aperture=None, focus_distance=None, **more):
+        self.keys = {}
+        for k, v in (("position", position), ("target", target), ("direction", direction),
+                     ("up", up), ("fov", fov), ("aperture", aperture),
+                     ("focus_distance", focus_distance)):
+            if v is not None:
+                self.keys[k] = _vector(f"camera.{k}", v) if k in ("position", "target", "direction", "up") else _number(f"camera.{k}", v)
+        self.keys.update({k: _plain(v) for k, v in more.items()})
+
+    def to_tree(self):
+        return dict(self.keys)
+
+
+class Light:
+    """A light: Light("directional", direction=..., shadows="soft") or Light("point",
+    position=..., intensity=4); color, intensity, shadows (hard, soft, none), softness."""
+
+    def __init__(self, type="directional", **keys):
+        if type not in ("directional", "point"):
+            raise ValueError(f"light type: expected 'directional' or 'point', got {type!r}")
+        self.keys = {"type": type, **{k: _plain(v) for k, v in keys.items()}}
+
+    def to_tree(self):
+        return dict(self.keys)
+
+
+def directional_light(direction=(0.5, -0.8, 1), **keys):
+    """A light infinitely far away, in the given direction (towards the light)."""
+    return Light("directional", direction=_vector("light.direction", direction), **keys)
+
+
+def point_light(position, **keys):
+    """A light at a point; its light falls off with 1 / distance^2."""
+    return Light("point", position=_vector("light.position", position), **keys)
+
+
+class Scene:
+    """A whole scene: the distance field (a Node, or a list of them: their union), camera,
+    lights, environment (sky, ambient, ambient_occlusion, fog), named materials, render
+    settings (width, height, spp, max_steps, epsilon, step_factor, exposure, gamma, seed, ...)
+    and an animation section (a dict as in scene files).
+
+        scene = Scene(sphere(1) | box(0.8).translate(1.5, 0, 0),
+                      camera=Camera([0, -5, 2], [0, 0, 0], fov=40),
+                      render={"width": 320, "height": 240, "spp": 4})
+    """
+
+    def __init__(self, object=None, *, objects=None, camera=None, lights=None, environment=None,
+                 materials=None, render=None, animation=None):
+        if (object is None) == (objects is None):
+            raise TypeError("Scene: give exactly one of object and objects")
+        if isinstance(object, (list, tuple)):
+            object, objects = None, list(object)
+        for n in ([object] if object is not None else objects):
+            if not isinstance(n, Node):
+                raise TypeError(f"Scene: the objects are nodes (sphere(), union(...), ...), not {n!r}")
+        self.object = object
+        self.objects = objects
+        self.camera = camera
+        self.lights = lights
+        self.environment = dict(environment) if environment else None
+        self.materials = dict(materials) if materials else {}
+        self.render = dict(render) if render else {}
+        self.animation = animation
+        self._source = "<python>"
+        self._handle = None
+        self._handle_text = None
+
+    # -- the scene format ---------------------------------------------------------------------
+    def to_tree(self):
+        t = {}
+        if self.render:
+            t["render"] = _plain(self.render)
+        if self.camera is not None:
+            t["camera"] = self.camera.to_tree() if isinstance(self.camera, Camera) else _plain(self.camera)
+        if self.lights is not None:
+            t["lights"] = [l.to_tree() if isinstance(l, Light) else _plain(l) for l in self.lights]
+        if self.environment:
+            t["environment"] = _plain(self.environment)
+        if self.materials:
+            t["materials"] = {name: (m.to_tree() if isinstance(m, Material) else _plain(m))
+                              for name, m in self.materials.items()}
+        if self.object is not None:
+            t["object"] = self.object.to_tree()
+        else:
+            t["objects"] = [n.to_tree() for n in self.objects]
+        if self.animation is not None:
+            t["animation"] = _plain(self.animation)
+        return t
+
+    def to_yaml(self):
+        """The scene as scene-file text (the engine reads it back as the same program)."""
+        return _yaml.dump(self.to_tree())
+
+    @classmethod
+    def from_yaml(cls, path_or_text):
+        """A scene from a scene file's path, or from its text. Raises SceneError (file, line,
+        column) when it is not a valid scene."""
+        if isinstance(path_or_text, os.PathLike) or (
+                isinstance(path_or_text, str) and "\n" not in path_or_text
+                and os.path.isfile(path_or_text)):
+            path = os.fspath(path_or_text)
+            with open(path, encoding="utf-8") as f:
+                text, source = f.read(), path
+        elif isinstance(path_or_text, str):
+            if "\n" not in path_or_text and path_or_text.strip().lower().endswith((".yaml", ".yml")):
+                raise FileNotFoundError(f"no scene file '{path_or_text}'")
+            text, source = path_or_text, "<string>"
+        else:
+            raise TypeError("from_yaml takes a path or the scene's text")
+        handle = _core.SceneHandle(text, source)  # checks it: SceneError with its location
+        tree = _core.yaml_tree(text, source)
+        s = cls._from_tree(tree)
+        s._source = source
+        s._handle, s._handle_text = handle, s.to_yaml()
+        return s
+
+    @classmethod
+    def _from_tree(cls, t):
+        if not isinstance(t, dict):
+            raise SceneError("a scene is a map at the top", "<string>")
+        obj = Node.from_tree(t["object"]) if "object" in t else None
+        objs = [Node.from_tree(n) for n in t["objects"]] if "objects" in t else None
+        cam = Camera(**t["camera"]) if isinstance(t.get("camera"), dict) else t.get("camera")
+        lights = ([Light(**l) if isinstance(l, dict) and "type" in l else l for l in t["lights"]]
+                  if "lights" in t else None)
+        mats = {k: Material(k, **v) if isinstance(v, dict) else v
+                for k, v in (t.get("materials") or {}).items()}
+        return cls(obj, objects=objs, camera=cam, lights=lights,
+                   environment=t.get("environment"), materials=mats,
+                   render=t.get("render"), animation=t.get("animation"))
+
+    def _compiled(self):
+        text = self.to_yaml()
+        if self._handle is None or self._handle_text != text:
+            self._handle = _core.SceneHandle(text, self._source if self._source != "<string>" else "<python>")
+            self._handle_text = text
+        return self._handle
+
+    def check(self):
+        """Reads and compiles the scene; raises SceneError when it is invalid."""
+        self._compiled()
+        return self
+
+    def program(self, frame=None):
+        """The compiled program's bytes (two scenes with equal bytes render alike)."""
+        h = self._compiled()
+        if frame is None:
+            return h.program_bytes()
+        return h.program_bytes_at(frame, _core.RenderRequest())
+
+    @property
+    def frames(self):
+        """The animation's frame count (0: no animation section)."""
+        return self._compiled().frames
+
+    @property
+    def fps(self):
+        return self._compiled().fps
+
+    def distance(self, points, *, packets=True, threads=0):
+        """The distance estimate at an (N, 3) array of points (float32), evaluated by the kernel
+        the renderer marches with, a SIMD packet at a time (packets=False: one point at a time,
+        the reference)."""
+        import numpy as np
+        p = np.ascontiguousarray(np.asarray(points, dtype=np.float32))
+        if p.ndim == 1 and p.shape[0] == 3:
+            return self.distance(p[None, :], packets=packets, threads=threads)[0]
+        if p.ndim != 2 or p.shape[1] != 3:
+            raise ValueError(f"distance: expected points of shape (N, 3), got {p.shape}")
+        return self._compiled().distance(p, packets, threads)
+
+    def render(self, **kwargs):
+        """raymarch.render(self, **kwargs)."""
+        from .image import render
+        return render(self, **kwargs)
+
+    def _repr_png_(self):
+        from .image import render
+        return render(self, width=min(320, self._compiled().width))._repr_png_()

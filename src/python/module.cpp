@@ -1,0 +1,488 @@
+// The Python package's native module, raymarch._core: one more driver of the engine (like the CLI),
+// built with nanobind. It reads scenes with the engine's parser (so scenes built in Python and
+// scene files meet in one format and one set of error messages), renders through the renderer
+// interface with the GIL released, and hands films to numpy as arrays that own their memory (no
+// copy after the render). The pythonic layer (operators, Camera, Scene, Image) is in
+// python/raymarch/.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/function.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/pair.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "anim/animator.h"
+#include "backends/backends.h"
+#include "engine/field.h"
+#include "engine/job.h"
+#include "io/atomic_file.h"
+#include "io/image_output.h"
+#include "scene/overrides.h"
+#include "scene/scene.h"
+#include "sdf/shape_table.h"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
+
+PyObject* g_sceneError = nullptr;  // raymarch.SceneError, set by the package at import
+
+// ---- Scene files as Python values -------------------------------------------------------------
+
+bool isNull(const std::string& s) {
+  return s.empty() || s == "~" || s == "null" || s == "Null" || s == "NULL";
+}
+
+// A plain (unquoted) YAML scalar as the Python value it reads as: None, bool, int, float or str.
+nb::object plainScalar(const std::string& s) {
+  if (isNull(s)) return nb::none();
+  if (s == "true" || s == "True" || s == "TRUE") return nb::bool_(true);
+  if (s == "false" || s == "False" || s == "FALSE") return nb::bool_(false);
+  size_t i = (s[0] == '-' || s[0] == '+') ? 1 : 0;
+  bool digits = i < s.size();
+  for (size_t k = i; k < s.size(); ++k) digits = digits && s[k] >= '0' && s[k] <= '9';
+  if (digits) return nb::steal(PyLong_FromString(s.c_str(), nullptr, 10));
+  const std::string lower = [&] {
+    std::string l = s;
+    for (char& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return l;
+  }();
+  if (lower == ".inf" || lower == "+.inf") return nb::float_(INFINITY);
+  if (lower == "-.inf") return nb::float_(-INFINITY);
+  if (lower == ".nan") return nb::float_(NAN);
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  const bool hasDigit = s.find_first_of("0123456789") != std::string::npos;
+  if (end && *end == 0 && hasDigit && lower.find("inf") == std::string::npos &&
+      lower.find("nan") == std::string::npos && lower.find('x') == std::string::npos)
+    return nb::float_(v);
+  return nb::str(s.c_str());
+}
+
+nb::object treeOf(const YAML::Node& n, int depth, size_t& budget) {
+  if (depth > 500 || budget == 0)
+    throw rm::SceneError("", 0, 0, "the scene is nested too deep or too large to read");
+  --budget;
+  switch (n.Type()) {
+    case YAML::NodeType::Map: {
+      nb::dict d;
+      for (const auto& kv : n)
+        d[treeOf(kv.first, depth + 1, budget)] = treeOf(kv.second, depth + 1, budget);
+      return d;
+    }
+    case YAML::NodeType::Sequence: {
+      nb::list l;
+      for (const auto& v : n) l.append(treeOf(v, depth + 1, budget));
+      return l;
+    }
+    case YAML::NodeType::Scalar:
+      if (n.Tag() == "!") return nb::str(n.Scalar().c_str());  // quoted: a string
+      return plainScalar(n.Scalar());
+    default:
+      return nb::none();
+  }
+}
+
+// The YAML text as nested dicts, lists and scalars (maps keep their order).
+nb::object yamlTree(const std::string& text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw rm::SceneError(file, e.mark.line + 1, e.mark.column + 1, e.msg);
+  }
+  size_t budget = 1000000;
+  return treeOf(root, 0, budget);
+}
+
+// ---- Shapes -----------------------------------------------------------------------------------
+
+nb::list shapeList() {
+  nb::list out;
+  for (const rm::ShapeEntry& e : rm::kShapeTable) {
+    nb::list params;
+    for (int i = 0; i < e.paramCount; ++i) {
+      const rm::ParamSpec& p = e.params[i];
+      const char* type = p.type == rm::ParamType::Float  ? "float"
+                         : p.type == rm::ParamType::Int  ? "int"
+                         : p.type == rm::ParamType::Vec3 ? "vec3"
+                                                         : "vec4";
+      nb::list def;
+      for (int k = 0; k < rm::paramFloatCount(p.type); ++k) def.append(p.def[k]);
+      nb::dict d;
+      d["name"] = p.name;
+      d["type"] = type;
+      d["default"] = def;
+      d["min"] = p.minValue;
+      d["max"] = p.maxValue;
+      d["exclusive_min"] = (p.flags & rm::kExclusiveMin) != 0;
+      d["doc"] = p.doc ? p.doc : "";
+      params.append(d);
+    }
+    nb::dict d;
+    d["name"] = e.name;
+    d["params"] = params;
+    out.append(d);
+  }
+  return out;
+}
+
+// ---- Arrays that own their memory -------------------------------------------------------------
+
+template <class T>
+nb::ndarray<nb::numpy, T> ownedArray(std::vector<T>&& data, std::initializer_list<size_t> shape) {
+  auto* heap = new std::vector<T>(std::move(data));
+  nb::capsule owner(heap, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+  return nb::ndarray<nb::numpy, T>(heap->data(), shape, owner);
+}
+
+// ---- A render and its result ------------------------------------------------------------------
+
+struct RenderResult {
+  rm::FilmRegion film;
+  std::shared_ptr<const rm::CompiledScene> scene;
+  rm::RenderStats stats;
+  std::string source;  // the scene's name, for the metadata
+  int frame = -1;
+
+  int width() const { return film.width(); }
+  int height() const { return film.height(); }
+
+  // The film as the EXR writer sees it: RGBA (linear colour times exposure, coverage), depth,
+  // normal, steps, iterations.
+  nb::dict arrays() const {
+    const std::vector<rm::io::Channel> ch = rm::io::exrChannels(film, scene->settings.exposure);
+    const size_t w = static_cast<size_t>(film.width()), h = static_cast<size_t>(film.height());
+    const size_t n = w * h;
+    std::vector<float> rgba(4 * n), normal(3 * n);
+    for (size_t i = 0; i < n; ++i) {
+      for (int c = 0; c < 4; ++c) rgba[4 * i + c] = ch[c].data[i];
+      for (int c = 0; c < 3; ++c) normal[3 * i + c] = ch[5 + c].data[i];
+    }
+    nb::dict d;
+    d["rgba"] = ownedArray(std::move(rgba), {h, w, 4});
+    d["depth"] = ownedArray(std::vector<float>(ch[4].data), {h, w});
+    d["normal"] = ownedArray(std::move(normal), {h, w, 3});
+    d["steps"] = ownedArray(std::vector<float>(ch[8].data), {h, w});
+    d["iterations"] = ownedArray(std::vector<float>(ch[9].data), {h, w});
+    return d;
+  }
+
+  rm::io::ImageOptions options(int bitDepth, bool alpha) const {
+    if (bitDepth != 8 && bitDepth != 16)
+      throw nb::value_error(("bit_depth must be 8 or 16, not " + std::to_string(bitDepth)).c_str());
+    rm::io::ImageOptions o;
+    o.exposure = scene->settings.exposure;
+    o.gamma = scene->settings.gamma;
+    o.bitDepth = bitDepth;
+    o.alpha = alpha;
+    return o;
+  }
+
+  // The samples of the PNG save() writes: uint8 or uint16, (H, W, 3 or 4).
+  nb::object pngSamples(int bitDepth, bool alpha) const {
+    std::vector<uint16_t> s = rm::io::pngSamples(film, options(bitDepth, alpha));
+    const size_t h = static_cast<size_t>(film.height()), w = static_cast<size_t>(film.width());
+    const size_t c = alpha ? 4 : 3;
+    if (bitDepth == 16) return nb::cast(ownedArray(std::move(s), {h, w, c}));
+    std::vector<uint8_t> b(s.begin(), s.end());
+    return nb::cast(ownedArray(std::move(b), {h, w, c}));
+  }
+
+  void save(const std::string& path, int bitDepth, bool alpha) const {
+    rm::io::ImageOptions o = options(bitDepth, alpha);
+    o.metadata = {{"software", "raymarch (Python) " RAYMARCH_VERSION},
+                  {"raymarch.scene", source},
+                  {"raymarch.settings",
+                   std::to_string(film.width()) + "x" + std::to_string(film.height()) + ", spp " +
+                       std::to_string(scene->settings.spp) + ", backend " + stats.backend}};
+    if (frame >= 0) o.metadata.push_back({"raymarch.frame", std::to_string(frame)});
+    rm::io::checkImagePath(path);
+    nb::gil_scoped_release release;
+    rm::io::writeImage(path, film, o);
+  }
+
+  nb::dict statsDict() const {
+    const rm::RayCounters& c = stats.counters;
+    nb::dict d;
+    d["render_seconds"] = stats.seconds;
+    d["backend"] = stats.backend;
+    d["threads"] = stats.threads;
+    d["width"] = film.width();
+    d["height"] = film.height();
+    d["spp"] = scene->settings.spp;
+    d["primary_rays"] = c.primaryRays;
+    d["shadow_rays"] = c.shadowRays;
+    d["de_evaluations"] = c.evaluations();
+    d["non_finite_samples"] = c.nonFinite;
+    d["device"] = stats.device;
+    return d;
+  }
+};
+
+// Renders job on `renderer` on a thread of its own while this thread, the GIL released, waits:
+// every 50 ms it takes the GIL to report progress and to let Python see Ctrl-C (a pending
+// KeyboardInterrupt cancels the render and is raised).
+rm::RenderStats renderReleasingGil(rm::Renderer& renderer, const rm::RenderJob& job,
+                                   rm::FilmRegion& film, const nb::object& progress) {
+  std::atomic<bool> cancel{false};
+  std::atomic<double> fraction{0.0};
+  std::mutex m;
+  std::condition_variable cv;
+  bool finished = false;
+  std::exception_ptr failure;
+  rm::RenderStats stats;
+  std::thread worker([&] {
+    try {
+      rm::RenderControl control;
+      control.cancel = &cancel;
+      control.progress = [&](double f) { fraction.store(f); };
+      stats = renderer.render(job, film, control);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lock(m);
+    finished = true;
+    cv.notify_all();
+  });
+  bool interrupted = false;
+  for (;;) {
+    {
+      nb::gil_scoped_release release;
+      std::unique_lock<std::mutex> lock(m);
+      if (cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return finished; })) break;
+    }
+    if (interrupted) continue;
+    if (PyErr_CheckSignals() != 0) {
+      interrupted = true;
+      cancel.store(true);
+      continue;
+    }
+    if (!progress.is_none()) {
+      try {
+        progress(fraction.load());
+      } catch (...) {  // the callback raised: stop the render, then raise it
+        cancel.store(true);
+        {
+          nb::gil_scoped_release release;
+          worker.join();
+        }
+        throw;
+      }
+    }
+  }
+  worker.join();
+  if (interrupted) throw nb::python_error();  // the KeyboardInterrupt PyErr_CheckSignals set
+  if (failure) std::rethrow_exception(failure);
+  if (!progress.is_none()) progress(1.0);
+  return stats;
+}
+
+struct RenderRequest {
+  std::optional<int> width, height, spp;
+  std::string backend = "auto";
+  int threads = 0;
+};
+
+std::unique_ptr<rm::Renderer> rendererFor(const std::string& name, int threads) {
+  const std::optional<rm::Backend> b = rm::parseBackend(name);
+  if (!b) {
+    std::string names;
+    for (const rm::BackendInfo& i : rm::backends())
+      names += (names.empty() ? "" : ", ") + std::string(i.name);
+    throw nb::value_error(
+        ("unknown backend '" + name + "' (expected one of: " + names + ")").c_str());
+  }
+  if (threads < 0) throw nb::value_error("threads must be at least 0 (0: all cores)");
+  const rm::Backend resolved = rm::resolveBackend(*b);
+  const std::string why = rm::unavailableReason(resolved);
+  if (!why.empty()) throw rm::BackendUnavailable(why);
+  return rm::makeRenderer(resolved, threads);
+}
+
+// ---- A parsed scene ---------------------------------------------------------------------------
+
+class SceneHandle {
+ public:
+  SceneHandle(std::string text, std::string file) : text_(std::move(text)), file_(std::move(file)) {
+    scene_ = rm::parseScene(text_, file_);
+    compiled_ = rm::compileScene(scene_);
+  }
+
+  int width() const { return scene_.settings.width; }
+  int height() const { return scene_.settings.height; }
+  int spp() const { return scene_.settings.spp; }
+  int frames() const { return scene_.animation ? scene_.animation->frames : 0; }
+  double fps() const { return scene_.animation ? scene_.animation->fps : 0.0; }
+
+  // The compiled program's bytes: two scenes render alike when these are equal.
+  nb::bytes programBytes() const {
+    return nb::bytes(reinterpret_cast<const char*>(compiled_.get()), sizeof(rm::CompiledScene));
+  }
+  nb::bytes programBytesAt(int frame, const RenderRequest& r) {
+    const auto c = compiledFor(frame, r);
+    return nb::bytes(reinterpret_cast<const char*>(c.get()), sizeof(rm::CompiledScene));
+  }
+
+  RenderResult render(const RenderRequest& r, int frame, const nb::object& progress) {
+    RenderResult out;
+    out.scene = compiledFor(frame, r);
+    out.source = file_;
+    out.frame = frame;
+    std::unique_ptr<rm::Renderer> renderer = rendererFor(r.backend, r.threads);
+    rm::RenderJob job = rm::wholeImageJob(out.scene);
+    if (frame >= 0) {
+      job.frame = frame;
+      job.time = frame / scene_.animation->fps;
+    }
+    out.film = rm::filmFor(job);
+    out.stats = renderReleasingGil(*renderer, job, out.film, progress);
+    return out;
+  }
+
+  nb::ndarray<nb::numpy, float> distance(
+      nb::ndarray<const float, nb::shape<-1, 3>, nb::c_contig> points, bool packets,
+      int threads) const {
+    const size_t n = points.shape(0);
+    std::vector<float> x(n), y(n), z(n), d(n);
+    const float* p = points.data();
+    for (size_t i = 0; i < n; ++i) x[i] = p[3 * i], y[i] = p[3 * i + 1], z[i] = p[3 * i + 2];
+    {
+      nb::gil_scoped_release release;
+      if (packets)
+        rm::distanceField(compiled_->program, x.data(), y.data(), z.data(), n, d.data(), threads);
+      else
+        rm::distanceFieldScalar(compiled_->program, x.data(), y.data(), z.data(), n, d.data());
+    }
+    return ownedArray(std::move(d), {n});
+  }
+
+ private:
+  rm::SceneOverrides overrides(const RenderRequest& r) const {
+    rm::SceneOverrides o;
+    o.width = r.width;
+    o.height = r.height;
+    o.spp = r.spp;
+    // Like the CLI: one of width and height keeps the aspect ratio.
+    if (r.width && !r.height)
+      o.height = std::max(
+          1, static_cast<int>(std::lround(static_cast<double>(*r.width) * scene_.settings.height /
+                                          scene_.settings.width)));
+    if (r.height && !r.width)
+      o.width = std::max(
+          1, static_cast<int>(std::lround(static_cast<double>(*r.height) * scene_.settings.width /
+                                          scene_.settings.height)));
+    return o;
+  }
+
+  std::shared_ptr<const rm::CompiledScene> compiledFor(int frame, const RenderRequest& r) {
+    const rm::SceneOverrides o = overrides(r);
+    if (frame < 0) {
+      rm::Scene s = scene_;
+      rm::applyOverrides(s, o);
+      return rm::compileScene(s);
+    }
+    if (!scene_.animation) throw nb::value_error("the scene has no animation section");
+    if (frame >= scene_.animation->frames)
+      throw nb::index_error(("frame " + std::to_string(frame) + " of a " +
+                             std::to_string(scene_.animation->frames) + "-frame animation")
+                                .c_str());
+    const std::string text = text_, file = file_;
+    rm::anim::Animator animator(scene_, [text, file, o](const std::vector<rm::SceneEdit>& edits) {
+      rm::Scene s = rm::parseScene(text, file, edits);
+      rm::applyOverrides(s, o);
+      return s;
+    });
+    return animator.compiledAt(frame);
+  }
+
+  std::string text_, file_;
+  rm::Scene scene_;
+  std::shared_ptr<const rm::CompiledScene> compiled_;
+};
+
+}  // namespace
+
+NB_MODULE(_core, m) {
+  m.doc() =
+      "raymarch's engine: scene parsing, rendering, the distance field (see the raymarch package)";
+
+  nb::register_exception_translator([](const std::exception_ptr& p, void*) {
+    try {
+      std::rethrow_exception(p);
+    } catch (const rm::SceneError& e) {
+      if (!g_sceneError) {
+        PyErr_SetString(PyExc_ValueError, e.what());
+        return;
+      }
+      nb::object args = nb::make_tuple(e.what(), e.file(), e.line(), e.column());
+      PyErr_SetObject(g_sceneError, args.ptr());
+    } catch (const rm::BackendUnavailable& e) {
+      PyErr_SetString(PyExc_RuntimeError, e.what());
+    } catch (const rm::io::FileError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    } catch (const std::invalid_argument& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  m.def("_set_scene_error", [](nb::handle cls) {
+    Py_XINCREF(cls.ptr());
+    g_sceneError = cls.ptr();
+  });
+  m.def("shapes", &shapeList, "The shapes of the scene format, with their parameters.");
+  m.def("yaml_tree", &yamlTree, "text"_a, "file"_a = "<string>",
+        "A YAML text as nested dicts, lists and scalars.");
+  m.def("backends", [] {
+    nb::list l;
+    for (const rm::BackendInfo& i : rm::backends())
+      l.append(nb::make_tuple(i.name, i.description, rm::unavailableReason(i.backend)));
+    return l;
+  });
+  m.attr("version") = RAYMARCH_VERSION;
+
+  nb::class_<RenderRequest>(m, "RenderRequest")
+      .def(nb::init<>())
+      .def_rw("width", &RenderRequest::width)
+      .def_rw("height", &RenderRequest::height)
+      .def_rw("spp", &RenderRequest::spp)
+      .def_rw("backend", &RenderRequest::backend)
+      .def_rw("threads", &RenderRequest::threads);
+
+  nb::class_<RenderResult>(m, "RenderResult")
+      .def_prop_ro("width", &RenderResult::width)
+      .def_prop_ro("height", &RenderResult::height)
+      .def_prop_ro("frame", [](const RenderResult& r) { return r.frame; })
+      .def("arrays", &RenderResult::arrays)
+      .def("png_samples", &RenderResult::pngSamples, "bit_depth"_a = 8, "alpha"_a = false)
+      .def("save", &RenderResult::save, "path"_a, "bit_depth"_a = 8, "alpha"_a = false)
+      .def("stats", &RenderResult::statsDict);
+
+  nb::class_<SceneHandle>(m, "SceneHandle")
+      .def(nb::init<std::string, std::string>(), "text"_a, "file"_a = "<string>")
+      .def_prop_ro("width", &SceneHandle::width)
+      .def_prop_ro("height", &SceneHandle::height)
+      .def_prop_ro("spp", &SceneHandle::spp)
+      .def_prop_ro("frames", &SceneHandle::frames)
+      .def_prop_ro("fps", &SceneHandle::fps)
+      .def("program_bytes", &SceneHandle::programBytes)
+      .def("program_bytes_at", &SceneHandle::programBytesAt, "frame"_a, "request"_a)
+      .def("render", &SceneHandle::render, "request"_a, "frame"_a = -1, "progress"_a = nb::none())
+      .def("distance", &SceneHandle::distance, "points"_a, "packets"_a = true, "threads"_a = 0);
+}
