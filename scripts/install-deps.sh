@@ -15,6 +15,7 @@ packages=(
   python3-matplotlib  # bench/plot-scaling.py
   ffmpeg            # --video (the program runs without it; the video tests need it)
   libopenmpi-dev openmpi-bin  # cluster rendering under mpirun (optional at build time)
+  python3-dev python3-venv python3-pip  # the Python package (pip install .; docs/python.md)
 )
 missing=()
 for p in "${packages[@]}"; do

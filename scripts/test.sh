@@ -1,8 +1,20 @@
 #!/usr/bin/env bash
 # Builds raymarch and runs the whole test suite (unit, reference-image and CLI tests). Where nvcc
-# is installed the build compiles the CUDA renderer too (its tests skip without a GPU).
+# is installed the build compiles the CUDA renderer too (its tests skip without a GPU). Then the
+# Python package: pip builds it into a virtual environment (build/venv) and pytest runs
+# python/tests against it (docs/python.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --preset release >/dev/null
 cmake --build --preset release
 ctest --preset release -j2
+
+PY=/usr/bin/python3
+[ -x "$PY" ] || PY=python3
+[ -x build/venv/bin/python ] || "$PY" -m venv build/venv
+build/venv/bin/pip install -q --disable-pip-version-check nanobind scikit-build-core numpy pytest \
+  pillow matplotlib
+# (The package's CUDA renderer is left out here: the CLI build above compiles it already.)
+build/venv/bin/pip install -q --disable-pip-version-check --no-build-isolation \
+  -C cmake.define.RAYMARCH_CUDA=OFF .
+RAYMARCH_CLI="$PWD/build/raymarch" build/venv/bin/python -m pytest -q python/tests

@@ -273,8 +273,11 @@ def _shape_factory(spec):
             out[k] = v
         return Node(name, params=out)
 
-    doc = "\n".join(f"  {p['name']} ({p['type']}, default {p['default'] if len(p['default']) > 1 else p['default'][0]:}): {p['doc']}"
-                    for p in params)
+    def default(p):
+        d = [int(x) if p["type"] == "int" else x for x in p["default"]]
+        return d if len(d) > 1 else d[0]
+
+    doc = "\n".join(f"  {p['name']} ({p['type']}, default {default(p)}): {p['doc']}" for p in params)
     make.__name__ = name
     make.__doc__ = f"The {name} shape of the scene format.\n\nParameters, in order:\n{doc}"
     return make
