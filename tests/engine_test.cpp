@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
@@ -11,11 +12,13 @@
 #include <thread>
 
 #include "backends/backends.h"
+#include "engine/field.h"
 #include "engine/sequence.h"
 #include "engine/tasks.h"
 #include "film_compare.h"
 #include "scene/overrides.h"
 #include "scene/scene.h"
+#include "source_dir.h"
 
 namespace {
 
@@ -149,6 +152,34 @@ rm::SequenceSpec orbitSpec(bool pipelined, int delayMs = 0) {
   spec.base.decompose.strategy = rm::schedule::Strategy::Recursive;
   spec.pipelined = pipelined;
   return spec;
+}
+
+// The distance field at arbitrary points (the Python package's Scene.distance): the packet path
+// gives the per-point reference's numbers for every example, and a sphere its closed form.
+TEST(DistanceField, PacketsGiveTheReferenceNumbersAndASphereItsClosedForm) {
+  std::vector<float> x, y, z;
+  uint32_t s = 12345;
+  auto next = [&s] { return (s = s * 1664525u + 1013904223u) / 4294967296.0f * 6.0f - 3.0f; };
+  for (int i = 0; i < 1001; ++i) x.push_back(next()), y.push_back(next()), z.push_back(next());
+  const size_t n = x.size();
+  for (const char* name :
+       {"mandelbulb", "menger", "mandelbox", "quaternion_julia", "csg", "repetition"}) {
+    SCOPED_TRACE(name);
+    const rm::Scene scene = rm::loadScene(
+        (rm::test::sourceDir() / "examples" / (std::string(name) + ".yaml")).string());
+    const auto c = rm::compileScene(scene);
+    std::vector<float> packets(n), reference(n), oneThread(n);
+    rm::distanceField(c->program, x.data(), y.data(), z.data(), n, packets.data());
+    rm::distanceField(c->program, x.data(), y.data(), z.data(), n, oneThread.data(), 1);
+    rm::distanceFieldScalar(c->program, x.data(), y.data(), z.data(), n, reference.data());
+    EXPECT_EQ(std::memcmp(packets.data(), reference.data(), n * sizeof(float)), 0);
+    EXPECT_EQ(std::memcmp(oneThread.data(), reference.data(), n * sizeof(float)), 0);
+  }
+  const auto sphere = rm::compileScene(rm::parseScene("object: {sphere: {radius: 1.5}}", "<test>"));
+  std::vector<float> d(n);
+  rm::distanceField(sphere->program, x.data(), y.data(), z.data(), n, d.data());
+  for (size_t i = 0; i < n; ++i)
+    ASSERT_NEAR(d[i], std::sqrt(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]) - 1.5f, 2e-6f) << i;
 }
 
 TEST(Sequence, FramesAreWhatSingleJobsOfTheirTimesRender) {
