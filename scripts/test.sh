@@ -16,5 +16,5 @@ build/venv/bin/pip install -q --disable-pip-version-check nanobind scikit-build-
   pillow matplotlib
 # (The package's CUDA renderer is left out here: the CLI build above compiles it already.)
 build/venv/bin/pip install -q --disable-pip-version-check --no-build-isolation \
-  -C cmake.define.RAYMARCH_CUDA=OFF .
+  --config-settings=cmake.define.RAYMARCH_CUDA=OFF .
 RAYMARCH_CLI="$PWD/build/raymarch" build/venv/bin/python -m pytest -q python/tests
