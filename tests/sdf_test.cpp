@@ -2066,3 +2066,159 @@ TEST(FractalBounds, PacketLanesMatchScalar) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Iteration programs (`fractal`): steps written in the scene file, interpreted by one estimator.
+
+namespace iteration_programs {
+
+float programDe(const rm::CompiledScene& s, D3 p) { return rm::distanceAt(s.program, toF(p)); }
+
+std::vector<D3> boxPoints(uint32_t seed, int n, double half) {
+  std::mt19937 g(seed);
+  std::vector<D3> out;
+  for (int i = 0; i < n; ++i)
+    out.push_back(f32(D3{uni(g, -half, half), uni(g, -half, half), uni(g, -half, half)}));
+  return out;
+}
+
+// The fraction of points where the two estimates agree within `rel` (relative, or 1e-6 absolute),
+// of the points where a's estimate is at least `away` (near a fractal's surface the orbit is
+// chaotic, and the last bits of two orders of rounding part within a few iterations).
+double agreement(const rm::CompiledScene& a, const rm::CompiledScene& b, const std::vector<D3>& pts,
+                 double rel, double away = -1e30) {
+  int ok = 0, n = 0;
+  for (const D3& p : pts) {
+    const double x = programDe(a, p), y = programDe(b, p);
+    if (x < away) continue;
+    ++n;
+    ok += std::fabs(x - y) <= rel * std::max(std::fabs(x), std::fabs(y)) + 1e-6;
+  }
+  EXPECT_GT(n, static_cast<int>(pts.size()) / 4);
+  return static_cast<double>(ok) / static_cast<double>(n);
+}
+
+// Ranges, `every` and `repeat` against closed forms: with scale-2 steps and the sphere estimate
+// (|z| - size) / dr, a program that scales k times in all gives |p| - 1 / 2^k.
+TEST(IterationProgram, IterationRangesEveryAndRepeatApplyStepsWhereTheySay) {
+  const D3 p{0.3, -0.7, 0.4};
+  const double r = len(f32(p));
+  const struct {
+    const char* step;
+    int times;
+  } cases[] = {
+      {"{scale: {factor: 2}}", 3},                                // every iteration of 3
+      {"{scale: {factor: 2}, iterations: [2, 3]}", 2},            // the 2nd and 3rd
+      {"{scale: {factor: 2}, iterations: [1, 3], every: 2}", 2},  // the 1st and 3rd
+      {"{scale: {factor: 2}, iterations: [1, 1], repeat: 3}", 3},
+      {"{scale: {factor: 2}, iterations: [3, 3]}", 1},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.step);
+    const auto s =
+        compileObject(std::string("{fractal: {iterations: 3, bailout: 1e9, estimate: sphere, "
+                                  "steps: [") +
+                      c.step + "]}}");
+    EXPECT_NEAR(programDe(*s, p), r - std::ldexp(1.0, -c.times), 1e-6);
+  }
+}
+
+// The Mandelbox written as steps is the built-in Mandelbox within rounding (the built-in fuses
+// the fold's factor into one multiply-add, so chaotic points near the set part after a few ulps).
+TEST(IterationProgram, TheMandelboxAsStepsIsTheBuiltInWithinRounding) {
+  for (const char* scale : {"2", "-1.5"}) {
+    SCOPED_TRACE(scale);
+    const auto builtIn = compileObject(
+        std::string("{mandelbox: {scale: ") + scale + ", iterations: 10}}", kNoBounds);
+    const auto steps = compileObject(
+        std::string("{fractal: {iterations: 10, bailout: 100, steps: [{box_fold: {limit: 1}}, "
+                    "{sphere_fold: {min_radius: 0.5, fixed_radius: 1}}, {scale: {factor: ") +
+            scale + "}}, {add_c: {}}]}}",
+        kNoBounds);
+    const std::vector<D3> pts = boxPoints(11, 3000, scale[0] == '2' ? 6.0 : 2.0);
+    EXPECT_GE(agreement(*builtIn, *steps, pts, 1e-4), 0.97);
+    EXPECT_GE(agreement(*builtIn, *steps, pts, 1e-2), 0.995);
+  }
+  // The default program (no steps given) is the Mandelbox's.
+  EXPECT_EQ(std::memcmp(compileObject("{fractal: {}}")->program.params,
+                        compileObject("{fractal: {steps: [{box_fold: {}}, {sphere_fold: {}}, "
+                                      "{scale: {factor: 2}}, {add_c: {}}]}}")
+                            ->program.params,
+                        sizeof(float) * 300),
+            0);
+}
+
+// The Menger sponge as steps (menger_fold, the box estimate) is the built-in one to an ulp inside
+// the built-in's bounding cube, and agrees with the point-membership reference.
+TEST(IterationProgram, TheMengerSpongeAsStepsIsTheBuiltIn) {
+  const auto builtIn = compileObject("{menger: {iterations: 5}}", kNoBounds);
+  const auto steps = compileObject(
+      "{fractal: {iterations: 5, bailout: 1e9, estimate: box, steps: [{menger_fold: {scale: 3}}]}}",
+      kNoBounds);
+  int same = 0, signs = 0;
+  const std::vector<D3> pts = boxPoints(12, 3000, 1.2);
+  for (const D3& p : pts) {
+    // The built-in multiplies by 3^-n rounded, the program divides by 3^n: an ulp apart at most.
+    const float a = programDe(*builtIn, p), b = programDe(*steps, p);
+    same += std::fabs(a - b) <= 2e-7f * std::fabs(a) + 1e-12f;
+    const int member = mengerMember(p, 5, 1e-4);
+    if (member != 0)
+      signs += (programDe(*steps, p) <= 0.0f) == (member > 0);
+    else
+      ++signs;
+  }
+  EXPECT_EQ(same, static_cast<int>(pts.size()));
+  EXPECT_EQ(signs, static_cast<int>(pts.size()));
+}
+
+// The Mandelbulb and the quaternion Julia set as steps: the built-ins (trig power map) within
+// rounding.
+TEST(IterationProgram, TheMandelbulbAndJuliaSetAsStepsAreTheBuiltInsWithinRounding) {
+  const auto bulb =
+      compileObject("{mandelbulb: {power: 8, iterations: 10, bailout: 2.5}}", kTrigNoBounds);
+  const auto bulbSteps = compileObject(
+      "{fractal: {iterations: 10, bailout: 2.5, estimate: log, steps: [{mandelbulb: {power: 8}}, "
+      "{add_c: {}}]}}",
+      kTrigNoBounds);
+  const std::vector<D3> pts = boxPoints(13, 2000, 1.2);
+  EXPECT_GE(agreement(*bulb, *bulbSteps, pts, 1e-4, 0.02), 0.99);
+  EXPECT_GE(agreement(*bulb, *bulbSteps, pts, 1e-2), 0.9);
+  const auto julia =
+      compileObject("{julia: {c: [-0.291, -0.399, 0.339, 0.437], iterations: 10}}", kNoBounds);
+  const auto juliaSteps = compileObject(
+      "{fractal: {iterations: 10, bailout: 4, estimate: log, steps: [{quaternion_square: {}}, "
+      "{julia_c: {c: [-0.291, -0.399, 0.339, 0.437]}}]}}",
+      kNoBounds);
+  EXPECT_GE(agreement(*julia, *juliaSteps, pts, 1e-4, 0.02), 0.99);
+  EXPECT_GE(agreement(*julia, *juliaSteps, pts, 1e-2), 0.9);
+}
+
+TEST(IterationProgram, BadStepsAreRefusedWithTheirPlace) {
+  auto message = [](const std::string& node) {
+    try {
+      compileObject(node);
+    } catch (const rm::SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_NE(
+      message("{fractal: {steps: [{spin: {}}]}}")
+          .find("object.fractal.steps[0]: expected a step kind, one of: box_fold, sphere_fold"),
+      std::string::npos);
+  EXPECT_NE(message("{fractal: {steps: [{box_fold: {limit: -1}}]}}")
+                .find("object.fractal.steps[0].box_fold.limit: expected a number greater than 0"),
+            std::string::npos);
+  EXPECT_NE(message("{fractal: {steps: [{box_fold: {size: 1}}]}}").find("size"), std::string::npos);
+  EXPECT_NE(message("{fractal: {steps: [{scale: {}, iterations: [3, 2]}]}}").find("first <= last"),
+            std::string::npos);
+  EXPECT_NE(message("{fractal: {steps: []}}").find("expected a list of steps"), std::string::npos);
+  EXPECT_NE(
+      message("{fractal: {estimate: cubic}}").find("expected one of linear, log, box, sphere"),
+      std::string::npos);
+  std::string many = "{fractal: {steps: [";
+  for (int i = 0; i < 17; ++i) many += std::string(i ? ", " : "") + "{abs_fold: {}}";
+  EXPECT_NE(message(many + "]}}").find("at most 16 steps"), std::string::npos);
+}
+
+}  // namespace iteration_programs

@@ -16,7 +16,7 @@ docs/python.md has the tutorial; every shape, transform and key is the scene for
 from . import _core
 from .image import Image, render, render_frames
 from .scene import (SHAPES, Camera, Light, Material, Node, Scene, SceneError, directional_light,
-                    intersection, point_light, subtraction, union)
+                    intersection, point_light, step, subtraction, union)
 
 __version__ = _core.version
 
@@ -31,5 +31,5 @@ def backends():
 
 
 __all__ = ["Camera", "Image", "Light", "Material", "Node", "Scene", "SceneError", "backends",
-           "directional_light", "intersection", "point_light", "render", "render_frames",
+           "directional_light", "intersection", "point_light", "render", "render_frames", "step",
            "subtraction", "union"] + sorted(SHAPES)

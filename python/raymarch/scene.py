@@ -251,6 +251,9 @@ def _shape_factory(spec):
         out = {}
         for k, v in given.items():
             p = known.get(k)
+            if name == "fractal" and k in ("steps", "estimate"):  # an iteration program's
+                out[k] = [_plain(x) for x in v] if k == "steps" else v
+                continue
             if p is None:
                 raise TypeError(f"{name}() has no parameter {k!r} (it has: "
                                 f"{', '.join(known) or 'none'})")
@@ -284,6 +287,31 @@ def _shape_factory(spec):
 
 
 SHAPES = {s["name"]: _shape_factory(s) for s in _core.shapes()}
+if "fractal" in SHAPES:
+    SHAPES["fractal"].__doc__ += """
+  steps (list): the iteration program, one step() a step (docs/scene-format.md, fractal)
+  estimate (str): linear, log, box or sphere
+
+    rm.fractal(steps=[rm.step("box_fold", limit=1), rm.step("sphere_fold"),
+                      rm.step("scale", factor=2), rm.step("add_c")], iterations=16)
+"""
+
+
+def step(kind, *, iterations=None, every=None, repeat=None, **params):
+    """One step of an iteration program (fractal(steps=[...])): its kind (box_fold, sphere_fold,
+    abs_fold, plane_fold, rotate, scale, translate, menger_fold, sierpinski_fold,
+    octahedral_fold, mandelbulb, quaternion_square, add_c, julia_c) and its parameters;
+    iterations=[first, last] (from 1), every=n, repeat=k."""
+    if not isinstance(kind, str):
+        raise TypeError(f"step: the kind is a name such as 'box_fold', not {kind!r}")
+    t = {kind: {k: _plain(v) for k, v in params.items()}}
+    if iterations is not None:
+        t["iterations"] = _plain(list(iterations))
+    if every is not None:
+        t["every"] = every
+    if repeat is not None:
+        t["repeat"] = repeat
+    return t
 
 
 def _combination(kind):

@@ -170,3 +170,23 @@ def test_every_shape_of_the_format_is_a_function():
         node = getattr(rm, n)()
         assert node.kind == n
         rm.Scene(node).check()
+
+
+def test_an_iteration_program_is_its_yaml():
+    box = rm.fractal(iterations=16, steps=[rm.step("box_fold", limit=1), rm.step("sphere_fold"),
+                                           rm.step("scale", factor=2), rm.step("add_c"),
+                                           rm.step("rotate", angles=[0, 0, 10], every=2)])
+    assert same(rm.Scene(box), """
+object:
+  fractal:
+    iterations: 16
+    steps:
+      - box_fold: {limit: 1}
+      - sphere_fold: {}
+      - scale: {factor: 2}
+      - add_c: {}
+      - rotate: {angles: [0, 0, 10]}
+        every: 2
+""")
+    with pytest.raises(rm.SceneError, match=r"steps\[0\]: expected a step kind"):
+        rm.Scene(rm.fractal(steps=[rm.step("spin")])).check()

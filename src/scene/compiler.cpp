@@ -78,6 +78,10 @@ class Compiler {
       // The parsed parameters, then the shape's extras, which its prepare() fills.
       std::vector<float> params = n.params;
       params.resize(params.size() + shape.extraParams, 0.0f);
+      std::copy(
+          n.extra.begin(),
+          n.extra.begin() + std::min<long>(static_cast<long>(n.extra.size()), shape.extraParams),
+          params.begin() + static_cast<long>(n.params.size()));
       shape.prepare(params.data(), prog_.features);
       emit(n, n.op, material, params.data(), static_cast<int>(params.size()));
       const float radius = shape.boundingRadius(params.data());

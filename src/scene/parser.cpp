@@ -679,6 +679,7 @@ class SceneParser {
       out.op = shape->op;
       MapReader p(r_, kindValue, path);
       for (int i = 0; i < shape->paramCount; ++i) param(p, shape->params[i], path, out.params);
+      if (shape->op == Op::IterationProgram) out.extra = iterationProgram(p, kindValue, path);
       p.finish();
       const std::string problem = shape->check(out.params.data());
       if (!problem.empty()) r_.fail(kindValue, path + ": " + problem);
@@ -700,6 +701,209 @@ class SceneParser {
     if (auto v = m.get("material")) out.material = materialRef(*v, what + ".material", *scene_);
     m.finish();
     return out;
+  }
+
+  // An iteration program (`fractal`): its estimate and its steps, encoded as
+  // src/sdf/fractals/iteration_program.h reads them. Without `steps`, the Mandelbox's.
+  std::vector<float> iterationProgram(MapReader& m, const YAML::Node& node,
+                                      const std::string& path) {
+    using namespace iter;
+    std::vector<float> out(kProgramFloats, 0.0f);
+    out[0] = kLinear;
+    if (auto v = m.get("estimate")) {
+      const std::string e = r_.word(*v, path + ".estimate", {"linear", "log", "box", "sphere"});
+      out[0] = e == "log" ? kLog : e == "box" ? kBox : e == "sphere" ? kSphere : kLinear;
+    }
+    auto list = m.get("steps");
+    YAML::Node steps;
+    if (list) {
+      r_.plain(*list, path + ".steps");
+      if (!list->IsSequence() || list->size() == 0)
+        r_.fail(*list, path +
+                           ".steps: expected a list of steps such as [{box_fold: {}}, "
+                           "{sphere_fold: {}}, {scale: {factor: 2}}, {add_c: {}}], got " +
+                           Reader::show(*list));
+      if (list->size() > static_cast<size_t>(kMaxSteps))
+        r_.fail(*list, path + ".steps: at most " + std::to_string(kMaxSteps) + " steps, got " +
+                           std::to_string(list->size()));
+      steps = *list;
+    } else {
+      steps = YAML::Load("[{box_fold: {}}, {sphere_fold: {}}, {scale: {factor: 2}}, {add_c: {}}]");
+    }
+    (void)node;
+    int count = 0;
+    for (size_t k = 0; k < steps.size(); ++k) {
+      float* st = out.data() + kProgramHead + count * kStepFloats;
+      programStep(steps[k], path + ".steps[" + std::to_string(k) + "]", st);
+      // A scale about the origin directly followed by add_c, over the same iterations, is one
+      // fused step (z = s z + k p): the Mandelbox's form, a step fewer an iteration.
+      float* prev = st - kStepFloats;
+      if (count > 0 && st[0] == float(kAddC) && prev[0] == float(kScale) && prev[1] == 1.0f &&
+          st[1] == 1.0f && prev[2] == st[2] && prev[3] == st[3] && prev[4] == st[4] &&
+          prev[kStepParams + 1] == 0.0f && prev[kStepParams + 2] == 0.0f &&
+          prev[kStepParams + 3] == 0.0f) {
+        prev[0] = float(kScaleAddC);
+        prev[kStepParams + 1] = st[kStepParams];
+        std::fill(st, st + kStepFloats, 0.0f);
+        continue;
+      }
+      ++count;
+    }
+    out[1] = static_cast<float>(count);
+    return out;
+  }
+
+  void programStep(const YAML::Node& n, const std::string& what, float* st) {
+    using namespace iter;
+    static const std::vector<std::pair<std::string, int>> kKinds = {
+        {"box_fold", kBoxFold},
+        {"sphere_fold", kSphereFold},
+        {"abs_fold", kAbsFold},
+        {"plane_fold", kPlaneFold},
+        {"rotate", kRotate},
+        {"scale", kScale},
+        {"translate", kTranslate},
+        {"menger_fold", kMengerFold},
+        {"sierpinski_fold", kSierpinskiFold},
+        {"octahedral_fold", kOctahedralFold},
+        {"mandelbulb", kMandelbulb},
+        {"add_c", kAddC},
+        {"julia_c", kJuliaC},
+        {"quaternion_square", kQuaternionSquare}};
+    if (!n.IsMap())
+      r_.fail(n, what + ": expected a step (a map such as {box_fold: {limit: 1}}), got " +
+                     Reader::show(n));
+    MapReader m(r_, n, what);
+    std::string kind;
+    int op = kNone;
+    YAML::Node value;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string key = r_.key(it->first, what);
+      for (const auto& k : kKinds)
+        if (key == k.first) {
+          if (!kind.empty())
+            r_.fail(it->first, what + ": a step has one kind, but both '" + kind + "' and '" + key +
+                                   "' are given");
+          kind = key, op = k.second, value = it->second;
+        }
+    }
+    if (kind.empty()) {
+      std::string list;
+      for (const auto& k : kKinds) list += (list.empty() ? "" : ", ") + k.first;
+      r_.fail(n, what + ": expected a step kind, one of: " + list);
+    }
+    m.get(kind);
+    const std::string at = what + "." + kind;
+    st[0] = static_cast<float>(op);
+    st[1] = 1.0f;
+    st[2] = 1.0f;
+    st[3] = 1000.0f;
+    st[4] = 1.0f;
+    if (auto v = m.get("repeat"))
+      st[1] = static_cast<float>(r_.integer(*v, what + ".repeat", 1, 16));
+    if (auto v = m.get("iterations")) {
+      const auto r = r_.vector(*v, what + ".iterations", 2, 1.0f, 1000.0f);
+      if (r[0] != std::floor(r[0]) || r[1] != std::floor(r[1]) || r[1] < r[0])
+        r_.fail(*v,
+                what + ".iterations: expected [first, last], whole numbers from 1, first <= last");
+      st[2] = r[0], st[3] = r[1];
+    }
+    if (auto v = m.get("every"))
+      st[4] = static_cast<float>(r_.integer(*v, what + ".every", 1, 1000));
+    m.finish();
+    float* q = st + kStepParams;
+    MapReader p(r_, value, at);
+    auto num = [&](const char* key, float def, float lo = kNoMin, float hi = kNoMax,
+                   bool excl = false) {
+      auto v = p.get(key);
+      return v ? r_.number(*v, at + "." + key, lo, hi, excl) : def;
+    };
+    auto vec = [&](const char* key, Vec3f def) {
+      auto v = p.get(key);
+      return v ? r_.vec3(*v, at + "." + key) : def;
+    };
+    switch (op) {
+      case kBoxFold:
+        q[0] = num("limit", 1.0f, 0.0f, kNoMax, true);
+        break;
+      case kSphereFold: {
+        const float mn = num("min_radius", 0.5f, 0.0f, kNoMax, true);
+        const float fx = num("fixed_radius", 1.0f, 0.0f, kNoMax, true);
+        if (fx / mn > 1e3f) r_.fail(value, at + ": fixed_radius / min_radius at most 1000");
+        q[0] = mn * mn, q[1] = fx * fx, q[2] = (fx * fx) / (mn * mn);
+        break;
+      }
+      case kAbsFold: {
+        q[0] = q[1] = q[2] = 1.0f;
+        if (auto v = p.get("axes")) {
+          q[0] = q[1] = q[2] = 0.0f;
+          const std::array<float, 3> a = mirror(*v, at + ".axes");
+          q[0] = a[0], q[1] = a[1], q[2] = a[2];
+        }
+        break;
+      }
+      case kPlaneFold: {
+        auto v = p.get("normal");
+        const Vec3f nn = v ? r_.direction(*v, at + ".normal") : Vec3f(1.0f, 0.0f, 0.0f);
+        q[0] = nn.x, q[1] = nn.y, q[2] = nn.z;
+        q[3] = num("offset", 0.0f);
+        break;
+      }
+      case kRotate: {
+        // The rotate modifier's forms: [x, y, z] degrees or {axis, angle}.
+        auto v = p.get("angles");
+        auto axis = p.get("axis");
+        auto angle = p.get("angle");
+        std::array<float, 9> r{1, 0, 0, 0, 1, 0, 0, 0, 1};
+        if (v && (axis || angle)) r_.fail(value, at + ": give angles, or axis and angle");
+        if (v) r = rotation(*v, at + ".angles");
+        if (axis || angle) {
+          YAML::Node aa;
+          if (axis) aa["axis"] = *axis;
+          if (angle) aa["angle"] = *angle;
+          if (!axis || !angle) r_.fail(value, at + ": expected 'axis' and 'angle' (degrees)");
+          r = rotation(aa, at);
+        }
+        for (int i = 0; i < 9; ++i) q[i] = r[static_cast<size_t>(i)];
+        break;
+      }
+      case kScale: {
+        const float f = num("factor", 2.0f, -100.0f, 100.0f);
+        if (f == 0.0f) r_.fail(value, at + ".factor: expected a non-zero number");
+        const Vec3f c = vec("center", Vec3f(0.0f));
+        q[0] = f, q[1] = (f - 1.0f) * c.x, q[2] = (f - 1.0f) * c.y, q[3] = (f - 1.0f) * c.z;
+        break;
+      }
+      case kTranslate: {
+        const Vec3f t = vec("offset", Vec3f(0.0f));
+        q[0] = t.x, q[1] = t.y, q[2] = t.z;
+        break;
+      }
+      case kMengerFold: {
+        const float f = num("scale", 3.0f, 1.0f, 100.0f, true);
+        const Vec3f o = vec("offset", Vec3f(1.0f));
+        q[0] = f, q[1] = (f - 1.0f) * o.x, q[2] = (f - 1.0f) * o.y, q[3] = (f - 1.0f) * o.z;
+        break;
+      }
+      case kMandelbulb:
+        q[0] = num("power", 8.0f, 2.0f, 64.0f);
+        break;
+      case kAddC:
+        q[0] = num("scale", 1.0f, -100.0f, 100.0f);
+        break;
+      case kJuliaC: {
+        auto v = p.get("c");
+        if (!v) r_.fail(value, at + ": expected c, the constant: [x, y, z] or [x, y, z, w]");
+        r_.plain(*v, at + ".c");
+        const int count = v->IsSequence() && v->size() == 4 ? 4 : 3;
+        const auto c = r_.vector(*v, at + ".c", count);
+        for (int i = 0; i < count; ++i) q[i] = c[static_cast<size_t>(i)];
+        break;
+      }
+      default:  // sierpinski_fold, octahedral_fold, quaternion_square: no parameters
+        break;
+    }
+    p.finish();
   }
 
   void param(MapReader& m, const ParamSpec& spec, const std::string& path,

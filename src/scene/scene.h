@@ -33,7 +33,10 @@ struct SceneNode {
   Kind kind = Kind::Shape;
   Op op = Op::Sphere;         // the shape, or Union/Intersection/Subtraction
   std::vector<float> params;  // shape parameters in ParamSpec order
-  float blend = 0.0f;         // combinations: smooth blend radius (0 = sharp)
+  // Shapes whose parameters are more than numbers (an iteration program's steps): floats the
+  // parser encodes, which the compiler puts at the start of the shape's extras.
+  std::vector<float> extra;
+  float blend = 0.0f;  // combinations: smooth blend radius (0 = sharp)
   std::vector<SceneNode> children;
   // Modifiers, applied to the point outermost first: translate, rotate, scale, mirror, repeat.
   std::optional<Vec3f> translate;

@@ -2,6 +2,7 @@
 // distance estimator, source) and add it here; the parser, the program and every backend follow.
 #pragma once
 
+#include "sdf/fractals/iteration_program.h"
 #include "sdf/fractals/mandelbox.h"
 #include "sdf/fractals/mandelbulb.h"
 #include "sdf/fractals/menger.h"
@@ -18,4 +19,5 @@
   X(Mandelbulb)              \
   X(Menger)                  \
   X(Mandelbox)               \
-  X(QuaternionJulia)
+  X(QuaternionJulia)         \
+  X(IterationProgram)
