@@ -29,6 +29,7 @@
 #include <string>
 
 #include "sdf/fractals/bound.h"
+#include "sdf/fractals/folds.h"
 #include "sdf/shape.h"
 
 namespace rm {
@@ -163,15 +164,7 @@ struct IterationProgram {
         break;
       case iter::kMengerFold: {
         F x = abs(z.x), y = abs(z.y), c = abs(z.z);
-        F t = min(x, y);  // sort descending: x >= y >= c
-        x = max(x, y);
-        y = t;
-        t = min(y, c);
-        y = max(y, c);
-        c = t;
-        t = min(x, y);
-        x = max(x, y);
-        y = t;
+        fold::sortDescending(x, y, c);
         x = fms(x, F(s[0]), F(s[1]));
         y = fms(y, F(s[0]), F(s[2]));
         c = fms(c, F(s[0]), F(s[3]));
@@ -180,44 +173,17 @@ struct IterationProgram {
         dr = dr * F(::fabsf(s[0]));
         break;
       }
-      case iter::kSierpinskiFold: {
-        F x = z.x, y = z.y, c = z.z, t;
-        MaskOf<F> m = x + y < F(0.0f);
-        t = x;
-        x = select(m, -y, x);
-        y = select(m, -t, y);
-        m = x + c < F(0.0f);
-        t = x;
-        x = select(m, -c, x);
-        c = select(m, -t, c);
-        m = y + c < F(0.0f);
-        t = y;
-        y = select(m, -c, y);
-        c = select(m, -t, c);
-        z = Vec3<F>(x, y, c);
+      case iter::kSierpinskiFold:  // across x + y = 0, x + z = 0, y + z = 0
+        fold::reflectPair(z.x, z.y, 1.0f);
+        fold::reflectPair(z.x, z.z, 1.0f);
+        fold::reflectPair(z.y, z.z, 1.0f);
         break;
-      }
-      case iter::kOctahedralFold: {
-        F x = z.x, y = z.y, c = z.z, t;
-        MaskOf<F> m = x - y < F(0.0f);
-        t = x;
-        x = select(m, y, x);
-        y = select(m, t, y);
-        m = x + y < F(0.0f);
-        t = x;
-        x = select(m, -y, x);
-        y = select(m, -t, y);
-        m = x - c < F(0.0f);
-        t = x;
-        x = select(m, c, x);
-        c = select(m, t, c);
-        m = x + c < F(0.0f);
-        t = x;
-        x = select(m, -c, x);
-        c = select(m, -t, c);
-        z = Vec3<F>(x, y, c);
+      case iter::kOctahedralFold:  // across x = y, x = -y, x = z, x = -z
+        fold::reflectPair(z.x, z.y, -1.0f);
+        fold::reflectPair(z.x, z.y, 1.0f);
+        fold::reflectPair(z.x, z.z, -1.0f);
+        fold::reflectPair(z.x, z.z, 1.0f);
         break;
-      }
       case iter::kMandelbulb: {
         const float n = s[0];
         const F r = max(length(z), F(1e-30f));

@@ -12,6 +12,7 @@
 #pragma once
 
 #include "sdf/fractals/bound.h"
+#include "sdf/fractals/folds.h"
 #include "sdf/shape.h"
 
 namespace rm {
@@ -48,16 +49,7 @@ struct Menger {
       x = abs(x);
       y = abs(y);
       z = abs(z);
-      // Sort descending: x >= y >= z.
-      F t = min(x, y);
-      x = max(x, y);
-      y = t;
-      t = min(y, z);
-      y = max(y, z);
-      z = t;
-      t = min(x, y);
-      x = max(x, y);
-      y = t;
+      fold::sortDescending(x, y, z);
       x = fma(x, F(3.0f), F(-2.0f));
       y = fma(y, F(3.0f), F(-2.0f));
       z = fma(z, F(3.0f), F(-2.0f));
