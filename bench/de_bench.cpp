@@ -156,3 +156,28 @@ BENCHMARK_CAPTURE(BM_Fractal, julia / - / bounds / packet - coherent, "{julia: {
 // R + margin = 1.17), as along the first steps of rays that start away from the fractal.
 RM_FRACTAL_BENCH(mandelbulb / poly - wide, "{mandelbulb: {}}", 3.0f, true);
 RM_FRACTAL_BENCH(mandelbulb / trig - wide, "{mandelbulb: {}}", 3.0f, false);
+
+// Iteration programs (scene-file fractals) against the built-ins they write out, bounds off so
+// that both iterate at every point (issue 13: within 20 % of the built-in). Run:
+//   ./build/bench/raymarch_bench --benchmark_filter='program|builtin'
+#define RM_PROGRAM_BENCH(label, builtinObject, programObject, radius)                              \
+  BENCHMARK_CAPTURE(BM_Fractal, label / builtin / packet - coherent, builtinObject, radius, false, \
+                    false, true, true);                                                            \
+  BENCHMARK_CAPTURE(BM_Fractal, label / program / packet - coherent, programObject, radius, false, \
+                    false, true, true)
+RM_PROGRAM_BENCH(mandelbox, "{mandelbox: {iterations: 12}}",
+                 "{fractal: {iterations: 12, steps: [{box_fold: {}}, {sphere_fold: {}}, "
+                 "{scale: {factor: 2}}, {add_c: {}}]}}",
+                 4.0f);
+RM_PROGRAM_BENCH(
+    menger, "{menger: {iterations: 8}}",
+    "{fractal: {iterations: 8, bailout: 1e9, estimate: box, steps: [{menger_fold: {}}]}}", 1.2f);
+RM_PROGRAM_BENCH(mandelbulb, "{mandelbulb: {iterations: 22}}",
+                 "{fractal: {iterations: 22, bailout: 2.5, estimate: log, steps: [{mandelbulb: "
+                 "{power: 8}}, {add_c: {}}]}}",
+                 1.2f);
+RM_PROGRAM_BENCH(
+    julia, "{julia: {}}",
+    "{fractal: {iterations: 12, bailout: 4, estimate: log, steps: [{quaternion_square: "
+    "{}}, {julia_c: {c: [-0.291, -0.399, 0.339, 0.437]}}]}}",
+    1.2f);

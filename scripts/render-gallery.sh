@@ -21,6 +21,7 @@ gallery=(
   "depth_of_field 200"
   "mandelbox 240 --spp 4"
   "quaternion_julia 240 --spp 4"
+  "sierpinski_tetrahedron 240 --spp 4"
   "primitives 180 --spp 4"
   "csg 180 --spp 4"
   "repetition 180 --spp 4"

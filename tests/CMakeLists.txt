@@ -195,6 +195,10 @@ foreach(case set_values shorthands aspect_scale_preview progress_json stdin_stdo
   add_test(NAME CliBehaviour.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_behaviour.sh
            $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-behaviour ${case})
   set_tests_properties(CliBehaviour.${case} PROPERTIES TIMEOUT 60)
+  # Sanitizer builds render many times slower: the long cases render smaller frames there.
+  if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+    set_tests_properties(CliBehaviour.${case} PROPERTIES ENVIRONMENT "RM_SLOW_BUILD=1")
+  endif()
 endforeach()
 set_tests_properties(CliBehaviour.sequence_resume CliBehaviour.video_and_contact_sheet
                      PROPERTIES TIMEOUT 240)

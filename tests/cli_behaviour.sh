@@ -278,6 +278,9 @@ sequence_resume)
   # second run skips what was finished, leaves no temporary, and ends byte-identical.
   O=$SRC/examples/mandelbulb_orbit.yaml
   ARGS=(--frames 0-47:4 --width 120 --spp 4 --threads 1)  # about 40 ms a frame (release)
+  # Under the sanitizers (-O0) a frame is some 50 times slower: smaller frames, still slow enough
+  # for the kills below to land mid-sequence.
+  [ -z "${RM_SLOW_BUILD:-}" ] || ARGS=(--frames 0-47:4 --width 64 --spp 1 --threads 1)
   mkdir a b
   expect 0 "" "$R" render "$O" "${ARGS[@]}" -o a/f_%03d.png -q --stats-json a/stats.jsonl
   [ "$(ls a/f_*.png | wc -l)" = 12 ] || fail "expected 12 frames in a/"

@@ -2123,21 +2123,28 @@ TEST(IterationProgram, IterationRangesEveryAndRepeatApplyStepsWhereTheySay) {
   }
 }
 
-// The Mandelbox written as steps is the built-in Mandelbox within rounding (the built-in fuses
-// the fold's factor into one multiply-add, so chaotic points near the set part after a few ulps).
-TEST(IterationProgram, TheMandelboxAsStepsIsTheBuiltInWithinRounding) {
+// The Mandelbox written as steps is the built-in Mandelbox, bit for bit: the parser fuses its
+// sphere fold, scale and add_c into the built-in's multiply-add; with the built-in's cube as its
+// box_bound, the bounded estimate is the same too.
+TEST(IterationProgram, TheMandelboxAsStepsIsTheBuiltIn) {
   for (const char* scale : {"2", "-1.5"}) {
     SCOPED_TRACE(scale);
-    const auto builtIn = compileObject(
-        std::string("{mandelbox: {scale: ") + scale + ", iterations: 10}}", kNoBounds);
-    const auto steps = compileObject(
-        std::string("{fractal: {iterations: 10, bailout: 100, steps: [{box_fold: {limit: 1}}, "
-                    "{sphere_fold: {min_radius: 0.5, fixed_radius: 1}}, {scale: {factor: ") +
-            scale + "}}, {add_c: {}}]}}",
-        kNoBounds);
-    const std::vector<D3> pts = boxPoints(11, 3000, scale[0] == '2' ? 6.0 : 2.0);
-    EXPECT_GE(agreement(*builtIn, *steps, pts, 1e-4), 0.97);
-    EXPECT_GE(agreement(*builtIn, *steps, pts, 1e-2), 0.995);
+    const bool two = scale[0] == '2';
+    for (uint32_t features : {kNoBounds, static_cast<uint32_t>(rm::kFeatureAll)}) {
+      const auto builtIn = compileObject(
+          std::string("{mandelbox: {scale: ") + scale + ", iterations: 10}}", features);
+      const auto steps = compileObject(
+          std::string("{fractal: {iterations: 10, bailout: 100, box_bound: ") + (two ? "6" : "2") +
+              ", steps: [{box_fold: {limit: 1}}, {sphere_fold: {min_radius: 0.5, fixed_radius: "
+              "1}}, "
+              "{scale: {factor: " +
+              scale + "}}, {add_c: {}}]}}",
+          features);
+      int same = 0;
+      const std::vector<D3> pts = boxPoints(11, 3000, two ? 8.0 : 3.0);
+      for (const D3& p : pts) same += programDe(*builtIn, p) == programDe(*steps, p);
+      EXPECT_EQ(same, static_cast<int>(pts.size())) << "features " << features;
+    }
   }
   // The default program (no steps given) is the Mandelbox's.
   EXPECT_EQ(std::memcmp(compileObject("{fractal: {}}")->program.params,

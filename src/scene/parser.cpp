@@ -735,9 +735,25 @@ class SceneParser {
     for (size_t k = 0; k < steps.size(); ++k) {
       float* st = out.data() + kProgramHead + count * kStepFloats;
       programStep(steps[k], path + ".steps[" + std::to_string(k) + "]", st);
+      // A step and the constant added after it, over the same iterations, are one fused step:
+      // the power map and + k p (Mandelbulb), the quaternion square and + c (Julia set).
+      float* prev = st - kStepFloats;
+      const bool sameRange = count > 0 && prev[1] == 1.0f && st[1] == 1.0f && prev[2] == st[2] &&
+                             prev[3] == st[3] && prev[4] == st[4];
+      if (sameRange && st[0] == float(kAddC) && prev[0] == float(kMandelbulb)) {
+        prev[0] = float(kMandelbulbAddC);
+        prev[kStepParams + 1] = st[kStepParams];
+        std::fill(st, st + kStepFloats, 0.0f);
+        continue;
+      }
+      if (sameRange && st[0] == float(kJuliaC) && prev[0] == float(kQuaternionSquare)) {
+        prev[0] = float(kQuaternionJuliaC);
+        std::copy(st + kStepParams, st + kStepParams + 4, prev + kStepParams);
+        std::fill(st, st + kStepFloats, 0.0f);
+        continue;
+      }
       // A scale about the origin directly followed by add_c, over the same iterations, is one
       // fused step (z = s z + k p): the Mandelbox's form, a step fewer an iteration.
-      float* prev = st - kStepFloats;
       if (count > 0 && st[0] == float(kAddC) && prev[0] == float(kScale) && prev[1] == 1.0f &&
           st[1] == 1.0f && prev[2] == st[2] && prev[3] == st[3] && prev[4] == st[4] &&
           prev[kStepParams + 1] == 0.0f && prev[kStepParams + 2] == 0.0f &&
@@ -745,6 +761,16 @@ class SceneParser {
         prev[0] = float(kScaleAddC);
         prev[kStepParams + 1] = st[kStepParams];
         std::fill(st, st + kStepFloats, 0.0f);
+        // And a sphere fold just before it: the Mandelbox's whole iteration after the box fold.
+        float* before = prev - kStepFloats;
+        if (count > 1 && before[0] == float(kSphereFold) && before[1] == 1.0f &&
+            before[2] == prev[2] && before[3] == prev[3] && before[4] == prev[4]) {
+          before[0] = float(kSphereScaleAddC);
+          before[kStepParams + 3] = prev[kStepParams];
+          before[kStepParams + 4] = prev[kStepParams + 1];
+          std::fill(prev, prev + kStepFloats, 0.0f);
+          --count;
+        }
         continue;
       }
       ++count;

@@ -54,7 +54,12 @@ enum StepOp : int {
   kQuaternionSquare = 14,
   kScaleAddC = 15,  // p0: s, p1: k  (z = s z + k p in one rounding; the parser fuses a `scale`
                     // about the origin followed by `add_c` into it, as the Mandelbox does)
-  kStepOpCount = 16,
+  kSphereScaleAddC = 16,   // p0: min^2, p1: fixed^2, p2: fixed^2 / min^2, p3: s, p4: k: a
+                           // sphere_fold followed by that fused step (z = z f s + k p), as the
+                           // Mandelbox's iteration computes it
+  kMandelbulbAddC = 17,    // p0: power, p1: k: mandelbulb then add_c, fused
+  kQuaternionJuliaC = 18,  // p0..3: c: quaternion_square then julia_c, fused
+  kStepOpCount = 19,
 };
 
 enum Estimate : int { kLinear = 0, kLog = 1, kBox = 2, kSphere = 3 };
@@ -63,8 +68,8 @@ constexpr int kMaxSteps = 16;
 // A step: op, repeat, first, last, every, then 11 parameters.
 constexpr int kStepFloats = 16;
 constexpr int kStepParams = 5;  // where its parameters start
-// The program: estimate, step count, whether any step uses the fourth component (filled by
-// prepare()), a spare float, then kMaxSteps steps.
+// The program: estimate, step count, whether any step uses the fourth component and whether the
+// bound is a cube (both filled by prepare()), then kMaxSteps steps.
 constexpr int kProgramHead = 4;
 constexpr int kProgramFloats = kProgramHead + kMaxSteps * kStepFloats;
 
@@ -90,6 +95,13 @@ struct IterationProgram {
        0,
        "radius of a sphere about the origin holding the whole set (0: none); far from it the "
        "distance to the sphere is used, which is much cheaper"},
+      {"box_bound",
+       ParamType::Float,
+       {0.0f},
+       0.0f,
+       kNoMax,
+       0,
+       "instead: the half width of a cube about the origin holding the whole set (0: none)"},
   };
   // Extras: the program (encoded by the parser), then the bound (bound.h).
   static constexpr int kProgram = parsedFloats(kParams);
@@ -97,26 +109,57 @@ struct IterationProgram {
   static constexpr int kExtraParams = iter::kProgramFloats + kBoundParams;
   static constexpr bool kBoxBound = false;
 
+  // The same estimate with a cube bound (box_bound), for boundedDistance.
+  struct BoxBounded {
+    static constexpr bool kBoxBound = true;
+    template <bool kInfo, class F>
+    RM_HD static F estimate(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
+      return IterationProgram::estimate<kInfo>(p, prm, info);
+    }
+  };
+
   static void prepare(float* prm, uint32_t features) {
-    setBound<kBoxBound>(prm + kBound, prm[3] > 0.0f ? prm[3] : -1.0f, features);
     float* prog = prm + kProgram;
+    prog[3] = prm[4] > 0.0f ? 1.0f : 0.0f;  // a cube bound
+    if (prog[3] != 0.0f)
+      setBound<true>(prm + kBound, prm[4], features);
+    else
+      setBound<false>(prm + kBound, prm[3] > 0.0f ? prm[3] : -1.0f, features);
     bool w = false;
     for (int k = 0; k < static_cast<int>(prog[1]); ++k) {
       const float* st = prog + iter::kProgramHead + k * iter::kStepFloats;
       const int op = static_cast<int>(st[0]);
-      w = w || op == iter::kQuaternionSquare ||
+      w = w || op == iter::kQuaternionSquare || op == iter::kQuaternionJuliaC ||
           (op == iter::kJuliaC && st[iter::kStepParams + 3] != 0.0f);
     }
     prog[2] = w ? 1.0f : 0.0f;
   }
-  static float boundingRadius(const float* prm) { return boundRadius<kBoxBound>(prm + kBound); }
+  static float boundingRadius(const float* prm) {
+    return prm[kProgram + 3] != 0.0f ? boundRadius<true>(prm + kBound)
+                                     : boundRadius<false>(prm + kBound);
+  }
 
   template <bool kInfo, class F>
   RM_HD static F distance(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
+    if (prm[kProgram + 3] != 0.0f)
+      return boundedDistance<BoxBounded, kInfo>(p, prm, prm + kBound, info);
     return boundedDistance<IterationProgram, kInfo>(p, prm, prm + kBound, info);
   }
 
   // One step on the orbit (z, w) and its derivative dr, for the point p.
+  // The Mandelbulb's power map z^n in spherical coordinates (the trig form, any real n), and
+  // r^(n-1) for the derivative.
+  template <class F>
+  RM_HD RM_INLINE static Vec3<F> powerMap(const Vec3<F>& z, float n, F& rn1) {
+    const F r = max(length(z), F(1e-30f));
+    const F theta = acos(clamp(z.z / r, F(-1.0f), F(1.0f))) * F(n);
+    const F phi = atan2(z.y, z.x) * F(n);
+    rn1 = pow(r, F(n - 1.0f));
+    const F rn = rn1 * r;
+    const F st = sin(theta);
+    return Vec3<F>(rn * st * cos(phi), rn * st * sin(phi), rn * cos(theta));
+  }
+
   // kW: the orbit has a fourth component (a quaternion step); without, w stays 0 and is skipped.
   template <bool kW, class F>
   RM_HD RM_INLINE static void step(int op, const float* s, Vec3<F>& z, F& w, F& dr,
@@ -185,15 +228,26 @@ struct IterationProgram {
         fold::reflectPair(z.x, z.z, 1.0f);
         break;
       case iter::kMandelbulb: {
-        const float n = s[0];
-        const F r = max(length(z), F(1e-30f));
-        const F theta = acos(clamp(z.z / r, F(-1.0f), F(1.0f))) * F(n);
-        const F phi = atan2(z.y, z.x) * F(n);
-        const F rn1 = pow(r, F(n - 1.0f));
-        dr = rn1 * dr * F(n);
-        const F rn = rn1 * r;
-        const F st = sin(theta);
-        z = Vec3<F>(rn * st * cos(phi), rn * st * sin(phi), rn * cos(theta));
+        F rn1;
+        z = powerMap(z, s[0], rn1);
+        dr = rn1 * dr * F(s[0]);
+        break;
+      }
+      case iter::kMandelbulbAddC: {
+        F rn1;
+        const Vec3<F> m = powerMap(z, s[0], rn1);
+        dr = fma(rn1 * dr, F(s[0]), F(::fabsf(s[1])));
+        z = fma(p, F(s[1]), m);
+        break;
+      }
+      case iter::kQuaternionJuliaC: {
+        const F a = z.x, b = z.y, c = z.z, d = w;
+        const F q = sqrt(fma(a, a, fma(b, b, fma(c, c, d * d))));
+        dr = dr * q * F(2.0f);
+        const F two_a = a * F(2.0f);
+        z = Vec3<F>(fnma(b, b, fnma(c, c, fnma(d, d, a * a))) + F(s[0]), fma(two_a, b, F(s[1])),
+                    fma(two_a, c, F(s[2])));
+        w = fma(two_a, d, F(s[3]));
         break;
       }
       case iter::kAddC:
@@ -205,6 +259,15 @@ struct IterationProgram {
         if (kW) w = w * F(s[0]);
         dr = fma(dr, F(::fabsf(s[0])), F(::fabsf(s[1])));
         break;
+      case iter::kSphereScaleAddC: {
+        const F r2 = kW ? fma(w, w, dot(z, z)) : dot(z, z);
+        const F f = select(r2 < F(s[0]), F(s[2]),
+                           select(r2 < F(s[1]), F(s[1]) / max(r2, F(1e-30f)), F(1.0f)));
+        z = fma(z, f * F(s[3]), p * F(s[4]));
+        if (kW) w = w * (f * F(s[3]));
+        dr = fma(dr * f, F(::fabsf(s[3])), F(::fabsf(s[4])));
+        break;
+      }
       case iter::kJuliaC:
         z = z + Vec3<F>(F(s[0]), F(s[1]), F(s[2]));
         if (kW) w = w + F(s[3]);
@@ -225,11 +288,15 @@ struct IterationProgram {
 
   template <bool kInfo, class F>
   RM_HD static F estimate(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
-    return prm[kProgram + 2] != 0.0f ? iterate<kInfo, true>(p, prm, info)
-                                     : iterate<kInfo, false>(p, prm, info);
+    // bailout at its largest (1e9): no escape test, every point runs every iteration.
+    if (prm[1] >= kNoMax)
+      return prm[kProgram + 2] != 0.0f ? iterate<kInfo, true, false>(p, prm, info)
+                                       : iterate<kInfo, false, false>(p, prm, info);
+    return prm[kProgram + 2] != 0.0f ? iterate<kInfo, true, true>(p, prm, info)
+                                     : iterate<kInfo, false, true>(p, prm, info);
   }
 
-  template <bool kInfo, bool kW, class F>
+  template <bool kInfo, bool kW, bool kEscape, class F>
   RM_HD static F iterate(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
     const int iterations = static_cast<int>(prm[0]);
     const F bailout2(prm[1] * prm[1]);
@@ -259,6 +326,14 @@ struct IterationProgram {
           continue;
         const float* sp = prog + iter::kProgramHead + k * iter::kStepFloats + iter::kStepParams;
         for (int r = 0; r < repeat[k]; ++r) step<kW>(op[k], sp, zn, wn, drn, p);
+      }
+      if constexpr (!kEscape) {
+        z = zn, w = wn, dr = drn;
+        if (kInfo) {
+          trap = min(trap, kW ? fma(w, w, dot(z, z)) : dot(z, z));
+          count = count + F(1.0f);
+        }
+        continue;
       }
       z = select(active, zn, z);
       if (kW) w = select(active, wn, w);
