@@ -16,8 +16,8 @@
 // (d(z + k p)/dp). The orbit stops when |z|^2 + w^2 exceeds bailout^2. The estimate, `estimate:`,
 //   linear:  |z| / |dr|               (Mandelbox-type; Hart et al.'s linear estimate for IFS)
 //   log:     0.5 log|z| |z| / |dr|    (Mandelbulb and Julia sets; Hart, Sandin and Kauffman)
-//   box:     d_box(z, size) / |dr|    (Menger-type: the distance to the unit-cube seed, scaled)
-//   sphere:  (|z| - size) / |dr|      (sphere-seeded IFS, Apollonian-type)
+//   box:     d_box(z, size) / |dr|    (Menger-type: the distance to the unit cube it starts from,
+//   scaled) sphere:  (|z| - size) / |dr|      (sphere-seeded IFS, Apollonian-type)
 // These are the analytic estimates where the steps are conformal maps with known scale; for any
 // other mix they are heuristics, as in every fractal renderer (lower render.step_factor if a
 // render shows holes).
@@ -86,7 +86,7 @@ struct IterationProgram {
        0.0f,
        kNoMax,
        kExclusiveMin,
-       "the seed's size for the box and sphere estimates (half width, radius)"},
+       "the starting shape's size for the box and sphere estimates (half width, radius)"},
       {"bound",
        ParamType::Float,
        {0.0f},
@@ -316,8 +316,7 @@ struct IterationProgram {
     }
     Vec3<F> z = p;
     F w(0.0f), dr(1.0f);
-    F trap(1e30f), count(0.0f);
-    MaskOf<F> active = F(0.0f) == F(0.0f);
+    fold::Escape<kInfo, F> orbit;
     for (int i = 1; i <= iterations; ++i) {
       Vec3<F> zn = z;
       F wn = w, drn = dr;
@@ -330,26 +329,17 @@ struct IterationProgram {
       if constexpr (!kEscape) {
         z = zn, w = wn, dr = drn;
         if (kInfo) {
-          trap = min(trap, kW ? fma(w, w, dot(z, z)) : dot(z, z));
-          count = count + F(1.0f);
+          orbit.trap = min(orbit.trap, kW ? fma(w, w, dot(z, z)) : dot(z, z));
+          orbit.count = orbit.count + F(1.0f);
         }
         continue;
       }
-      z = select(active, zn, z);
-      if (kW) w = select(active, wn, w);
-      dr = select(active, drn, dr);
-      const F m = kW ? fma(w, w, dot(z, z)) : dot(z, z);
-      if (kInfo) {
-        trap = select(active, min(trap, m), trap);
-        count = select(active, count + F(1.0f), count);
-      }
-      active = active & (m <= bailout2);
-      if (none(active)) break;
+      z = select(orbit.active, zn, z);
+      if (kW) w = select(orbit.active, wn, w);
+      dr = select(orbit.active, drn, dr);
+      if (!orbit.next(kW ? fma(w, w, dot(z, z)) : dot(z, z), bailout2)) break;
     }
-    if (kInfo) {
-      info.trap = sqrt(trap);
-      info.iterations = count;
-    }
+    orbit.report(info);
     const F adr = max(abs(dr), F(1e-30f));
     switch (mode) {
       case iter::kLog: {

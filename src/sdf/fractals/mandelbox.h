@@ -33,6 +33,7 @@
 #include <math.h>
 
 #include "sdf/fractals/bound.h"
+#include "sdf/fractals/folds.h"
 #include "sdf/shape.h"
 
 namespace rm {
@@ -114,8 +115,7 @@ struct Mandelbox {
     const F bailout2(prm[5] * prm[5]);
     Vec3<F> z = p;
     F dr(1.0f);
-    F trap(1e30f), count(0.0f);
-    MaskOf<F> active = F(0.0f) == F(0.0f);
+    fold::Escape<kInfo, F> orbit;
     for (int i = 0; i < iterations; ++i) {
       Vec3<F> zn(fms(clamp(z.x, -limit, limit), F(2.0f), z.x),
                  fms(clamp(z.y, -limit, limit), F(2.0f), z.y),
@@ -125,20 +125,11 @@ struct Mandelbox {
                          select(r2 < F(fixedR2), F(fixedR2) / max(r2, F(1e-30f)), F(1.0f)));
       zn = fma(zn, f * F(scale), p);
       const F drn = fma(dr * f, F(::fabsf(scale)), F(1.0f));
-      z = select(active, zn, z);
-      dr = select(active, drn, dr);
-      const F m = dot(z, z);
-      if (kInfo) {
-        trap = select(active, min(trap, m), trap);
-        count = select(active, count + F(1.0f), count);
-      }
-      active = active & (m <= bailout2);
-      if (none(active)) break;
+      z = select(orbit.active, zn, z);
+      dr = select(orbit.active, drn, dr);
+      if (!orbit.next(dot(z, z), bailout2)) break;
     }
-    if (kInfo) {
-      info.trap = sqrt(trap);
-      info.iterations = count;
-    }
+    orbit.report(info);
     return length(z) / abs(dr);
   }
 };
