@@ -337,7 +337,7 @@ TEST(ParserDefaults, EveryShapeParameterCanBeGiven) {
       if (count > 1) params += "[";
       for (int k = 0; k < count; ++k) {
         float v = p.def[k] + (p.type == rm::ParamType::Int ? 1.0f : 0.25f);
-        if (v > p.maxValue) v = p.def[k] - 1.0f;
+        if (v > p.maxValue) v = p.def[k] - (p.type == rm::ParamType::Int ? 1.0f : 0.25f);
         std::ostringstream s;
         s << v;
         params += (k ? ", " : "") + s.str();

@@ -24,6 +24,7 @@
 #endif
 #include "core/simd_lanes.h"
 #include "render/march.h"
+#include "scene/fractal_library.h"
 #include "scene/scene.h"
 #include "sdf/evaluate.h"
 
@@ -2098,6 +2099,16 @@ double agreement(const rm::CompiledScene& a, const rm::CompiledScene& b, const s
   return static_cast<double>(ok) / static_cast<double>(n);
 }
 
+// The error a node's compilation raises ("(accepted)" when none).
+std::string sceneError(const std::string& node) {
+  try {
+    compileObject(node);
+  } catch (const rm::SceneError& e) {
+    return std::string(e.what());
+  }
+  return std::string("(accepted)");
+}
+
 // Ranges, `every` and `repeat` against closed forms: with scale-2 steps and the sphere estimate
 // (|z| - size) / dr, a program that scales k times in all gives |p| - 1 / 2^k.
 TEST(IterationProgram, IterationRangesEveryAndRepeatApplyStepsWhereTheySay) {
@@ -2201,31 +2212,175 @@ TEST(IterationProgram, TheMandelbulbAndJuliaSetAsStepsAreTheBuiltInsWithinRoundi
 }
 
 TEST(IterationProgram, BadStepsAreRefusedWithTheirPlace) {
-  auto message = [](const std::string& node) {
-    try {
-      compileObject(node);
-    } catch (const rm::SceneError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(accepted)");
-  };
   EXPECT_NE(
-      message("{fractal: {steps: [{spin: {}}]}}")
+      sceneError("{fractal: {steps: [{spin: {}}]}}")
           .find("object.fractal.steps[0]: expected a step kind, one of: box_fold, sphere_fold"),
       std::string::npos);
-  EXPECT_NE(message("{fractal: {steps: [{box_fold: {limit: -1}}]}}")
+  EXPECT_NE(sceneError("{fractal: {steps: [{box_fold: {limit: -1}}]}}")
                 .find("object.fractal.steps[0].box_fold.limit: expected a number greater than 0"),
             std::string::npos);
-  EXPECT_NE(message("{fractal: {steps: [{box_fold: {size: 1}}]}}").find("size"), std::string::npos);
-  EXPECT_NE(message("{fractal: {steps: [{scale: {}, iterations: [3, 2]}]}}").find("first <= last"),
+  EXPECT_NE(sceneError("{fractal: {steps: [{box_fold: {size: 1}}]}}").find("size"),
             std::string::npos);
-  EXPECT_NE(message("{fractal: {steps: []}}").find("expected a list of steps"), std::string::npos);
   EXPECT_NE(
-      message("{fractal: {estimate: cubic}}").find("expected one of linear, log, box, sphere"),
+      sceneError("{fractal: {steps: [{scale: {}, iterations: [3, 2]}]}}").find("first <= last"),
       std::string::npos);
+  EXPECT_NE(sceneError("{fractal: {steps: []}}").find("expected a list of steps"),
+            std::string::npos);
+  EXPECT_NE(sceneError("{fractal: {estimate: cubic}}")
+                .find("expected one of linear, log, box, sphere, kleinian, plane"),
+            std::string::npos);
   std::string many = "{fractal: {steps: [";
   for (int i = 0; i < 17; ++i) many += std::string(i ? ", " : "") + "{abs_fold: {}}";
-  EXPECT_NE(message(many + "]}}").find("at most 16 steps"), std::string::npos);
+  EXPECT_NE(sceneError(many + "]}}").find("at most 16 steps"), std::string::npos);
+}
+
+// The steps invert, mod_fold and box_fold (one limit per axis) and the kleinian and plane
+// estimates against closed forms, one iteration at a point.
+TEST(IterationProgram, NewStepsAndEstimatesMatchClosedForms) {
+  const D3 p = f32(D3{0.3, -0.7, 0.4});
+  const double r = len(p);
+  auto de = [&](const std::string& fractal, D3 at) {
+    return programDe(*compileObject("{fractal: {iterations: 1, bailout: 1e9, " + fractal + "}}"),
+                     at);
+  };
+  // invert: z = p R^2 / |p|^2, dr = R^2 / |p|^2; (|z| - size) / dr = |p| - size |p|^2 / R^2.
+  EXPECT_NEAR(de("estimate: sphere, size: 0.5, steps: [{invert: {radius: 1.5}}]", p),
+              r - 0.5 * r * r / 2.25, 1e-6);
+  // mod_fold: z wrapped into [-1, 1) for period 2; one axis left alone with period 0.
+  const D3 q = f32(D3{2.3, -0.7, 4.9});
+  EXPECT_NEAR(de("estimate: sphere, size: 0.1, steps: [{mod_fold: {period: 2}}]", q),
+              len(D3{0.3, -0.7, 0.9}) - 0.1, 1e-5);
+  EXPECT_NEAR(de("estimate: sphere, size: 0.1, steps: [{mod_fold: {period: [2, 0, 4]}}]", q),
+              len(D3{0.3, -0.7, 0.9}) - 0.1, 1e-5);
+  // box_fold per axis: 2 clamp(z, -l, l) - z with l = (0.5, 1, 2) at (0.8, 1.5, -3).
+  EXPECT_NEAR(
+      de("estimate: linear, steps: [{box_fold: {limit: [0.5, 1, 2]}}]", f32(D3{0.8, 1.5, -3.0})),
+      len(D3{0.2, 0.5, -1.0}), 1e-6);
+  // plane: |z.z| / dr, times factor; kleinian: max(rho - size, |rho z.z| / |z|).
+  EXPECT_NEAR(de("estimate: plane, factor: 0.25, steps: [{translate: {}}]", p), 0.25 * 0.4, 1e-7);
+  const double rho = std::sqrt(p.x * p.x + p.y * p.y);
+  EXPECT_NEAR(de("estimate: kleinian, size: 0.9, steps: [{translate: {}}]", p),
+              std::max(rho - 0.9, std::fabs(rho * p.z) / r), 1e-6);
+  EXPECT_NEAR(de("estimate: kleinian, size: 0.5, steps: [{translate: {}}]", p),
+              std::max(rho - 0.5, std::fabs(rho * p.z) / r), 1e-6);
+}
+
+// A quaternion program without add_c carries dr squared; the same program with a zero add_c (dr
+// carried as itself) gives the same estimate within rounding. Scale and sphere-fold factors are
+// squared too.
+TEST(IterationProgram, TheSquaredDerivativeIsTheDerivative) {
+  const std::string steps =
+      "{quaternion_square: {}}, {julia_c: {c: [-0.2, 0.6, 0.2, 0.1]}}, {scale: {factor: 1.1}}, "
+      "{sphere_fold: {min_radius: 0.3, fixed_radius: 0.8}}";
+  const auto squared = compileObject(
+      "{fractal: {iterations: 8, bailout: 4, estimate: log, steps: [" + steps + "]}}", kNoBounds);
+  const auto plain = compileObject("{fractal: {iterations: 8, bailout: 4, estimate: log, steps: [" +
+                                       steps + ", {add_c: {scale: 0}}]}}",
+                                   kNoBounds);
+  const std::vector<D3> pts = boxPoints(14, 2000, 1.5);
+  EXPECT_GE(agreement(*squared, *plain, pts, 1e-4, 0.02), 0.99);
+  EXPECT_GE(agreement(*squared, *plain, pts, 1e-2), 0.9);
+}
+
+// The loops with their steps fixed at compile time (one or two steps every iteration) give the
+// interpreting loop's results bit for bit: the same program with one iteration more that runs no
+// step (a range that stops before it) takes the interpreting loop.
+TEST(IterationProgram, FixedLoopsAreTheInterpretingLoop) {
+  const struct {
+    const char* head;
+    const char* steps;
+    double half;
+  } cases[] = {
+      {"bailout: 1e9, estimate: box", "{menger_fold: {scale: 3}, iterations: [1, 6]}", 1.2},
+      {"bailout: 4, estimate: log",
+       "{mandelbulb: {power: 8}, iterations: [1, 6]}, {add_c: {}, "
+       "iterations: [1, 6]}",
+       1.2},
+      {"bailout: 100, estimate: linear",
+       "{box_fold: {}, iterations: [1, 6]}, {sphere_fold: {}, iterations: [1, 6]}, {scale: "
+       "{factor: 2}, iterations: [1, 6]}, {add_c: {}, iterations: [1, 6]}",
+       6.0},
+      {"bailout: 4, estimate: log",
+       "{quaternion_square: {}, iterations: [1, 6]}, {julia_c: {c: [-0.291, -0.399, 0.339, "
+       "0.437]}, iterations: [1, 6]}",
+       1.2},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.steps);
+    const auto fixed = compileObject(
+        std::string("{fractal: {iterations: 6, ") + c.head + ", steps: [" + c.steps + "]}}",
+        kNoBounds);
+    const auto general = compileObject(
+        std::string("{fractal: {iterations: 7, ") + c.head + ", steps: [" + c.steps + "]}}",
+        kNoBounds);
+    int same = 0;
+    const std::vector<D3> pts = boxPoints(15, 1000, c.half);
+    for (const D3& p : pts) same += programDe(*fixed, p) == programDe(*general, p);
+    EXPECT_EQ(same, static_cast<int>(pts.size()));
+  }
+}
+
+// The named formulas (fractal: {formula: NAME}): every one compiles, gives finite estimates with
+// the same value in packets as alone, and the built-ins' formulas are the built-ins.
+TEST(FractalFormulas, EveryFormulaCompilesAndEstimatesFinitely) {
+  const auto& all = rm::fractalFormulas();
+  EXPECT_GE(all.size(), 15u);
+  for (const rm::FractalFormula& f : all) {
+    SCOPED_TRACE(f.name);
+    EXPECT_GT(std::strlen(f.description), 10u);
+    EXPECT_GT(std::strlen(f.source), 10u);
+    const auto s = compileObject(std::string("{fractal: {formula: ") + f.name + "}}");
+    int finite = 0, inside = 0;
+    const std::vector<D3> pts = boxPoints(16, 500, 2.0);
+    for (const D3& p : pts) {
+      const float d = programDe(*s, p);
+      finite += std::isfinite(d);
+      inside += d < 0.05f;
+    }
+    EXPECT_EQ(finite, static_cast<int>(pts.size()));
+    EXPECT_GT(inside, 0) << "no point near the set in [-2, 2]^3";
+  }
+}
+
+TEST(FractalFormulas, BuiltInsFormulasAreTheBuiltIns) {
+  const std::vector<D3> pts = boxPoints(17, 2000, 1.4);
+  int same = 0;
+  const auto box = compileObject("{mandelbox: {scale: 2, iterations: 16}}");
+  const auto boxF = compileObject("{fractal: {formula: mandelbox}}");
+  const std::vector<D3> wide = boxPoints(18, 2000, 7.0);
+  for (const D3& p : wide) same += programDe(*box, p) == programDe(*boxF, p);
+  EXPECT_EQ(same, static_cast<int>(wide.size()));
+  const auto menger = compileObject("{menger: {iterations: 6}}", kNoBounds);
+  const auto mengerF = compileObject("{fractal: {formula: menger}}", kNoBounds);
+  EXPECT_GE(agreement(*menger, *mengerF, pts, 1e-6), 1.0);
+  const auto bulb =
+      compileObject("{mandelbulb: {power: 8, iterations: 12, bailout: 4}}", kTrigNoBounds);
+  const auto bulbF = compileObject("{fractal: {formula: mandelbulb}}", kTrigNoBounds);
+  EXPECT_GE(agreement(*bulb, *bulbF, pts, 1e-4, 0.02), 0.99);
+  const auto julia = compileObject("{julia: {}}", kNoBounds);
+  const auto juliaF = compileObject("{fractal: {formula: quaternion_julia}}", kNoBounds);
+  EXPECT_GE(agreement(*julia, *juliaF, pts, 1e-4, 0.02), 0.99);
+}
+
+TEST(FractalFormulas, KeysBesideTheFormulaReplaceItsOwn) {
+  const std::vector<D3> pts = boxPoints(19, 500, 3.0);
+  const auto a = compileObject("{fractal: {formula: mandelbox, iterations: 9, bound: 7}}");
+  const auto b = compileObject(
+      "{fractal: {iterations: 9, bound: 7, steps: [{box_fold: {limit: 1}}, {sphere_fold: "
+      "{min_radius: 0.5, fixed_radius: 1}}, {scale: {factor: 2}}, {add_c: {}}]}}");
+  int same = 0;
+  for (const D3& p : pts) same += programDe(*a, p) == programDe(*b, p);
+  EXPECT_EQ(same, static_cast<int>(pts.size()));
+  const std::string unknown = sceneError("{fractal: {formula: mandelblub}}");
+  EXPECT_NE(unknown.find("object.fractal.formula: expected a formula name, one of: mandelbox"),
+            std::string::npos)
+      << unknown;
+  EXPECT_NE(unknown.find("apollonian"), std::string::npos);
+  const std::string key = sceneError("{fractal: {formula: apollonian, colour: 1}}");
+  EXPECT_NE(key.find("unknown key 'colour' in object.fractal"), std::string::npos) << key;
+  EXPECT_NE(key.find(":2:"), std::string::npos) << key;  // its line in the file
+  EXPECT_NE(sceneError("{fractal: {formula: apollonian, iterations: 0}}").find("iterations"),
+            std::string::npos);
 }
 
 }  // namespace iteration_programs

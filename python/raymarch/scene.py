@@ -251,7 +251,7 @@ def _shape_factory(spec):
         out = {}
         for k, v in given.items():
             p = known.get(k)
-            if name == "fractal" and k in ("steps", "estimate"):  # an iteration program's
+            if name == "fractal" and k in ("steps", "estimate", "formula"):  # a program's
                 out[k] = [_plain(x) for x in v] if k == "steps" else v
                 continue
             if p is None:
@@ -290,7 +290,8 @@ SHAPES = {s["name"]: _shape_factory(s) for s in _core.shapes()}
 if "fractal" in SHAPES:
     SHAPES["fractal"].__doc__ += """
   steps (list): the iteration program, one step() a step (docs/scene-format.md, fractal)
-  estimate (str): linear, log, box or sphere
+  estimate (str): linear, log, box, sphere, kleinian or plane
+  formula (str): a named formula to start from (raymarch info --formulas), e.g. "apollonian"
 
     rm.fractal(steps=[rm.step("box_fold", limit=1), rm.step("sphere_fold"),
                       rm.step("scale", factor=2), rm.step("add_c")], iterations=16)

@@ -6,6 +6,7 @@
 
 #include "backends/backends.h"
 #include "backends/cuda/cuda_device.h"
+#include "scene/fractal_library.h"
 
 namespace rm::cli {
 namespace {
@@ -20,10 +21,18 @@ std::string cudaVersion(int v) {
 CLI::App* InfoCommand::add(CLI::App& app) {
   app_ = app.add_subcommand(
       "info", "Show the CPU, the CUDA devices and driver, and which backends can run here");
+  app_->add_flag("--formulas", formulas_,
+                 "List the named fractal formulas (fractal: {formula: NAME}) instead");
   return app_;
 }
 
 int InfoCommand::run() {
+  if (formulas_) {
+    std::printf("Named fractal formulas (scene files: fractal: {formula: NAME}):\n");
+    for (const FractalFormula& f : fractalFormulas())
+      std::printf("  %-24s %s\n  %-24s (%s)\n", f.name, f.description, "", f.source);
+    return 0;
+  }
   std::printf("raymarch %s\n\n", RAYMARCH_VERSION);
   const CpuInfo cpu = cpuInfo();
   std::printf("CPU      %s\n", cpu.model.empty() ? "(model unknown)" : cpu.model.c_str());

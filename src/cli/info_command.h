@@ -1,5 +1,6 @@
 // `raymarch info`: what this machine and build can render with: the CPU and its SIMD width, the
-// CUDA runtime, driver and devices, and which backends are available (and why not).
+// CUDA runtime, driver and devices, and which backends are available (and why not); with
+// --formulas, the named fractal formulas.
 #pragma once
 
 namespace CLI {
@@ -15,6 +16,7 @@ class InfoCommand {
 
  private:
   CLI::App* app_ = nullptr;
+  bool formulas_ = false;
 };
 
 }  // namespace rm::cli

@@ -48,6 +48,13 @@ void FilmRegion::merge(const FilmRegion& other) {
     for (int x = r.x0; x < r.x1; ++x) mergePixel(at(x, y), other.at(x, y));
 }
 
+#if defined(__GNUC__) && !defined(__clang__)
+// GCC 12 at -O3 -march=native (seen on an AMD EPYC with AVX-512) vectorizes this loop without the
+// colour's rounding to float (its value then differs from resolvePixel's, and the packed film takes
+// 8 bytes a channel): measured in ClusterProtocol.CollapsedFilmsWriteTheSamePng. Scalar code
+// rounds.
+__attribute__((optimize("no-tree-vectorize")))
+#endif
 void FilmRegion::collapseSamples() {
   for (FilmPixel& p : pixels_) p = collapsedPixel(p);
 }

@@ -16,6 +16,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "anim/interpolate.h"
+#include "scene/fractal_library.h"
 #include "scene/scene.h"
 #include "sdf/shape_table.h"
 
@@ -677,9 +678,11 @@ class SceneParser {
     if (const ShapeEntry* shape = findShape(kind.c_str())) {
       out.kind = SceneNode::Kind::Shape;
       out.op = shape->op;
-      MapReader p(r_, kindValue, path);
+      const YAML::Node value =
+          shape->op == Op::IterationProgram ? withFormula(*shape, kindValue, path) : kindValue;
+      MapReader p(r_, value, path);
       for (int i = 0; i < shape->paramCount; ++i) param(p, shape->params[i], path, out.params);
-      if (shape->op == Op::IterationProgram) out.extra = iterationProgram(p, kindValue, path);
+      if (shape->op == Op::IterationProgram) out.extra = iterationProgram(p, path);
       p.finish();
       const std::string problem = shape->check(out.params.data());
       if (!problem.empty()) r_.fail(kindValue, path + ": " + problem);
@@ -703,16 +706,57 @@ class SceneParser {
     return out;
   }
 
+  // A `fractal` with `formula: NAME`: the named formula's keys (src/scene/fractal_library.cpp),
+  // with those given beside `formula` in their place (`bound` and `box_bound` replace each
+  // other). Errors about the formula's own keys name it.
+  YAML::Node withFormula(const ShapeEntry& shape, const YAML::Node& n, const std::string& path) {
+    if (!n.IsMap()) return n;
+    MapReader check(r_, n, path);  // rejects a key given twice
+    auto name = check.get("formula");
+    if (!name) return n;
+    r_.plain(*name, path + ".formula");
+    const std::string id = name->IsScalar() ? name->Scalar() : std::string();
+    const FractalFormula* f = findFractalFormula(id);
+    if (f == nullptr) {
+      std::string list;
+      for (const auto& e : fractalFormulas())
+        list += (list.empty() ? "" : ", ") + std::string(e.name);
+      r_.fail(*name, path + ".formula: expected a formula name, one of: " + list + "; got " +
+                         Reader::show(*name));
+    }
+    YAML::Node merged = YAML::Load(f->yaml);
+    r_.noteEdited(merged, "the built-in formula '" + id + "'");
+    std::vector<std::string> known = {"formula", "estimate", "steps"};
+    for (int i = 0; i < shape.paramCount; ++i) known.emplace_back(shape.params[i].name);
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string key = r_.key(it->first, path);
+      if (key == "formula") continue;
+      if (std::find(known.begin(), known.end(), key) == known.end()) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        r_.fail(it->first, "unknown key '" + key + "' in " + path + "; expected one of: " + list);
+      }
+      if (key == "bound" || key == "box_bound") {
+        merged.remove("bound");
+        merged.remove("box_bound");
+      }
+      merged[key] = it->second;
+    }
+    return merged;
+  }
+
   // An iteration program (`fractal`): its estimate and its steps, encoded as
   // src/sdf/fractals/iteration_program.h reads them. Without `steps`, the Mandelbox's.
-  std::vector<float> iterationProgram(MapReader& m, const YAML::Node& node,
-                                      const std::string& path) {
+  std::vector<float> iterationProgram(MapReader& m, const std::string& path) {
     using namespace iter;
     std::vector<float> out(kProgramFloats, 0.0f);
     out[0] = kLinear;
     if (auto v = m.get("estimate")) {
-      const std::string e = r_.word(*v, path + ".estimate", {"linear", "log", "box", "sphere"});
-      out[0] = e == "log" ? kLog : e == "box" ? kBox : e == "sphere" ? kSphere : kLinear;
+      static const std::vector<std::string> kEstimates = {"linear", "log",      "box",
+                                                          "sphere", "kleinian", "plane"};
+      const std::string e = r_.word(*v, path + ".estimate", kEstimates);
+      for (size_t i = 0; i < kEstimates.size(); ++i)
+        if (e == kEstimates[i]) out[0] = static_cast<float>(i);
     }
     auto list = m.get("steps");
     YAML::Node steps;
@@ -730,7 +774,6 @@ class SceneParser {
     } else {
       steps = YAML::Load("[{box_fold: {}}, {sphere_fold: {}}, {scale: {factor: 2}}, {add_c: {}}]");
     }
-    (void)node;
     int count = 0;
     for (size_t k = 0; k < steps.size(); ++k) {
       float* st = out.data() + kProgramHead + count * kStepFloats;
@@ -795,7 +838,9 @@ class SceneParser {
         {"mandelbulb", kMandelbulb},
         {"add_c", kAddC},
         {"julia_c", kJuliaC},
-        {"quaternion_square", kQuaternionSquare}};
+        {"quaternion_square", kQuaternionSquare},
+        {"invert", kInvert},
+        {"mod_fold", kModFold}};
     if (!n.IsMap())
       r_.fail(n, what + ": expected a step (a map such as {box_fold: {limit: 1}}), got " +
                      Reader::show(n));
@@ -849,9 +894,32 @@ class SceneParser {
       return v ? r_.vec3(*v, at + "." + key) : def;
     };
     switch (op) {
-      case kBoxFold:
-        q[0] = num("limit", 1.0f, 0.0f, kNoMax, true);
+      case kBoxFold: {  // one limit, or one per axis
+        auto v = p.get("limit");
+        if (v && v->IsSequence()) {
+          const auto l = r_.vector(*v, at + ".limit", 3, 0.0f, kNoMax, true);
+          q[0] = l[0], q[1] = l[1], q[2] = l[2];
+        } else {
+          q[0] = q[1] = q[2] = v ? r_.number(*v, at + ".limit", 0.0f, kNoMax, true) : 1.0f;
+        }
         break;
+      }
+      case kInvert: {
+        const float r = num("radius", 1.0f, 0.0f, 1e3f, true);
+        q[0] = r * r;
+        break;
+      }
+      case kModFold: {  // one period, or one per axis (0: that axis left alone)
+        auto v = p.get("period");
+        if (v && v->IsSequence()) {
+          const auto l = r_.vector(*v, at + ".period", 3, 0.0f, kNoMax);
+          q[0] = l[0], q[1] = l[1], q[2] = l[2];
+        } else {
+          q[0] = q[1] = q[2] = v ? r_.number(*v, at + ".period", 0.0f, kNoMax, true) : 2.0f;
+        }
+        for (int i = 0; i < 3; ++i) q[3 + i] = q[i] > 0.0f ? 1.0f / q[i] : 0.0f;
+        break;
+      }
       case kSphereFold: {
         const float mn = num("min_radius", 0.5f, 0.0f, kNoMax, true);
         const float fx = num("fixed_radius", 1.0f, 0.0f, kNoMax, true);
@@ -909,6 +977,7 @@ class SceneParser {
         const float f = num("scale", 3.0f, 1.0f, 100.0f, true);
         const Vec3f o = vec("offset", Vec3f(1.0f));
         q[0] = f, q[1] = (f - 1.0f) * o.x, q[2] = (f - 1.0f) * o.y, q[3] = (f - 1.0f) * o.z;
+        q[4] = -0.5f * q[3];
         break;
       }
       case kMandelbulb:

@@ -27,6 +27,7 @@
 
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "sdf/fractals/bound.h"
 #include "sdf/fractals/folds.h"
@@ -38,14 +39,14 @@ namespace iter {
 
 enum StepOp : int {
   kNone = 0,
-  kBoxFold = 1,          // p0: limit
+  kBoxFold = 1,          // p0..2: limit per axis
   kSphereFold = 2,       // p0: min_radius^2, p1: fixed_radius^2, p2: fixed^2 / min^2
   kAbsFold = 3,          // p0..2: 1 for each axis folded
   kPlaneFold = 4,        // p0..2: unit normal, p3: offset (z reflected where dot(z, n) < offset)
   kRotate = 5,           // p0..8: the 3x3 matrix, row-major (z = M z)
   kScale = 6,            // p0: s, p1..3: (s - 1) c  (z = s z - (s - 1) c)
   kTranslate = 7,        // p0..2
-  kMengerFold = 8,       // p0: s, p1..3: (s - 1) offset
+  kMengerFold = 8,       // p0: s, p1..3: (s - 1) offset, p4: -(s - 1) offset.z / 2
   kSierpinskiFold = 9,   //
   kOctahedralFold = 10,  //
   kMandelbulb = 11,      // p0: power
@@ -59,10 +60,20 @@ enum StepOp : int {
                            // Mandelbox's iteration computes it
   kMandelbulbAddC = 17,    // p0: power, p1: k: mandelbulb then add_c, fused
   kQuaternionJuliaC = 18,  // p0..3: c: quaternion_square then julia_c, fused
-  kStepOpCount = 19,
+  kInvert = 19,            // p0: radius^2 (z = z r^2 / |z|^2, the sphere inversion)
+  kModFold = 20,           // p0..2: period per axis (0: none), p3..5: 1 / period
+  kStepOpCount = 21,
 };
 
-enum Estimate : int { kLinear = 0, kLog = 1, kBox = 2, kSphere = 3 };
+enum Estimate : int { kLinear = 0, kLog = 1, kBox = 2, kSphere = 3, kKleinian = 4, kPlane = 5 };
+
+// The orbit's components: 3 (z), 4 (z, w: a quaternion step), or 4 with the derivative carried
+// squared (quaternion programs whose steps all scale it: no square root an iteration).
+enum OrbitKind : int { k3 = 0, k4 = 1, k4Squared = 2 };
+
+// A step kind as a type, for the loops with their steps fixed at compile time.
+template <int kOp>
+using Op = std::integral_constant<int, kOp>;
 
 constexpr int kMaxSteps = 16;
 // A step: op, repeat, first, last, every, then 11 parameters.
@@ -102,6 +113,13 @@ struct IterationProgram {
        kNoMax,
        0,
        "instead: the half width of a cube about the origin holding the whole set (0: none)"},
+      {"factor",
+       ParamType::Float,
+       {1.0f},
+       0.0f,
+       1.0f,
+       kExclusiveMin,
+       "the estimate times this (below 1 for formulas whose estimate overshoots)"},
   };
   // Extras: the program (encoded by the parser), then the bound (bound.h).
   static constexpr int kProgram = parsedFloats(kParams);
@@ -125,14 +143,16 @@ struct IterationProgram {
       setBound<true>(prm + kBound, prm[4], features);
     else
       setBound<false>(prm + kBound, prm[3] > 0.0f ? prm[3] : -1.0f, features);
-    bool w = false;
+    bool w = false, adds = false;
     for (int k = 0; k < static_cast<int>(prog[1]); ++k) {
       const float* st = prog + iter::kProgramHead + k * iter::kStepFloats;
       const int op = static_cast<int>(st[0]);
       w = w || op == iter::kQuaternionSquare || op == iter::kQuaternionJuliaC ||
           (op == iter::kJuliaC && st[iter::kStepParams + 3] != 0.0f);
+      adds = adds || op == iter::kAddC || op == iter::kScaleAddC || op == iter::kSphereScaleAddC ||
+             op == iter::kMandelbulbAddC;
     }
-    prog[2] = w ? 1.0f : 0.0f;
+    prog[2] = static_cast<float>(!w ? iter::k3 : adds ? iter::k4 : iter::k4Squared);
   }
   static float boundingRadius(const float* prm) {
     return prm[kProgram + 3] != 0.0f ? boundRadius<true>(prm + kBound)
@@ -161,23 +181,41 @@ struct IterationProgram {
   }
 
   // kW: the orbit has a fourth component (a quaternion step); without, w stays 0 and is skipped.
-  template <bool kW, class F>
+  // kD2: dr holds the derivative squared (only steps that scale it, no add_c): each factor
+  // enters squared, and the quaternion square's 2 |q| as 4 |q|^2, with no square root.
+  template <bool kW, bool kD2, class F>
+  RM_HD RM_INLINE static void scaleDr(F& dr, const F& f) {
+    dr = kD2 ? dr * (f * f) : dr * f;
+  }
+  template <bool kW, bool kD2, class F>
   RM_HD RM_INLINE static void step(int op, const float* s, Vec3<F>& z, F& w, F& dr,
                                    const Vec3<F>& p) {
     switch (op) {
       case iter::kBoxFold: {
-        const F l(s[0]);
-        z = Vec3<F>(fms(clamp(z.x, -l, l), F(2.0f), z.x), fms(clamp(z.y, -l, l), F(2.0f), z.y),
-                    fms(clamp(z.z, -l, l), F(2.0f), z.z));
+        const F lx(s[0]), ly(s[1]), lz(s[2]);
+        z = Vec3<F>(fms(clamp(z.x, -lx, lx), F(2.0f), z.x), fms(clamp(z.y, -ly, ly), F(2.0f), z.y),
+                    fms(clamp(z.z, -lz, lz), F(2.0f), z.z));
         break;
       }
+      case iter::kInvert: {
+        const F f = F(s[0]) / max(kW ? fma(w, w, dot(z, z)) : dot(z, z), F(1e-30f));
+        z = z * f;
+        if (kW) w = w * f;
+        scaleDr<kW, kD2>(dr, f);
+        break;
+      }
+      case iter::kModFold:  // z - period round(z / period): into [-period / 2, period / 2]
+        if (s[0] != 0.0f) z.x = fnma(floor(fma(z.x, F(s[3]), F(0.5f))), F(s[0]), z.x);
+        if (s[1] != 0.0f) z.y = fnma(floor(fma(z.y, F(s[4]), F(0.5f))), F(s[1]), z.y);
+        if (s[2] != 0.0f) z.z = fnma(floor(fma(z.z, F(s[5]), F(0.5f))), F(s[2]), z.z);
+        break;
       case iter::kSphereFold: {
         const F r2 = kW ? fma(w, w, dot(z, z)) : dot(z, z);
         const F f = select(r2 < F(s[0]), F(s[2]),
                            select(r2 < F(s[1]), F(s[1]) / max(r2, F(1e-30f)), F(1.0f)));
         z = z * f;
         if (kW) w = w * f;
-        dr = dr * f;
+        scaleDr<kW, kD2>(dr, f);
         break;
       }
       case iter::kAbsFold:
@@ -200,7 +238,7 @@ struct IterationProgram {
         z = Vec3<F>(fms(z.x, F(s[0]), F(s[1])), fms(z.y, F(s[0]), F(s[2])),
                     fms(z.z, F(s[0]), F(s[3])));
         if (kW) w = w * F(s[0]);
-        dr = dr * F(::fabsf(s[0]));
+        scaleDr<kW, kD2>(dr, F(::fabsf(s[0])));
         break;
       case iter::kTranslate:
         z = z + Vec3<F>(F(s[0]), F(s[1]), F(s[2]));
@@ -211,9 +249,9 @@ struct IterationProgram {
         x = fms(x, F(s[0]), F(s[1]));
         y = fms(y, F(s[0]), F(s[2]));
         c = fms(c, F(s[0]), F(s[3]));
-        c = select(c < F(-0.5f * s[3]), c + F(s[3]), c);
+        c = select(c < F(s[4]), c + F(s[3]), c);
         z = Vec3<F>(x, y, c);
-        dr = dr * F(::fabsf(s[0]));
+        scaleDr<kW, kD2>(dr, F(::fabsf(s[0])));
         break;
       }
       case iter::kSierpinskiFold:  // across x + y = 0, x + z = 0, y + z = 0
@@ -230,7 +268,7 @@ struct IterationProgram {
       case iter::kMandelbulb: {
         F rn1;
         z = powerMap(z, s[0], rn1);
-        dr = rn1 * dr * F(s[0]);
+        scaleDr<kW, kD2>(dr, rn1 * F(s[0]));
         break;
       }
       case iter::kMandelbulbAddC: {
@@ -242,8 +280,8 @@ struct IterationProgram {
       }
       case iter::kQuaternionJuliaC: {
         const F a = z.x, b = z.y, c = z.z, d = w;
-        const F q = sqrt(fma(a, a, fma(b, b, fma(c, c, d * d))));
-        dr = dr * q * F(2.0f);
+        const F q2 = fma(a, a, fma(b, b, fma(c, c, d * d)));
+        dr = kD2 ? dr * q2 * F(4.0f) : dr * sqrt(q2) * F(2.0f);
         const F two_a = a * F(2.0f);
         z = Vec3<F>(fnma(b, b, fnma(c, c, fnma(d, d, a * a))) + F(s[0]), fma(two_a, b, F(s[1])),
                     fma(two_a, c, F(s[2])));
@@ -273,9 +311,9 @@ struct IterationProgram {
         if (kW) w = w + F(s[3]);
         break;
       case iter::kQuaternionSquare: {
-        const F a = z.x, b = z.y, c = z.z, d = w;
-        const F q = sqrt(fma(a, a, fma(b, b, fma(c, c, d * d))));  // kW is set for this step
-        dr = dr * q * F(2.0f);
+        const F a = z.x, b = z.y, c = z.z, d = w;  // kW is set for this step
+        const F q2 = fma(a, a, fma(b, b, fma(c, c, d * d)));
+        dr = kD2 ? dr * q2 * F(4.0f) : dr * sqrt(q2) * F(2.0f);
         const F two_a = a * F(2.0f);
         z = Vec3<F>(fnma(b, b, fnma(c, c, fnma(d, d, a * a))), two_a * b, two_a * c);
         w = two_a * d;
@@ -289,14 +327,42 @@ struct IterationProgram {
   template <bool kInfo, class F>
   RM_HD static F estimate(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
     // bailout at its largest (1e9): no escape test, every point runs every iteration.
-    if (prm[1] >= kNoMax)
-      return prm[kProgram + 2] != 0.0f ? iterate<kInfo, true, false>(p, prm, info)
-                                       : iterate<kInfo, false, false>(p, prm, info);
-    return prm[kProgram + 2] != 0.0f ? iterate<kInfo, true, true>(p, prm, info)
-                                     : iterate<kInfo, false, true>(p, prm, info);
+    const int orbit = static_cast<int>(prm[kProgram + 2]);
+    if (prm[1] >= kNoMax) {
+      if (orbit == iter::k3) return iterate<kInfo, false, false, false>(p, prm, info);
+      if (orbit == iter::k4) return iterate<kInfo, true, false, false>(p, prm, info);
+      return iterate<kInfo, true, true, false>(p, prm, info);
+    }
+    if (orbit == iter::k3) return iterate<kInfo, false, false, true>(p, prm, info);
+    if (orbit == iter::k4) return iterate<kInfo, true, false, true>(p, prm, info);
+    return iterate<kInfo, true, true, true>(p, prm, info);
   }
 
-  template <bool kInfo, bool kW, bool kEscape, class F>
+  // The orbit loop: body(z, w, dr, i) applies iteration i's steps; without an escape test every
+  // lane runs every iteration, with one each lane keeps its orbit from where it escaped.
+  template <bool kInfo, bool kW, bool kEscape, class F, class Body>
+  RM_HD RM_INLINE static void run(int iterations, const F& bailout2, Vec3<F>& z, F& w, F& dr,
+                                  fold::Escape<kInfo, F>& orbit, const Body& body) {
+    for (int i = 1; i <= iterations; ++i) {
+      Vec3<F> zn = z;
+      F wn = w, drn = dr;
+      body(zn, wn, drn, i);
+      if constexpr (!kEscape) {
+        z = zn, w = wn, dr = drn;
+        if (kInfo) {
+          orbit.trap = min(orbit.trap, kW ? fma(w, w, dot(z, z)) : dot(z, z));
+          orbit.count = orbit.count + F(1.0f);
+        }
+        continue;
+      }
+      z = select(orbit.active, zn, z);
+      if (kW) w = select(orbit.active, wn, w);
+      dr = select(orbit.active, drn, dr);
+      if (!orbit.next(kW ? fma(w, w, dot(z, z)) : dot(z, z), bailout2)) break;
+    }
+  }
+
+  template <bool kInfo, bool kW, bool kD2, bool kEscape, class F>
   RM_HD static F iterate(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
     const int iterations = static_cast<int>(prm[0]);
     const F bailout2(prm[1] * prm[1]);
@@ -317,43 +383,74 @@ struct IterationProgram {
     Vec3<F> z = p;
     F w(0.0f), dr(1.0f);
     fold::Escape<kInfo, F> orbit;
-    for (int i = 1; i <= iterations; ++i) {
-      Vec3<F> zn = z;
-      F wn = w, drn = dr;
-      for (int k = 0; k < steps; ++k) {
-        if (i < first[k] || i > last[k] || (every[k] > 1 && (i - first[k]) % every[k] != 0))
-          continue;
-        const float* sp = prog + iter::kProgramHead + k * iter::kStepFloats + iter::kStepParams;
-        for (int r = 0; r < repeat[k]; ++r) step<kW>(op[k], sp, zn, wn, drn, p);
+    // Programs of one step, or two, that run every iteration once (the built-ins' forms, and most
+    // single-formula fractals) run a loop with those steps fixed at compile time: no dispatch.
+    bool uniform = steps <= 2;
+    for (int k = 0; k < steps; ++k)
+      uniform =
+          uniform && repeat[k] == 1 && first[k] == 1 && last[k] >= iterations && every[k] == 1;
+    const float* sp0 = prog + iter::kProgramHead + iter::kStepParams;
+    const float* sp1 = sp0 + iter::kStepFloats;
+    const auto fixed = [&](auto a, auto b) {
+      run<kInfo, kW, kEscape>(iterations, bailout2, z, w, dr, orbit,
+                              [&](Vec3<F>& zn, F& wn, F& drn, int) {
+                                step<kW, kD2>(decltype(a)::value, sp0, zn, wn, drn, p);
+                                if (decltype(b)::value != iter::kNone)
+                                  step<kW, kD2>(decltype(b)::value, sp1, zn, wn, drn, p);
+                              });
+    };
+    bool done = false;
+    if (uniform) {
+      using iter::Op;
+      const int a = op[0], b = steps == 2 ? op[1] : int(iter::kNone);
+      if constexpr (!kW && !kEscape) {
+        if (a == iter::kMengerFold && b == iter::kNone)
+          fixed(Op<iter::kMengerFold>(), Op<iter::kNone>()), done = true;
       }
-      if constexpr (!kEscape) {
-        z = zn, w = wn, dr = drn;
-        if (kInfo) {
-          orbit.trap = min(orbit.trap, kW ? fma(w, w, dot(z, z)) : dot(z, z));
-          orbit.count = orbit.count + F(1.0f);
-        }
-        continue;
+      if constexpr (!kW && kEscape) {
+        if (a == iter::kMandelbulbAddC && b == iter::kNone)
+          fixed(Op<iter::kMandelbulbAddC>(), Op<iter::kNone>()), done = true;
+        else if (a == iter::kBoxFold && b == iter::kSphereScaleAddC)
+          fixed(Op<iter::kBoxFold>(), Op<iter::kSphereScaleAddC>()), done = true;
       }
-      z = select(orbit.active, zn, z);
-      if (kW) w = select(orbit.active, wn, w);
-      dr = select(orbit.active, drn, dr);
-      if (!orbit.next(kW ? fma(w, w, dot(z, z)) : dot(z, z), bailout2)) break;
+      if constexpr (kW && kD2 && kEscape) {
+        if (a == iter::kQuaternionJuliaC && b == iter::kNone)
+          fixed(Op<iter::kQuaternionJuliaC>(), Op<iter::kNone>()), done = true;
+      }
     }
+    if (!done)
+      run<kInfo, kW, kEscape>(
+          iterations, bailout2, z, w, dr, orbit, [&](Vec3<F>& zn, F& wn, F& drn, int i) {
+            for (int k = 0; k < steps; ++k) {
+              if (i < first[k] || i > last[k] || (every[k] > 1 && (i - first[k]) % every[k] != 0))
+                continue;
+              const float* sp =
+                  prog + iter::kProgramHead + k * iter::kStepFloats + iter::kStepParams;
+              for (int r = 0; r < repeat[k]; ++r) step<kW, kD2>(op[k], sp, zn, wn, drn, p);
+            }
+          });
     orbit.report(info);
-    const F adr = max(abs(dr), F(1e-30f));
+    const F factor(prm[5]);
+    const F adr = kD2 ? sqrt(max(dr, F(1e-30f))) : max(abs(dr), F(1e-30f));
     switch (mode) {
       case iter::kLog: {
         const F r = sqrt(kW ? fma(w, w, dot(z, z)) : dot(z, z));
-        return F(0.5f) * log(max(r, F(1e-30f))) * r / adr;
+        return F(0.5f) * log(max(r, F(1e-30f))) * r / adr * factor;
       }
       case iter::kBox: {
         const Vec3<F> q = abs(z) - Vec3<F>(prm[2]);
-        return (length(max(q, F(0.0f))) + min(maxComponent(q), F(0.0f))) / adr;
+        return (length(max(q, F(0.0f))) + min(maxComponent(q), F(0.0f))) / adr * factor;
       }
       case iter::kSphere:
-        return (length(z) - F(prm[2])) / adr;
+        return (length(z) - F(prm[2])) / adr * factor;
+      case iter::kKleinian: {  // Knighty's: a thin slab about the plane z = 0, size thick
+        const F rxy = sqrt(fma(z.x, z.x, z.y * z.y));
+        return max(rxy - F(prm[2]), abs(rxy * z.z) / max(length(z), F(1e-30f))) / adr * factor;
+      }
+      case iter::kPlane:  // the distance to the plane z = 0
+        return abs(z.z) / adr * factor;
       default:
-        return length(z) / adr;
+        return length(z) / adr * factor;
     }
   }
 };
