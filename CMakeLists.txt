@@ -133,6 +133,7 @@ target_include_directories(raymarch_anim PUBLIC src)
 add_library(raymarch_scene STATIC
   src/scene/parser.cpp
   src/scene/fractal_library.cpp
+  src/scene/white_balance.cpp
   src/scene/compiler.cpp
   src/scene/overrides.cpp
   ${CMAKE_BINARY_DIR}/generated/default_scene.cpp

@@ -33,6 +33,7 @@ render:
   max_distance: 50            # = view_distance_max 50
   max_steps: 10000            # = Mandelbulber's 10000 steps per ray
   gamma: 1                    # Mandelbulber (gamma 1) writes the linear colour: so do we, to compare
+  tone_map: none              # (and no tone curve)
 camera:
   position: [1.2, -2.4, 0.8]
   target: [0, 0, 0]

@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 add_executable(raymarch_tests
   smoke_test.cpp
   math_test.cpp
+  sampling_test.cpp
   sdf_test.cpp
   parser_test.cpp
   render_test.cpp

@@ -219,7 +219,7 @@ TEST(ClusterProtocol, CollapsedFilmsWriteTheSamePng) {
       io::ImageOptions o;
       o.bitDepth = bits;
       o.alpha = alpha;
-      o.gamma = 2.2f;
+      o.display.gamma = 2.2f;
       io::writeImage(dir + "/full.png", film, o);
       io::writeImage(dir + "/lean.png", lean, o);
       EXPECT_EQ(fileBytes(dir + "/full.png"), fileBytes(dir + "/lean.png"))

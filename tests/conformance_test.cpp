@@ -390,8 +390,8 @@ std::vector<RendererCase> rendererCases() {
 // 99.9 % of the pixels, and at most 0.1 % of the pixels with a surface where the other has sky.
 void expectWithinGpuTolerance(const rm::FilmRegion& got, const rm::FilmRegion& want,
                               const rm::CompiledScene& scene) {
-  const std::vector<float> a = got.displayRgb(scene.settings.exposure, scene.settings.gamma);
-  const std::vector<float> b = want.displayRgb(scene.settings.exposure, scene.settings.gamma);
+  const std::vector<float> a = got.displayRgb(rm::displayOf(scene.settings));
+  const std::vector<float> b = want.displayRgb(rm::displayOf(scene.settings));
   const rm::schedule::Rect& r = got.rect();
   int64_t far = 0, flips = 0, exact = 0;
   const int64_t n = r.area();
@@ -484,8 +484,7 @@ TEST_P(RendererConformance, EveryExampleMatchesThePerPixelPipelineBitForBit) {
     const rm::FilmRegion& want = c.want;
     // The files a user gets: identical 8-bit PNGs and EXRs.
     rm::io::ImageOptions opt;
-    opt.exposure = job.scene->settings.exposure;
-    opt.gamma = job.scene->settings.gamma;
+    opt.display = rm::displayOf(job.scene->settings);
     for (const char* ext : {".png", ".exr"}) {
       rm::io::writeImage((dir / ("got" + std::string(ext))).string(), got, opt);
       rm::io::writeImage((dir / ("want" + std::string(ext))).string(), want, opt);

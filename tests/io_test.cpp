@@ -171,12 +171,86 @@ TEST(Film, DisplayAppliesExposureClampAndGamma) {
   EXPECT_NEAR(rgb[5], std::sqrt(0.2f), 1e-6f);
 }
 
+// The sRGB transfer function (IEC 61966-2-1): its published breakpoints and a mid value.
+TEST(Display, SrgbEncodingIsTheStandardCurve) {
+  rm::Display d;
+  d.gamma = 0.0f;
+  EXPECT_NEAR(d.encode(0.0f), 0.0f, 1e-7f);
+  EXPECT_NEAR(d.encode(0.0031308f), 0.04045f, 1e-5f);  // the linear segment's end
+  EXPECT_NEAR(d.encode(0.001f), 0.01292f, 1e-6f);
+  EXPECT_NEAR(d.encode(0.5f), 0.735357f, 1e-5f);
+  EXPECT_NEAR(d.encode(0.214041f), 0.5f, 1e-5f);
+  EXPECT_NEAR(d.encode(1.0f), 1.0f, 1e-6f);
+  // Not the pure 2.2 power it replaces (the dark end differs most).
+  EXPECT_GT(std::fabs(d.encode(0.001f) - std::pow(0.001f, 1.0f / 2.2f)), 0.02f);
+  d.gamma = 2.2f;
+  EXPECT_NEAR(d.encode(0.001f), std::pow(0.001f, 1.0f / 2.2f), 1e-6f);
+}
+
+// ACES (Hill's fit) against the same curve in double, at the grey that it keeps, and its roll-off:
+// monotonic, no clipping below about 10, where clamping clips at 1.
+TEST(Display, AcesKeepsGreyAndRollsOffHighlights) {
+  auto curve = [](double v) {
+    return (v * (v + 0.0245786) - 0.000090537) / (v * (0.983729 * v + 0.4329510) + 0.238081);
+  };
+  EXPECT_NEAR(curve(0.18 * rm::Display::kAcesGrey), 0.18, 2e-5);
+  rm::Display d;
+  d.toneMap = rm::ToneMap::Aces;
+  const rm::Vec3f grey = d.toneMapped(rm::Vec3f(0.18f));
+  EXPECT_NEAR(grey.x, 0.18f, 2e-3f);
+  EXPECT_NEAR(grey.y, 0.18f, 2e-3f);
+  EXPECT_NEAR(grey.z, 0.18f, 2e-3f);
+  float last = -1.0f;
+  for (float v = 0.0f; v < 8.0f; v += 0.01f) {
+    const float y = d.toneMapped(rm::Vec3f(v)).y;
+    EXPECT_GE(y, last) << v;
+    EXPECT_LT(y, 1.0f) << v;
+    last = y;
+  }
+  EXPECT_GT(d.toneMapped(rm::Vec3f(4.0f)).y, 0.9f);
+  EXPECT_NEAR(d.toneMapped(rm::Vec3f(1.0f)).y, curve(rm::Display::kAcesGrey), 3e-3);
+  // Saturated highlights keep their hue ordering instead of clipping to white.
+  const rm::Vec3f hot = d.toneMapped(rm::Vec3f(6.0f, 2.0f, 0.5f));
+  EXPECT_GT(hot.x, hot.y);
+  EXPECT_GT(hot.y, hot.z);
+  rm::Display none;
+  none.toneMap = rm::ToneMap::None;
+  EXPECT_EQ(none.toneMapped(rm::Vec3f(6.0f, 2.0f, 0.5f)).y, 1.0f);
+}
+
+// White balance from a colour temperature: the Planckian locus approximation against CIE
+// illuminant A (a Planckian radiator at 2856 K, x = 0.44757, y = 0.40745), the gains neutralise
+// the light they are for, and 6504 K changes nothing.
+TEST(Display, WhiteBalanceNeutralisesItsLight) {
+  const double x = 0.44757, y = 0.40745, X = x / y, Z = (1 - x - y) / y;
+  const double r = 3.2404542 * X - 1.5371385 - 0.4985314 * Z;
+  const double g = -0.9692660 * X + 1.8760108 + 0.0415560 * Z;
+  const double b = 0.0556434 * X - 0.2040259 + 1.0572252 * Z;
+  const rm::Vec3f a = rm::planckianRgb(2856.0f);
+  EXPECT_NEAR(a.x, r / g, 0.01 * r / g);
+  EXPECT_NEAR(a.z, b / g, 0.02 * b / g);
+  for (float k : {2000.0f, 3200.0f, 5000.0f, 9000.0f, 15000.0f}) {
+    const rm::Vec3f light = rm::planckianRgb(k), gain = rm::whiteBalanceGains(k);
+    const rm::Vec3f d65 = rm::planckianRgb(6504.0f);
+    EXPECT_NEAR(light.x * gain.x, d65.x, 1e-5f) << k;
+    EXPECT_NEAR(light.z * gain.z, d65.z, 1e-5f) << k;
+  }
+  const rm::Vec3f same = rm::whiteBalanceGains(6504.0f);
+  EXPECT_NEAR(same.x, 1.0f, 1e-6f);
+  EXPECT_NEAR(same.z, 1.0f, 1e-6f);
+  const rm::Vec3f warm = rm::whiteBalanceGains(3200.0f);  // tungsten light: blue up, red down
+  EXPECT_GT(warm.z, 1.5f);
+  EXPECT_LT(warm.x, 0.8f);
+}
+
 // The EXR layout: every channel, in order, with the film's values.
 TEST(ImageOutput, ExrChannelsCarryTheFilmsValues) {
   rm::FilmRegion film(3, 2, {1, 0, 3, 2});
   for (int y = 0; y < 2; ++y)
     for (int x = 1; x < 3; ++x) film.at(x, y) = onePixel(rm::Vec3f(float(x), float(y), 0.5f));
-  const auto ch = rm::io::exrChannels(film, 2.0f);
+  rm::Display twice;
+  twice.exposure = 2.0f;
+  const auto ch = rm::io::exrChannels(film, twice);
   std::vector<std::string> names;
   for (const auto& c : ch) names.push_back(c.name);
   EXPECT_EQ(names, (std::vector<std::string>{"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "steps",

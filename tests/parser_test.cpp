@@ -194,8 +194,13 @@ TEST(ParserDefaults, RenderSettings) {
   EXPECT_FLOAT_EQ(s.stepFactor, 1.0f);
   EXPECT_FLOAT_EQ(s.normalEpsilon, 1e-5f);
   EXPECT_FLOAT_EQ(s.exposure, 1.0f);
-  EXPECT_FLOAT_EQ(s.gamma, 2.2f);
+  EXPECT_FLOAT_EQ(s.gamma, 0.0f);  // the sRGB curve
   EXPECT_EQ(s.seed, 0u);
+  EXPECT_EQ(s.sampler, rm::Sampler::Sobol);
+  EXPECT_EQ(s.filter, rm::PixelFilter::Gaussian);
+  EXPECT_FLOAT_EQ(s.filterRadius, 1.5f);
+  EXPECT_EQ(s.toneMap, rm::ToneMap::Aces);
+  EXPECT_FLOAT_EQ(s.whiteBalance[0], 1.0f);
   // And the parser's own table.
   const rm::RenderSettings d = rm::defaultRenderSettings();
   EXPECT_EQ(s.width, d.width);

@@ -142,7 +142,7 @@ TEST_P(ExampleRender, IsFiniteAndMatchesReference) {
   EXPECT_EQ(r.stats.counters.nonFinite, 0u) << name << ": samples came out NaN or infinite";
   EXPECT_GT(r.stats.counters.primaryRays, 0u);
 
-  const std::vector<float> rgb = film.displayRgb(frame->settings.exposure, frame->settings.gamma);
+  const std::vector<float> rgb = film.displayRgb(rm::displayOf(frame->settings));
   const fs::path refDir = kSourceDir / "tests" / "reference";
   const fs::path ref = refDir / (name + ".png");
   const char* update = std::getenv("RAYMARCH_UPDATE_REFERENCES");
@@ -233,8 +233,8 @@ TEST(Reproducibility, SeedDeterminesMultiSampleImage) {
   const int changed = differingPixels(a.film, c.film);
   EXPECT_GT(changed, kWidth * kHeight / 4) << "a new seed changed only " << changed << " pixels";
   // Different noise, same picture: the seeds differ only in the sampling pattern.
-  const auto rgbA = a.film.displayRgb(frame->settings.exposure, frame->settings.gamma);
-  const auto rgbC = c.film.displayRgb(frame->settings.exposure, frame->settings.gamma);
+  const auto rgbA = a.film.displayRgb(rm::displayOf(frame->settings));
+  const auto rgbC = c.film.displayRgb(rm::displayOf(frame->settings));
   EXPECT_GT(psnr(rgbA, rgbC), 20.0);
 }
 

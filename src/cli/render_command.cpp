@@ -587,7 +587,7 @@ int RenderCommand::runLocal() {
     imageWritten = true;
     if (checkpoint) checkpoint->remove();
     if (!a.showSplits.empty()) {
-      std::vector<float> rgb = film.displayRgb(s.exposure, s.gamma);
+      std::vector<float> rgb = film.displayRgb(displayOf(s));
       drawSplits(rgb, film.width(), film.height(), stats.tasks);
       io::writePng(a.showSplits, film.width(), film.height(), rgb, 8, cancel);
     }
@@ -693,8 +693,7 @@ static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& s
                                      const RenderStats& stats, int frame) {
   const RenderSettings& s = scene.settings;
   io::ImageOptions image;
-  image.exposure = s.exposure;
-  image.gamma = s.gamma;
+  image.display = displayOf(s);
   image.bitDepth = a.bitDepth;
   image.alpha = a.alpha;
   image.cancel = &interruptFlag();
@@ -703,8 +702,14 @@ static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& s
       {"raymarch.scene", a.scene.empty() ? "<built-in default scene>" : a.scene},
       {"raymarch.settings",
        std::to_string(s.width) + "x" + std::to_string(s.height) + ", spp " + std::to_string(s.spp) +
-           ", seed " + std::to_string(s.seed) + ", exposure " + number(s.exposure) + ", gamma " +
-           number(s.gamma) + ", epsilon " + number(s.epsilon) +
+           ", seed " + std::to_string(s.seed) + ", exposure " + number(s.exposure) +
+           (s.gamma == 0.0f ? std::string(", transfer sRGB") : ", gamma " + number(s.gamma)) +
+           ", tone map " + (s.toneMap == ToneMap::Aces ? "aces" : "none") + ", sampler " +
+           (s.sampler == Sampler::Sobol ? "sobol" : "random") + ", filter " +
+           (s.filter == PixelFilter::Gaussian         ? "gaussian"
+            : s.filter == PixelFilter::BlackmanHarris ? "blackman_harris"
+                                                      : "box") +
+           " " + number(s.filterRadius) + ", epsilon " + number(s.epsilon) +
            (s.epsilonMode == EpsilonMode::Pixel ? " (pixel footprints)" : " (scene units)") +
            ", max_steps " + std::to_string(s.maxSteps) + ", backend " + stats.backend +
            ", features " + featureList(scene.program.features)},
@@ -976,8 +981,8 @@ int RenderCommand::runSequence() {
             }
             const RenderSettings& s = scene->settings;
             if (sheet && sheetSlot.count(fs.frame))
-              sheet->add(static_cast<int>(sheetSlot[fs.frame]),
-                         film.displayRgb(s.exposure, s.gamma), film.width(), film.height());
+              sheet->add(static_cast<int>(sheetSlot[fs.frame]), film.displayRgb(displayOf(s)),
+                         film.width(), film.height());
             if (!sheetOnly)
               io::writeImage(pathOf(fs.frame), film, imageOptions(a, *scene, fs.render, fs.frame));
             ++done;

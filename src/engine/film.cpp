@@ -74,6 +74,21 @@ std::vector<float> FilmRegion::linearRgb(float exposure) const {
   return out;
 }
 
+std::vector<float> FilmRegion::displayRgb(const Display& d) const {
+  const int w = width();
+  std::vector<float> out(pixels_.size() * 3);
+  forRows(height(), [&](int row) {
+    for (int i = 0; i < w; ++i) {
+      const size_t k = static_cast<size_t>(row) * w + i;
+      const Vec3f c = d.encoded(meanColor(pixels_[k]));
+      out[3 * k + 0] = c.x;
+      out[3 * k + 1] = c.y;
+      out[3 * k + 2] = c.z;
+    }
+  });
+  return out;
+}
+
 std::vector<float> FilmRegion::displayRgb(float exposure, float gamma) const {
   std::vector<float> out = linearRgb(exposure);
   const float invGamma = 1.0f / gamma;

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "render/display.h"
 #include "render/film_pixel.h"
 #include "schedule/decomposition.h"
 
@@ -46,6 +47,9 @@ class FilmRegion {
   // display values (exposure, clamped to [0, 1], gamma-encoded with 1 / gamma).
   std::vector<float> linearRgb(float exposure) const;
   std::vector<float> displayRgb(float exposure, float gamma) const;
+  // Display values through a whole display transform (exposure, white balance, tone map, transfer;
+  // render/display.h): what a PNG of the film holds.
+  std::vector<float> displayRgb(const Display& d) const;
 
  private:
   size_t index(int x, int y) const {

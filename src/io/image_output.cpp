@@ -16,14 +16,8 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
-float display(float linear, float exposure, float invGamma) {
-  const float v = std::clamp(linear * exposure, 0.0f, 1.0f);
-  return invGamma == 1.0f ? v : std::pow(v, invGamma);
-}
-
 void pngRow(const FilmRegion& film, const ImageOptions& o, int y, float* out) {
   const schedule::Rect& r = film.rect();
-  const float invGamma = 1.0f / o.gamma;
   const int channels = o.alpha ? 4 : 3;
   for (int x = 0; x < film.width(); ++x) {
     const FilmPixel& p = film.at(r.x0 + x, r.y0 + y);
@@ -32,14 +26,13 @@ void pngRow(const FilmRegion& film, const ImageOptions& o, int y, float* out) {
     // With alpha the colour is straight: divided by the coverage (the sky was rendered black).
     const float alpha = p.weight > 0.0f ? p.hits / p.weight : 0.0f;
     const float k = o.alpha && alpha > 0.0f ? 1.0f / alpha : 1.0f;
-    v[0] = display(c.x * k, o.exposure, invGamma);
-    v[1] = display(c.y * k, o.exposure, invGamma);
-    v[2] = display(c.z * k, o.exposure, invGamma);
+    const Vec3f d = o.display.encoded(c * k);
+    v[0] = d.x, v[1] = d.y, v[2] = d.z;
     if (o.alpha) v[3] = alpha;
   }
 }
 
-void exrBand(const FilmRegion& film, float exposure, int y0, int rows,
+void exrBand(const FilmRegion& film, const Display& display, int y0, int rows,
              const std::vector<float*>& out) {
   const schedule::Rect& r = film.rect();
   const int w = film.width();
@@ -47,9 +40,10 @@ void exrBand(const FilmRegion& film, float exposure, int y0, int rows,
     for (int x = 0; x < w; ++x) {
       const size_t i = static_cast<size_t>(y - y0) * w + x;
       const PixelResult p = film.pixel(r.x0 + x, r.y0 + y);
-      out[0][i] = p.color.x * exposure;
-      out[1][i] = p.color.y * exposure;
-      out[2][i] = p.color.z * exposure;
+      const Vec3f c = display.linear(p.color);
+      out[0][i] = c.x;
+      out[1][i] = c.y;
+      out[2][i] = c.z;
       out[3][i] = p.alpha;
       out[4][i] = p.depth;
       out[5][i] = p.normal.x;
@@ -90,13 +84,13 @@ const std::vector<std::string>& exrChannelNames() {
   return names;
 }
 
-std::vector<Channel> exrChannels(const FilmRegion& film, float exposure) {
+std::vector<Channel> exrChannels(const FilmRegion& film, const Display& display) {
   const size_t n = static_cast<size_t>(film.width()) * film.height();
   std::vector<Channel> ch;
   std::vector<float*> out;
   for (const std::string& name : exrChannelNames()) ch.push_back({name, std::vector<float>(n)});
   for (Channel& c : ch) out.push_back(c.data.data());
-  exrBand(film, exposure, 0, film.height(), out);
+  exrBand(film, display, 0, film.height(), out);
   return ch;
 }
 
@@ -123,7 +117,7 @@ void writeImage(const std::string& path, const FilmRegion& film, const ImageOpti
   writeExr(
       path, spec,
       [&](int y0, int rows, const std::vector<float*>& out) {
-        exrBand(film, o.exposure, y0, rows, out);
+        exrBand(film, o.display, y0, rows, out);
       },
       o.cancel);
 }

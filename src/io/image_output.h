@@ -30,8 +30,7 @@ enum class ImageFormat { Png, Exr };
 std::optional<ImageFormat> imageFormatOf(const std::string& path);
 
 struct ImageOptions {
-  float exposure = 1.0f;
-  float gamma = 2.2f;
+  Display display;     // PNG: the whole transform; EXR: its linear part (exposure, white balance)
   int bitDepth = 8;    // PNG: 8 or 16
   bool alpha = false;  // PNG: RGBA, alpha = coverage, colour straight (divided by the coverage)
   // EXR header: string attributes and the camera matrices.
@@ -47,7 +46,7 @@ void checkImagePath(const std::string& path);
 // The EXR channel names, in order.
 const std::vector<std::string>& exrChannelNames();
 // The EXR channels of a film, whole (for tests and small images; writeImage streams them).
-std::vector<Channel> exrChannels(const FilmRegion& film, float exposure);
+std::vector<Channel> exrChannels(const FilmRegion& film, const Display& display);
 
 // Writes the film's region as an image: to `path` atomically, or for "-" as PNG to standard
 // output.

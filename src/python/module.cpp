@@ -167,7 +167,8 @@ struct RenderResult {
   // The film as the EXR writer sees it: RGBA (linear colour times exposure, coverage), depth,
   // normal, steps, iterations.
   nb::dict arrays() const {
-    const std::vector<rm::io::Channel> ch = rm::io::exrChannels(film, scene->settings.exposure);
+    const std::vector<rm::io::Channel> ch =
+        rm::io::exrChannels(film, rm::displayOf(scene->settings));
     const size_t w = static_cast<size_t>(film.width()), h = static_cast<size_t>(film.height());
     const size_t n = w * h;
     std::vector<float> rgba(4 * n), normal(3 * n);
@@ -188,8 +189,7 @@ struct RenderResult {
     if (bitDepth != 8 && bitDepth != 16)
       throw nb::value_error(("bit_depth must be 8 or 16, not " + std::to_string(bitDepth)).c_str());
     rm::io::ImageOptions o;
-    o.exposure = scene->settings.exposure;
-    o.gamma = scene->settings.gamma;
+    o.display = rm::displayOf(scene->settings);
     o.bitDepth = bitDepth;
     o.alpha = alpha;
     return o;

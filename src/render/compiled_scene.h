@@ -7,6 +7,8 @@
 
 #include <type_traits>
 
+#include "core/sampling.h"
+#include "render/display.h"
 #include "sdf/program.h"
 
 namespace rm {
@@ -52,10 +54,25 @@ struct RenderSettings {
   float stepFactor;     // step = stepFactor * distance (below 1 for estimators that overshoot)
   float normalEpsilon;  // minimum offset of the normal's finite differences
   float exposure;
-  float gamma;
+  float gamma;  // 0: the sRGB transfer function (render/display.h)
   uint32_t seed;
   uint32_t features;  // Feature bits (sdf/features.h); copied into the program by the compiler
+  Sampler sampler;    // the pixel's sample pattern (core/sampling.h)
+  PixelFilter filter;
+  float filterRadius;  // pixels
+  ToneMap toneMap;
+  float whiteBalance[3];  // linear gains
 };
+
+// The display transform the settings ask for.
+inline Display displayOf(const RenderSettings& s) {
+  Display d;
+  d.exposure = s.exposure;
+  for (int i = 0; i < 3; ++i) d.balance[i] = s.whiteBalance[i];
+  d.toneMap = s.toneMap;
+  d.gamma = s.gamma;
+  return d;
+}
 
 struct CompiledScene {
   static constexpr int kMaxLights = 8;

@@ -20,10 +20,11 @@
 
 namespace rm {
 
-// Stage 1. One sample sits at the pixel centre; more are jittered over the pixel (anti-aliasing)
-// and the lens. The random stream is keyed by (seed, pixel, sample), so the ray does not depend on
-// which renderer, thread or order produces it. The position (scalar, integer hashing) and the
-// camera ray (any lane type) are separate so that packet renderers make the rays lane-wide.
+// Stage 1. One sample sits at the pixel centre; more are spread by the pixel filter about it
+// (anti-aliasing), and over the lens. The samples (an Owen-scrambled Sobol pattern, or white
+// noise with `render.sampler: random`) are keyed by (seed, pixel, sample), so the ray does not
+// depend on which renderer, thread or order produces it. The position (scalar, integer hashing) and
+// the camera ray (any lane type) are separate so that packet renderers make the rays lane-wide.
 struct SamplePosition {
   float x, y;     // on the image plane, in pixels
   float lu, lv;   // on the lens, in [0, 1)^2
@@ -34,13 +35,31 @@ RM_HD inline SamplePosition samplePosition(const CompiledScene& scene, int px, i
   const RenderSettings& s = scene.settings;
   const uint32_t pixelIndex =
       static_cast<uint32_t>(py) * static_cast<uint32_t>(s.width) + static_cast<uint32_t>(px);
-  SampleStream rng(s.seed, pixelIndex, static_cast<uint32_t>(si));
-  const float jx = s.spp > 1 ? rng.next() : 0.5f;
-  const float jy = s.spp > 1 ? rng.next() : 0.5f;
-  const float lu = rng.next(), lv = rng.next();
-  // Drawn after the others, so that images without motion blur keep their samples.
-  const float shutter = scene.motionBlur ? rng.next() : 0.0f;
-  return {static_cast<float>(px) + jx, static_cast<float>(py) + jy, lu, lv, shutter};
+  const uint32_t sample = static_cast<uint32_t>(si);
+  float jx = 0.5f, jy = 0.5f, lu, lv, shutter = 0.0f;
+  if (s.sampler == Sampler::Sobol) {
+    // Three 2D patterns of the pixel (core/sampling.h): position, lens, shutter.
+    const uint32_t key = hash32(hash32(s.seed) ^ pixelIndex);
+    if (s.spp > 1) sampling::sobol2(key, 0, sample, jx, jy);
+    sampling::sobol2(key, 1, sample, lu, lv);
+    if (scene.motionBlur) {
+      float unused;
+      sampling::sobol2(key, 2, sample, shutter, unused);
+    }
+  } else {
+    SampleStream rng(s.seed, pixelIndex, sample);
+    if (s.spp > 1) jx = rng.next(), jy = rng.next();
+    lu = rng.next(), lv = rng.next();
+    // Drawn after the others, so that images without motion blur keep their samples.
+    if (scene.motionBlur) shutter = rng.next();
+  }
+  // The filter's offset from the pixel centre (one sample: the centre itself).
+  float x = 0.5f, y = 0.5f;
+  if (s.spp > 1) {
+    x += sampling::filterOffset(s.filter, jx, s.filterRadius);
+    y += sampling::filterOffset(s.filter, jy, s.filterRadius);
+  }
+  return {static_cast<float>(px) + x, static_cast<float>(py) + y, lu, lv, shutter};
 }
 
 RM_HD inline Ray primaryRay(const CompiledScene& scene, int px, int py, int si) {
@@ -69,8 +88,14 @@ RM_HD inline Vec3f coneAxis(const CompiledScene& scene, int bx, int by) {
       .direction;
 }
 
-// Half diagonal of a block, 2 sqrt 2 pixels, with a margin for the wider angle of corner pixels.
-RM_HD inline float coneSlope(const CompiledScene& scene) { return 2.9f * pixelAngle(scene); }
+// Half diagonal of a block, 2 sqrt 2 pixels, with a margin for the wider angle of corner pixels,
+// and the pixel filter's reach beyond a pixel's edge (its samples land up to filterRadius from
+// the pixel's centre).
+RM_HD inline float coneSlope(const CompiledScene& scene) {
+  const float reach =
+      scene.settings.spp > 1 ? fmaxf(scene.settings.filterRadius - 0.5f, 0.0f) : 0.0f;
+  return (2.9f + 1.4143f * reach) * pixelAngle(scene);
+}
 
 // The pre-pass for one block per lane (cone axes from coneAxis); steps: the loop's iterations.
 template <class F>

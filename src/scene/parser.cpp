@@ -44,9 +44,14 @@ RenderSettings defaultRenderSettings() {
   s.stepFactor = 1.0f;
   s.normalEpsilon = 1e-5f;
   s.exposure = 1.0f;
-  s.gamma = 2.2f;
+  s.gamma = 0.0f;  // sRGB
   s.seed = 0;
   s.features = kFeatureAll;
+  s.sampler = Sampler::Sobol;
+  s.filter = PixelFilter::Gaussian;
+  s.filterRadius = 1.5f;
+  s.toneMap = ToneMap::Aces;
+  s.whiteBalance[0] = s.whiteBalance[1] = s.whiteBalance[2] = 1.0f;
   return s;
 }
 
@@ -438,6 +443,33 @@ class SceneParser {
     if (auto v = m.get("gamma")) s.gamma = r_.number(*v, "render.gamma", 0.0f, 10.0f, true);
     if (auto v = m.get("seed"))
       s.seed = static_cast<uint32_t>(r_.integer(*v, "render.seed", 0, 2147483647));
+    if (auto v = m.get("sampler"))
+      s.sampler = r_.word(*v, "render.sampler", {"sobol", "random"}) == "sobol" ? Sampler::Sobol
+                                                                                : Sampler::Random;
+    if (auto v = m.get("filter")) {
+      const std::string f = r_.word(*v, "render.filter", {"gaussian", "blackman_harris", "box"});
+      s.filter = f == "gaussian"          ? PixelFilter::Gaussian
+                 : f == "blackman_harris" ? PixelFilter::BlackmanHarris
+                                          : PixelFilter::Box;
+      s.filterRadius = s.filter == PixelFilter::Box ? 0.5f : 1.5f;
+    }
+    if (auto v = m.get("tone_map"))
+      s.toneMap = r_.word(*v, "render.tone_map", {"aces", "none"}) == "aces" ? ToneMap::Aces
+                                                                             : ToneMap::None;
+    if (auto v = m.get("white_balance")) {
+      // A colour temperature (the light to neutralise), or gains.
+      if (v->IsSequence()) {
+        const Vec3f g = r_.vec3(*v, "render.white_balance", 0.0f, 100.0f);
+        if (!(g.x > 0.0f && g.y > 0.0f && g.z > 0.0f))
+          r_.fail(*v, "render.white_balance: expected gains above 0, got " + Reader::show(*v));
+        s.whiteBalance[0] = g.x, s.whiteBalance[1] = g.y, s.whiteBalance[2] = g.z;
+      } else {
+        const Vec3f g = whiteBalanceGains(r_.number(*v, "render.white_balance", 1667.0f, 25000.0f));
+        s.whiteBalance[0] = g.x, s.whiteBalance[1] = g.y, s.whiteBalance[2] = g.z;
+      }
+    }
+    if (auto v = m.get("filter_radius"))
+      s.filterRadius = r_.number(*v, "render.filter_radius", 0.0f, 4.0f, true);
     m.finish();
   }
 
