@@ -54,7 +54,7 @@ Points recordPoints(const CompiledScene& f) {
         if (light.shadows == ShadowMode::None || light.type != LightType::Directional) continue;
         if (dot(n, light.vector) <= 0.0f) continue;
         ShadowState<float> ss;
-        shadowBegin(f, ss, p + n * (2.0f * st.eps), light.vector, 2.0f * st.eps,
+        shadowBegin(f, light, ss, p + n * (2.0f * st.eps), light.vector, 2.0f * st.eps,
                     f.settings.maxDistance, true);
         while (ss.active) {
           pts.add(ss.ro + ss.rd * ss.t);

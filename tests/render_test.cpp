@@ -251,3 +251,87 @@ TEST(Reproducibility, SeedDoesNotChangeSingleSamplePinholeImage) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Soft shadows against a reference: a sphere over a plane under a directional light whose soft
+// shadows stand for a disc of angular radius atan(1 / softness). Along a line across the sphere's
+// penumbra, the shadow ray's visibility (render/march.h) against the exact visible fraction of the
+// disc, by 20000 hard rays a point spread evenly over it, each tested against the sphere in
+// closed form; and the profile rises monotonically (no bands from the marching steps).
+#include <random>
+
+#include "render/march.h"
+
+namespace {
+
+struct D3s {
+  double x, y, z;
+};
+
+// The fraction of the light's disc (axis l, angular radius a) seen from p past a sphere.
+double visibleFraction(D3s p, D3s l, double a, D3s c, double radius, int n) {
+  // An orthonormal frame around l.
+  const D3s u = std::fabs(l.x) < 0.9 ? D3s{0, -l.z, l.y} : D3s{-l.z, 0, l.x};
+  const double un = std::sqrt(u.x * u.x + u.y * u.y + u.z * u.z);
+  const D3s e1{u.x / un, u.y / un, u.z / un};
+  const D3s e2{l.y * e1.z - l.z * e1.y, l.z * e1.x - l.x * e1.z, l.x * e1.y - l.y * e1.x};
+  int lit = 0;
+  const double golden = 2.39996322972865332;  // a Vogel spiral: even over the disc
+  for (int i = 0; i < n; ++i) {
+    const double rr = std::tan(a) * std::sqrt((i + 0.5) / n), phi = i * golden;
+    D3s d{l.x + rr * (std::cos(phi) * e1.x + std::sin(phi) * e2.x),
+          l.y + rr * (std::cos(phi) * e1.y + std::sin(phi) * e2.y),
+          l.z + rr * (std::cos(phi) * e1.z + std::sin(phi) * e2.z)};
+    const double dn = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+    d = {d.x / dn, d.y / dn, d.z / dn};
+    // The ray p + t d against the sphere: hit where the discriminant is positive, ahead of p.
+    const D3s oc{p.x - c.x, p.y - c.y, p.z - c.z};
+    const double b = oc.x * d.x + oc.y * d.y + oc.z * d.z;
+    const double cc = oc.x * oc.x + oc.y * oc.y + oc.z * oc.z - radius * radius;
+    const double disc = b * b - cc;
+    lit += !(disc > 0.0 && -b - std::sqrt(disc) > 0.0);
+  }
+  return static_cast<double>(lit) / n;
+}
+
+TEST(SoftShadows, PenumbraMatchesADiscLightWithoutBands) {
+  for (const double softness : {8.0, 20.0}) {
+    SCOPED_TRACE(softness);
+    const std::string text =
+        "render: {epsilon_mode: absolute, epsilon: 1e-5, max_steps: 2000}\n"
+        "lights: [{type: directional, direction: [0.3, 0, 1], shadows: soft, softness: " +
+        std::to_string(softness) +
+        "}]\n"
+        "object: {sphere: {radius: 0.5}, translate: [0, 0, 1.5]}\n";
+    const auto scene = rm::compileScene(rm::parseScene(text, "soft-shadow-test"));
+    const rm::Light& light = scene->lights[0];
+    const D3s l{light.vector.x, light.vector.y, light.vector.z};
+    const double a = std::atan(1.0 / softness);
+    // The sphere's shadow on the plane z = 0 is centred at x = -1.5 * 0.3 = -0.45 and about 0.52
+    // wide: sample x from its centre outward past the penumbra.
+    double worst = 0.0, rise = 0.0, last = -1.0;
+    int samples = 0;
+    for (double x = -0.45; x <= 0.6; x += 0.005) {
+      const rm::Vec3f p(static_cast<float>(x), 0.0f, 0.0f);
+      uint64_t evals = 0;
+      const float vis =
+          rm::shadowRay<float>(*scene, p, light.vector, 1e-3f, 100.0f, light, true, 1e-4f, evals);
+      const double ref = visibleFraction({x, 0, 0}, l, a, {0, 0, 1.5}, 0.5, 20000);
+      worst = std::max(worst, std::fabs(vis - ref));
+      if (last >= 0.0) {
+        EXPECT_GE(vis, last - 2e-3) << "x " << x << ": the penumbra darkens again";
+        rise += std::max(0.0, last - vis);
+      }
+      last = vis;
+      ++samples;
+    }
+    EXPECT_GT(samples, 150);
+    EXPECT_NEAR(last, 1.0, 1e-3);
+    // Measured: 0.068 (softness 8) and 0.049 (20); the estimate before the inner penumbra and
+    // the grown bound was 0.45 off (no outer penumbra where rays missed the bound).
+    EXPECT_LT(worst, 0.08) << "largest difference from the disc light's visible fraction";
+    RecordProperty("worst_" + std::to_string(static_cast<int>(softness)), std::to_string(worst));
+  }
+}
+
+}  // namespace

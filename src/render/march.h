@@ -22,12 +22,19 @@ RM_HD inline F surfaceEpsilon(const RenderSettings& s, float pixelAngle, F t) {
 // misses it are deactivated before any evaluation.
 template <class F>
 RM_HD inline void clipToBound(const Program& prog, const Vec3<F>& ro, const Vec3<F>& rd, F& tStart,
-                              F& tEnd, MaskOf<F>& active) {
+                              F& tEnd, MaskOf<F>& active, float softness = 0.0f) {
   if (!(prog.features & kFeatureBounds) || prog.boundRadius < 0.0f) return;
   const Vec3<F> oc = ro - Vec3<F>::load(prog.boundCenter);
-  const float radius = prog.boundRadius * 1.001f + 1e-4f;
+  const float r0 = prog.boundRadius * 1.001f + 1e-4f;
+  F radius(r0);
+  if (softness > 0.0f) {
+    // A soft shadow ray sees the scene up to t / softness away (its penumbra): the bound grows by
+    // that much for every t the ray can spend near it, t <= (|oc| + r0) softness / (softness - 1).
+    if (softness <= 1.0f) return;
+    radius = radius + (length(oc) + F(r0)) * F(1.0f / (softness - 1.0f));
+  }
   const F b = dot(oc, rd);
-  const F disc = b * b - (dot(oc, oc) - F(radius * radius));
+  const F disc = b * b - (dot(oc, oc) - radius * radius);
   const F root = sqrt(max(disc, F(0.0f)));
   tStart = max(tStart, -b - root);
   tEnd = min(tEnd, -b + root);
@@ -177,15 +184,26 @@ RM_HD inline int normalEvaluations(const Program& prog) {
 }
 
 // Visibility of a light along a shadow ray, one ray per lane (0 = occluded, 1 = lit). Hard: the
-// seed's second ray, stopping at the first blocker. Soft: penumbra from the closest approach
-// (Inigo Quilez, "Soft shadows in raymarched SDFs"). Driven by shadowRay() below and by the CPU
-// packet scheduler.
+// proposal's second ray, stopping at the first blocker. Soft: the light is a disc of angular
+// radius atan(1 / softness), and the ray estimates how much of it the scene hides from the
+// closest approach r = softness d / t, which runs from -1 (the blocker's edge a whole light
+// radius inside the ray: all hidden) to 1 (a radius outside: all lit). The ray goes on into the
+// blocker until r reaches -1, so the penumbra lies on both sides of the geometric shadow edge, as
+// a disc's does, and between two samples the closest approach is that of the two spheres' lens
+// (Inigo Quilez, "Soft shadows in raymarched SDFs", 2010 and its 2018 improvement), which keeps
+// the penumbra free of the bands that stepping leaves. The visible fraction is then the smooth
+// cubic 1/4 (1 + r)^2 (2 - r), close to the exact overlap of two discs
+// (tests/render_test.cpp, SoftShadows). `vis` holds r; hard shadows use r = -1 or 1. Driven by
+// shadowRay() below and by the CPU packet scheduler.
 template <class F>
 struct ShadowState {
   Vec3<F> ro, rd;
   F t, tEnd;
   F steps;
-  F vis;
+  F vis;             // the closest approach r of the current blocker (see above)
+  F acc;             // soft: the visible fraction left by the blockers already passed through
+  F prevR;           // soft: r at the previous confirmed sample
+  MaskOf<F> inside;  // soft: that sample was inside a blocker
   F prevD, stepLen, omega;  // over-relaxation, as in MarchState
   MaskOf<F> active;
 
@@ -197,22 +215,35 @@ struct ShadowState {
   template <class A, class B, class Fn>
   static void zipChanging(A& a, B& b, Fn&& fn) {
     fn(a.t, b.t), fn(a.steps, b.steps), fn(a.vis, b.vis), fn(a.prevD, b.prevD);
+    fn(a.acc, b.acc), fn(a.prevR, b.prevR), fn(a.inside, b.inside);
     fn(a.stepLen, b.stepLen), fn(a.omega, b.omega), fn(a.active, b.active);
   }
 };
 
+// The visible fraction of the light's disc for a closest approach r.
 template <class F>
-RM_HD inline void shadowBegin(const CompiledScene& scene, ShadowState<F>& st, const Vec3<F>& ro,
-                              const Vec3<F>& rd, F tStart, F tEnd, MaskOf<F> active) {
+RM_HD inline F discVisible(const F& vis) {
+  const F r = clamp(vis, F(-1.0f), F(1.0f));
+  return F(0.25f) * (F(1.0f) + r) * (F(1.0f) + r) * (F(2.0f) - r);
+}
+
+template <class F>
+RM_HD inline void shadowBegin(const CompiledScene& scene, const Light& light, ShadowState<F>& st,
+                              const Vec3<F>& ro, const Vec3<F>& rd, F tStart, F tEnd,
+                              MaskOf<F> active) {
   st.ro = ro;
   st.rd = rd;
   st.t = tStart;
   st.tEnd = tEnd;
-  // A ray that leaves the scene bound is unobstructed from there on.
-  clipToBound(scene.program, ro, rd, st.t, st.tEnd, active);
+  // A ray that leaves the scene bound (grown by a soft shadow's reach) is unobstructed from there.
+  clipToBound(scene.program, ro, rd, st.t, st.tEnd, active,
+              light.shadows == ShadowMode::Soft ? light.softness : 0.0f);
   st.t = max(st.t, tStart);
   st.steps = F(0.0f);
   st.vis = F(1.0f);
+  st.acc = F(1.0f);
+  st.prevR = F(1e30f);
+  st.inside = active & !active;
   st.prevD = F(0.0f);
   st.stepLen = F(0.0f);
   st.omega = F(initialOmega(scene));
@@ -231,16 +262,40 @@ RM_HD inline void shadowStep(const CompiledScene& scene, const Light& light, flo
   // unrelaxed or confirmed samples may block or darken.
   const F ad = abs(d);
   const MaskOf<F> fail = (st.omega > F(1.0f)) & ((ad + st.prevD < st.stepLen) | (d < F(0.0f)));
-  const MaskOf<F> blocked = st.active & !fail & (d < eps);
-  st.vis = select(blocked, F(0.0f), st.vis);
+  const MaskOf<F> ok = st.active & !fail;
+  F step;
   if (light.shadows == ShadowMode::Soft) {
-    st.active = st.active & !blocked;
-    st.vis = select(st.active & !fail, min(st.vis, F(light.softness) * d / st.t), st.vis);
-  } else if (scene.program.features & kFeatureShadowEarlyExit) {
-    st.active = st.active & !blocked;
+    // The closest approach between this sample and the previous one (Quilez 2018): the two
+    // spheres of radius prevD and d, stepLen apart, meet in a circle at y before this sample, of
+    // radius sqrt(d^2 - y^2). Only for an unrelaxed step outside the blocker.
+    const F y = (st.stepLen * st.stepLen + d * d - st.prevD * st.prevD) /
+                max(st.stepLen * F(2.0f), F(1e-30f));
+    const MaskOf<F> lens = !st.inside & (st.stepLen > F(0.0f)) & (st.omega <= F(1.0f)) &
+                           (d > F(0.0f)) & (y > F(0.0f)) & (y < d) & (st.t - y > F(0.0f));
+    const F between = sqrt(max(d * d - y * y, F(0.0f))) / max(st.t - y, F(1e-30f));
+    const F plain = F(light.softness) * d / st.t;
+    const F r = select(lens, min(F(light.softness) * between, plain), plain);
+    // Each blocker the ray passes through hides its own share of the light: leaving one, its
+    // share multiplies what is left, and the next one counts from where r falls again (the rise
+    // just after the exit is the same blocker's).
+    const MaskOf<F> exit = ok & st.inside & (d >= F(0.0f));
+    st.acc = select(exit, st.acc * discVisible(st.vis), st.acc);
+    st.vis = select(exit, F(1.0f), st.vis);
+    const MaskOf<F> closer = ok & ((plain < st.prevR) | (d < F(0.0f)));
+    st.vis = select(closer, min(st.vis, r), st.vis);
+    st.prevR = select(ok, plain, st.prevR);
+    st.inside = (ok & (d < F(0.0f))) | (!ok & st.inside);
+    st.active = st.active & !(ok & ((st.vis <= F(-1.0f)) | (st.acc < F(1e-3f))));
+    // Inside a blocker |d| is as safe a step as outside.
+    step = select(fail, st.stepLen * (F(1.0f) - st.omega),
+                  max(abs(d) * F(s.stepFactor), eps) * st.omega);
+  } else {
+    const MaskOf<F> blocked = ok & (d < eps);
+    st.vis = select(blocked, F(-1.0f), st.vis);
+    if (scene.program.features & kFeatureShadowEarlyExit) st.active = st.active & !blocked;
+    step =
+        select(fail, st.stepLen * (F(1.0f) - st.omega), max(d * F(s.stepFactor), eps) * st.omega);
   }
-  const F step =
-      select(fail, st.stepLen * (F(1.0f) - st.omega), max(d * F(s.stepFactor), eps) * st.omega);
   st.omega = select(fail, F(1.0f), st.omega);
   st.prevD = select(st.active, ad, st.prevD);
   st.stepLen = select(st.active, step, st.stepLen);
@@ -251,7 +306,7 @@ RM_HD inline void shadowStep(const CompiledScene& scene, const Light& light, flo
 // The light's visibility once a shadow ray has finished.
 template <class F>
 RM_HD inline F shadowVisibility(const ShadowState<F>& st) {
-  return clamp(st.vis, F(0.0f), F(1.0f));
+  return st.acc * discVisible(st.vis);
 }
 
 template <class F>
@@ -259,7 +314,7 @@ RM_HD inline F shadowRay(const CompiledScene& scene, const Vec3<F>& p, const Vec
                          F tMax, const Light& light, MaskOf<F> active, float pixelAngle,
                          uint64_t& evals) {
   ShadowState<F> st;
-  shadowBegin(scene, st, p, l, tStart, tMax, active);
+  shadowBegin(scene, light, st, p, l, tStart, tMax, active);
   while (any(st.active)) shadowStep(scene, light, pixelAngle, st, evals);
   return shadowVisibility(st);
 }

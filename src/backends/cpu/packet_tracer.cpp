@@ -142,7 +142,7 @@ void marchShadows(const CompiledScene& scene, const Light& light, float angle, P
   marchQueue<ShadowState>(
       n, c,
       [&](int r, ShadowState<float>& s) {
-        shadowBegin(scene, s, Vec3f(ws.sox[r], ws.soy[r], ws.soz[r]),
+        shadowBegin(scene, light, s, Vec3f(ws.sox[r], ws.soy[r], ws.soz[r]),
                     Vec3f(ws.sdx[r], ws.sdy[r], ws.sdz[r]), ws.sStart[r], ws.sEnd[r], true);
         if (!s.active) record(s, r);
         return s.active;
