@@ -12,6 +12,25 @@ import pytest
 import raymarch as rm
 from conftest import EXAMPLES, ROOT
 
+
+def display(linear, tone_map, gamma):
+    """The display transform, written here independently of the engine: Stephen Hill's ACES fit
+    (input scaled so that 18 % grey stays 18 %) or a clamp, then IEC 61966-2-1 sRGB or a power."""
+    x = np.asarray(linear, dtype=np.float64)
+    if tone_map == "aces":
+        grey = 1.46193
+        m_in = np.array([[0.59719, 0.35458, 0.04823], [0.07600, 0.90834, 0.01566],
+                         [0.02840, 0.13383, 0.83777]])
+        m_out = np.array([[1.60475, -0.53108, -0.07367], [-0.10208, 1.10813, -0.00605],
+                          [-0.00327, -0.07276, 1.07602]])
+        v = (x * grey) @ m_in.T
+        v = (v * (v + 0.0245786) - 0.000090537) / (v * (0.983729 * v + 0.4329510) + 0.238081)
+        x = v @ m_out.T
+    x = np.clip(x, 0.0, 1.0)
+    if gamma is not None:
+        return x ** (1.0 / gamma)
+    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * x ** (1.0 / 2.4) - 0.055)
+
 SMALL = 40  # pixels across: every example stays quick
 
 
@@ -30,9 +49,10 @@ def test_a_rendered_array_is_the_command_lines_png(path, cli, tmp_path):
     want = np.asarray(PILImage.open(png).convert("RGB"))
     assert img.shape == (want.shape[0], want.shape[1], 4) and img.dtype == np.float32
     np.testing.assert_array_equal(img.to_uint8(), want)
-    # The linear array is that image before encoding (the engine's gamma and clamp, rounding).
-    gamma = rm.Scene.from_yaml(path).render.get("gamma", 2.2)
-    encoded = np.clip(img[..., :3], 0, 1) ** (1.0 / gamma) * 255
+    # The linear array is that image before its display transform (docs/scene-format.md:
+    # the ACES tone map unless tone_map: none, then the sRGB curve or 1 / gamma), within rounding.
+    settings = rm.Scene.from_yaml(path).render
+    encoded = display(img[..., :3], settings.get("tone_map", "aces"), settings.get("gamma")) * 255
     assert np.abs(encoded - want).max() <= 1.0
     # save() writes the command line's bytes
     mine = tmp_path / "mine.png"
