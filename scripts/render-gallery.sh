@@ -14,6 +14,8 @@ mkdir -p docs/images
 # name, height at 320 px wide (the file's own aspect ratio), extra options
 gallery=(
   "mandelbulb 320 --spp 4"
+  "materials 180 --spp 16"
+  "glow_fog 180 --spp 4"
   "menger 240 --spp 4"
   "spheres_and_menger 240 --spp 4"
   "sphere_menger_intersection 240 --spp 4"

@@ -6,6 +6,7 @@ add_executable(raymarch_tests
   sdf_test.cpp
   parser_test.cpp
   render_test.cpp
+  effects_test.cpp
   io_test.cpp
   schedule_test.cpp
   engine_test.cpp

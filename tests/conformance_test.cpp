@@ -250,7 +250,8 @@ TYPED_TEST(LaneConformance, MarchingStopsWhereTheScalarMarchStops) {
 TYPED_TEST(LaneConformance, SmallImagesMatchThePerPixelPipelinePixelByPixel) {
   using F = TypeParam;
   constexpr int W = LaneIo<F>::kWidth;
-  for (const char* name : {"mandelbulb", "shadows", "depth_of_field", "csg"}) {
+  for (const char* name :
+       {"mandelbulb", "shadows", "depth_of_field", "csg", "materials", "glow_fog"}) {
     SCOPED_TRACE(name);
     rm::Scene sc =
         rm::loadScene((kSourceDir / "examples" / (std::string(name) + ".yaml")).string());
@@ -275,10 +276,18 @@ TYPED_TEST(LaneConformance, SmallImagesMatchThePerPixelPipelinePixelByPixel) {
         dx.v[i] = ray.direction.x, dy.v[i] = ray.direction.y, dz.v[i] = ray.direction.z;
         start.v[i] = rm::blockStart(*scene, px, py, c.primaryEvals);
       }
+      auto jitter = [&](int bounce, F& u, F& v) {
+        Lanes ju, jv;
+        for (int i = 0; i < W; ++i) {
+          const int g = std::min(base + i, total - 1), px = (g / spp) % w, py = (g / spp) / w;
+          rm::bounceJitter(*scene, px, py, g % spp, bounce, ju.v[i], jv.v[i]);
+        }
+        u = LaneIo<F>::load(ju.v), v = LaneIo<F>::load(jv.v);
+      };
       const rm::SampleResult<F> s = rm::traceSample<F>(
           *scene, rm::Vec3<F>(LaneIo<F>::load(ox.v), LaneIo<F>::load(oy.v), LaneIo<F>::load(oz.v)),
           rm::Vec3<F>(LaneIo<F>::load(dx.v), LaneIo<F>::load(dy.v), LaneIo<F>::load(dz.v)),
-          LaneIo<F>::load(start.v), angle, c);
+          LaneIo<F>::load(start.v), angle, jitter, c);
       Lanes cr, cg, cb, nx, ny, nz, depth, steps, iter, hit;
       LaneIo<F>::store(s.color.x, cr.v), LaneIo<F>::store(s.color.y, cg.v);
       LaneIo<F>::store(s.color.z, cb.v), LaneIo<F>::store(s.normal.x, nx.v);

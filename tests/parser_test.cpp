@@ -219,6 +219,54 @@ TEST(ParserDefaults, RenderSettings) {
   EXPECT_EQ(e->numLights, 1);
 }
 
+// The keys of reflections, glow, height fog and physically based materials: documented defaults,
+// values read, the keys of the other shading model refused.
+TEST(ParserDefaults, EffectsAndMaterials) {
+  auto f = compile("object: {sphere: {}}\n");
+  EXPECT_EQ(f->settings.bounces, 1);
+  EXPECT_FLOAT_EQ(f->settings.clampIndirect, 2.0f);
+  EXPECT_FLOAT_EQ(f->env.glowIntensity, 0.0f);
+  EXPECT_FLOAT_EQ(f->env.fogFalloff, 0.0f);
+  const rm::Material& m = f->program.materials[0];
+  EXPECT_EQ(m.model, rm::ShadingModel::Phong);
+  EXPECT_FLOAT_EQ(m.reflection, 0.0f);
+  EXPECT_FLOAT_EQ(m.roughness, 0.5f);
+  EXPECT_FLOAT_EQ(f->lights[0].angularRadius, 0.0047f);  // a hard-shadow light: the sun's size
+  auto g = compile(
+      "render: {bounces: 3, clamp_indirect: 0}\n"
+      "lights: [{type: directional, direction: [0, 0, 1], intensity: 2, shadows: soft, "
+      "softness: 10}]\n"
+      "environment: {glow: {}, fog: {density: 0.2, falloff: 1.5, height: -1, sun: 0.5}}\n"
+      "materials: {m: {model: pbr, metallic: 1, roughness: 0.25}}\n"
+      "object: {sphere: {}, material: m}\n");
+  EXPECT_EQ(g->settings.bounces, 3);
+  EXPECT_FLOAT_EQ(g->settings.clampIndirect, 0.0f);
+  EXPECT_FLOAT_EQ(g->env.glowIntensity, 1.0f);  // the section turns it on
+  EXPECT_FLOAT_EQ(g->env.glowSteps, 64.0f);
+  EXPECT_FLOAT_EQ(g->env.fogFalloff, 1.5f);
+  EXPECT_FLOAT_EQ(g->env.fogHeight, -1.0f);
+  expectVec(g->env.fogSunColor, 1.0f, 1.0f, 1.0f);  // intensity 2 x sun 0.5
+  expectVec(g->env.fogSunDirection, 0, 0, 1);
+  EXPECT_NEAR(g->lights[0].angularRadius, std::atan(0.1f), 1e-6f);
+  const rm::Material& p = g->program.materials[1];
+  EXPECT_EQ(p.model, rm::ShadingModel::Pbr);
+  EXPECT_FLOAT_EQ(p.metallic, 1.0f);
+  EXPECT_FLOAT_EQ(p.roughness, 0.25f);
+  for (const char* bad : {"{model: pbr, shininess: 8}", "{model: pbr, reflection: 0.5}",
+                          "{metallic: 1}", "{model: phong, roughness: 0.2}"}) {
+    const rm::SceneError e =
+        parseError(std::string("materials: {m: ") + bad + "}\nobject: {sphere: {}, material: m}\n");
+    EXPECT_NE(std::string(e.what()).find("pbr"), std::string::npos) << e.what();
+    EXPECT_EQ(e.line(), 1);
+  }
+  for (const char* bad : {"render: {bounces: 17}", "render: {bounces: -1}",
+                          "materials: {m: {roughness: 2, model: pbr}}",
+                          "environment: {glow: {steps: 0}}", "environment: {fog: {sun: -1}}"}) {
+    const rm::SceneError e = parseError(std::string(bad) + "\nobject: {sphere: {}}\n");
+    EXPECT_EQ(e.line(), 1) << e.what();
+  }
+}
+
 TEST(ParserDefaults, Camera) {
   auto f = compile("object: {sphere: {}}\n");
   const rm::Camera& c = f->camera;

@@ -41,18 +41,19 @@ std::string statsJson(const RenderStats& s, const CompiledScene& scene,
       "{\n  \"render_seconds\": %.6f,\n  \"backend\": \"%s\",\n  \"threads\": %d,\n"
       "  \"width\": %d,\n  \"height\": %d,\n  \"spp\": %d,\n  \"pixels\": %.0f,\n"
       "  \"decompose_seconds\": %.6f,\n  \"tasks\": %zu,\n  \"pixels_per_second\": %.1f,\n"
-      "  \"primary_rays\": %llu,\n  \"shadow_rays\": %llu,\n  \"de_evaluations\": {\n"
+      "  \"primary_rays\": %llu,\n  \"shadow_rays\": %llu,\n  \"reflection_rays\": %llu,\n"
+      "  \"de_evaluations\": {\n"
       "    \"total\": %llu,\n    \"primary\": %llu,\n    \"shadow\": %llu,\n"
-      "    \"normal\": %llu,\n    \"ambient_occlusion\": %llu\n  },\n"
+      "    \"normal\": %llu,\n    \"ambient_occlusion\": %llu,\n    \"reflection\": %llu\n  },\n"
       "  \"steps_per_pixel\": %.3f,\n  \"non_finite_samples\": %llu,\n"
       "  \"lane_utilization\": %.4f,\n  \"simd_width\": %d,\n  \"features\": \"%s\",\n"
       "  \"device\": \"%s\",\n  \"device_seconds\": %.6f,\n  \"kernel_seconds\": %.6f\n}\n",
       s.seconds, s.backend.c_str(), s.threads, r.width, r.height, r.spp, pixels, s.decomposeSeconds,
-      s.tasks.size(), pixels / s.seconds, u(c.primaryRays), u(c.shadowRays), u(c.evaluations()),
-      u(c.primaryEvals), u(c.shadowEvals), u(c.normalEvals), u(c.aoEvals),
-      static_cast<double>(c.primaryEvals) / pixels, u(c.nonFinite), s.laneUtilization(),
-      s.laneWidth, featureList(scene.program.features).c_str(), jsonEscape(s.device).c_str(),
-      s.deviceSeconds, s.kernelSeconds);
+      s.tasks.size(), pixels / s.seconds, u(c.primaryRays), u(c.shadowRays), u(c.bounceRays),
+      u(c.evaluations()), u(c.primaryEvals), u(c.shadowEvals), u(c.normalEvals), u(c.aoEvals),
+      u(c.bounceEvals), static_cast<double>(c.primaryEvals) / pixels, u(c.nonFinite),
+      s.laneUtilization(), s.laneWidth, featureList(scene.program.features).c_str(),
+      jsonEscape(s.device).c_str(), s.deviceSeconds, s.kernelSeconds);
   std::string out = buf;
   if (!ranks.empty()) {
     // Before the closing brace: "ranks": [{...}, ...].
@@ -123,16 +124,17 @@ void printStats(const RenderStats& s, const CompiledScene& scene) {
       stderr,
       "render time      %.3f s on %d %s (%s)\n"
       "pixels           %.0f (%d x %d, %d spp)  %.3f Mpixel/s\n"
-      "rays             %llu primary, %llu shadow\n"
+      "rays             %llu primary, %llu shadow, %llu reflection\n"
       "DE evaluations   %.4g total (%.4g/s): %.4g primary, %.4g shadow, %.4g normal, "
-      "%.4g occlusion\n"
+      "%.4g occlusion, %.4g reflection\n"
       "steps per pixel  %.2f\n"
       "lane utilisation %.1f%% (%s)\n",
       s.seconds, s.threads, s.workerKind.c_str(), s.backend.c_str(), pixels, r.width, r.height,
       r.spp, pixels / s.seconds / 1e6, static_cast<unsigned long long>(c.primaryRays),
-      static_cast<unsigned long long>(c.shadowRays), total, total / s.seconds,
-      static_cast<double>(c.primaryEvals), static_cast<double>(c.shadowEvals),
-      static_cast<double>(c.normalEvals), static_cast<double>(c.aoEvals),
+      static_cast<unsigned long long>(c.shadowRays), static_cast<unsigned long long>(c.bounceRays),
+      total, total / s.seconds, static_cast<double>(c.primaryEvals),
+      static_cast<double>(c.shadowEvals), static_cast<double>(c.normalEvals),
+      static_cast<double>(c.aoEvals), static_cast<double>(c.bounceEvals),
       static_cast<double>(c.primaryEvals) / pixels, 100.0 * s.laneUtilization(), lanes.c_str());
   if (gpu)
     std::fprintf(stderr, "device           %s: %.4f s on the device, kernels %.4f s\n",

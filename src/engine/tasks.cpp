@@ -19,7 +19,9 @@ schedule::CostEstimator sampledCostEstimator(const CompiledScene& scene, int sam
         const int x = r.x0 + static_cast<int>((i + 0.5) * r.width() / nx);
         const int y = r.y0 + static_cast<int>((j + 0.5) * r.height() / ny);
         const Ray ray = primaryRay(scene, x, y, 0);
-        traceSample<float>(scene, ray.origin, ray.direction, 0.0f, pixelAngle(scene), c);
+        traceSample<float>(
+            scene, ray.origin, ray.direction, 0.0f, pixelAngle(scene),
+            [&](int bounce, float& u, float& v) { bounceJitter(scene, x, y, 0, bounce, u, v); }, c);
       }
     const double cost =
         timed ? std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()

@@ -229,6 +229,7 @@ struct RenderResult {
     d["spp"] = scene->settings.spp;
     d["primary_rays"] = c.primaryRays;
     d["shadow_rays"] = c.shadowRays;
+    d["reflection_rays"] = c.bounceRays;
     d["de_evaluations"] = c.evaluations();
     d["non_finite_samples"] = c.nonFinite;
     d["device"] = stats.device;

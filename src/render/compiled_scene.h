@@ -30,6 +30,9 @@ struct Light {
   Vec3f vector;    // directional: unit vector toward the light; point: position
   Vec3f radiance;  // colour * intensity
   float softness;  // penumbra sharpness k of soft shadows (larger = harder)
+  // The light's angular radius as pbr highlights see it: atan(1 / softness) for soft shadows,
+  // the sun's (0.0047 rad) otherwise.
+  float angularRadius;
 };
 
 struct Environment {
@@ -38,8 +41,20 @@ struct Environment {
   float aoStrength;               // 0 disables ambient occlusion
   float aoDistance;               // the largest distance the occlusion probes reach
   int32_t aoSamples;
-  float fogDensity;  // 0 disables fog
+  float fogDensity;  // 0 disables fog; the extinction per unit length (at fogHeight)
   Vec3f fogColor;
+  // Height fog: the density falls by e every 1 / fogFalloff above fogHeight (0: uniform fog).
+  float fogFalloff, fogHeight;
+  // Sunlight scattered by the fog toward the camera: the first directional light's direction and
+  // radiance times the scene's fog.sun strength (zero: none).
+  Vec3f fogSunDirection, fogSunColor;
+  // Glow (after Mandelbulber's): light the ray picks up on its way, from its marching steps, each
+  // weighted by exp(-(d / t) / glowRadius) (glowIntensity at glowSteps close steps), coloured
+  // from glowColor far from any surface to glowCore where the ray passed within about glowRadius
+  // (an angle) of one.
+  float glowIntensity;  // 0 disables glow
+  Vec3f glowColor, glowCore;
+  float glowSteps, glowRadius;
 };
 
 enum class EpsilonMode : int32_t { Absolute = 0, Pixel = 1 };
@@ -62,6 +77,8 @@ struct RenderSettings {
   float filterRadius;  // pixels
   ToneMap toneMap;
   float whiteBalance[3];  // linear gains
+  int32_t bounces;        // reflected rays a sample may follow (0: reflections see the sky)
+  float clampIndirect;    // the largest component of a reflection's contribution (0: no limit)
 };
 
 // The display transform the settings ask for.
@@ -86,6 +103,9 @@ struct CompiledScene {
   // shutter opening) and `shutterClose`, at a time drawn from the sample's random stream.
   int32_t motionBlur;
   Camera shutterClose;
+  // 1 when some material reflects (a phong `reflection` above 0, or any pbr material): only then
+  // do hits draw reflection samples and send reflected rays.
+  int32_t reflective;
 };
 
 }  // namespace rm

@@ -52,6 +52,8 @@ struct MarchState {
   F prevD;    // |distance| of the previous step
   F stepLen;  // length of the previous step
   F omega;    // over-relaxation factor; drops to 1 after the first failed relaxed step
+  F closest;  // with glow: the smallest |d| / t the ray has seen, how close it passed to a surface
+  F glow;     // with glow: its steps, each weighted by how close it was, exp(-(|d| / t) / radius)
   MaskOf<F> active, hit;
 
   // The members, for code that keeps states lane by lane in arrays (the packet tracer's refill):
@@ -65,6 +67,11 @@ struct MarchState {
   static void zipChanging(A& a, B& b, Fn&& fn) {
     fn(a.t, b.t), fn(a.steps, b.steps), fn(a.eps, b.eps), fn(a.prevD, b.prevD);
     fn(a.stepLen, b.stepLen), fn(a.omega, b.omega), fn(a.active, b.active), fn(a.hit, b.hit);
+  }
+  // Those a step changes only with glow on (scene.env.glowIntensity > 0).
+  template <class A, class B, class Fn>
+  static void zipGlow(A& a, B& b, Fn&& fn) {
+    fn(a.closest, b.closest), fn(a.glow, b.glow);
   }
 };
 
@@ -89,6 +96,8 @@ RM_HD inline void marchBegin(const CompiledScene& scene, MarchState<F>& st, cons
   st.prevD = F(0.0f);
   st.stepLen = F(0.0f);
   st.omega = F(initialOmega(scene));
+  st.closest = F(1e30f);
+  st.glow = F(0.0f);
   st.active = active;
   st.hit = active & !active;
 }
@@ -111,6 +120,11 @@ RM_HD inline void marchStep(const CompiledScene& scene, float pixelAngle, MarchS
   const F step = select(fail, st.stepLen * (F(1.0f) - st.omega), d * st.omega * F(s.stepFactor));
   st.omega = select(fail, F(1.0f), st.omega);
   st.prevD = select(st.active, ad, st.prevD);
+  if (scene.env.glowIntensity > 0.0f) {
+    const F near = ad / max(st.t, F(1e-6f));
+    st.closest = select(st.active, min(st.closest, near), st.closest);
+    st.glow = select(st.active, st.glow + exp(near * F(-1.0f / scene.env.glowRadius)), st.glow);
+  }
   const MaskOf<F> arrived = st.active & !fail & (d < eps);
   st.hit = st.hit | arrived;
   st.eps = select(st.active, eps, st.eps);
@@ -218,6 +232,8 @@ struct ShadowState {
     fn(a.acc, b.acc), fn(a.prevR, b.prevR), fn(a.inside, b.inside);
     fn(a.stepLen, b.stepLen), fn(a.omega, b.omega), fn(a.active, b.active);
   }
+  template <class A, class B, class Fn>
+  static void zipGlow(A&, B&, Fn&&) {}
 };
 
 // The visible fraction of the light's disc for a closest approach r.

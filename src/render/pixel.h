@@ -14,8 +14,10 @@ RM_HD inline void renderPixelFrom(const CompiledScene& scene, int px, int py, in
   const float angle = pixelAngle(scene);
   for (int si = begin; si < end; ++si) {
     const Ray ray = primaryRay(scene, px, py, si);
-    const SampleResult<float> r =
-        traceSample<float>(scene, ray.origin, ray.direction, start, angle, counters);
+    const SampleResult<float> r = traceSample<float>(
+        scene, ray.origin, ray.direction, start, angle,
+        [&](int bounce, float& u, float& v) { bounceJitter(scene, px, py, si, bounce, u, v); },
+        counters);
     addSample(out, si, r, counters);
   }
 }

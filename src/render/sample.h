@@ -6,9 +6,11 @@
 //   4. surfaceAt       normal, material and ambient occlusion at a hit (shade.h);
 //   5. lightSample     each light's contribution, its shadow ray (shadowBegin, shadowStep,
 //                      shadowVisibility; march.h) and addLight (shade.h);
-//   6. composeSample   the sample's colour: the shaded surface through fog, or the sky;
+//   6. segmentColor    the ray's colour: the shaded surface or the sky, through the fog, with
+//                      the glow it picked up; hits that reflect send a reflected ray from
+//                      bounceOrigin, which runs stages 3-6 again (up to render.bounces);
 //   7. addSample       the sample into its film pixel (film_pixel.h).
-// traceSample() runs stages 3-6 for one lane type; renderPixel() (pixel.h) runs them all for one
+// traceSample() runs stages 3-6 for one sample; renderPixel() (pixel.h) runs them all for one
 // pixel, as a CUDA thread and the CPU scalar renderer do; the CPU packet tracer schedules the same
 // stages over lane groups whose finished lanes are refilled. No renderer has stages of its own,
 // so all of them compute the same image.
@@ -71,12 +73,13 @@ RM_HD inline Ray primaryRay(const CompiledScene& scene, int px, int py, int si) 
 // block's centre, wide enough to hold the whole block, is empty up to the returned distance, so
 // the block's primary rays may start there; -1: the cone is empty, every ray of the block misses.
 // 0 when the pre-pass is off, the camera has a lens or moves during the shutter (its rays do not
-// share an origin).
+// share an origin), or with glow (which counts every step of every ray: skipped steps would show
+// as blocks).
 constexpr int kConeBlock = 4;
 
 RM_HD inline bool conePrepassOn(const CompiledScene& scene) {
   return (scene.program.features & kFeatureConePrepass) && scene.camera.aperture <= 0.0f &&
-         !scene.motionBlur;
+         !scene.motionBlur && !(scene.env.glowIntensity > 0.0f);
 }
 
 // Axis of the cone of the block whose top-left pixel is (bx, by).
@@ -154,44 +157,124 @@ struct SampleResult {
   MaskOf<F> hit;
 };
 
-// Stage 6. `shaded` is read in the hit lanes only.
+// Stage 6. What the segment [t0, t] of a ray (ro, rd) that stopped there brings to the camera:
+// the shaded surface (`surface`, read in the hit lanes) or the sky, through the fog, and the glow
+// it picked up on its way (glow, closest: from its march state). Uniform fog leaves the sky as
+// it is (the sky is the fog's far end); height fog covers it up to max_distance.
 template <class F>
-RM_HD inline SampleResult<F> composeSample(const CompiledScene& scene, const Vec3<F>& rd,
-                                           MaskOf<F> hit, F t, F steps,
-                                           const ShadeResult<F>& shaded) {
-  SampleResult<F> out;
-  out.hit = hit;
-  out.steps = steps;
-  out.color = select(hit, applyFog(scene.env, shaded.color, t), skyColor(scene.env, rd));
-  out.normal = select(hit, shaded.normal, Vec3<F>(F(0.0f)));
-  out.depth = select(hit, t, F(INFINITY));
-  out.iterations = select(hit, shaded.iterations, F(0.0f));
-  return out;
+RM_HD inline Vec3<F> segmentColor(const CompiledScene& scene, const Vec3<F>& ro, const Vec3<F>& rd,
+                                  F t0, MaskOf<F> hit, F t, F glow, F closest,
+                                  const Vec3<F>& surface) {
+  const Environment& e = scene.env;
+  Vec3<F> c = select(hit, surface, skyColor(e, rd));
+  if (e.fogDensity > 0.0f) {
+    const F end = e.fogFalloff > 0.0f ? select(hit, t, F(scene.settings.maxDistance)) : t;
+    F k = fogAmount(e, ro, rd, t0, end);
+    if (!(e.fogFalloff > 0.0f)) k = select(hit, k, F(0.0f));
+    c = mix(c, fogColor(e, rd), k);
+  }
+  if (e.glowIntensity > 0.0f) {
+    const F amount = glow * F(e.glowIntensity / e.glowSteps);
+    const F near = exp(-closest * F(1.0f / e.glowRadius));
+    c = c + mix(Vec3<F>::from(e.glowColor), Vec3<F>::from(e.glowCore), near) * amount;
+  }
+  return c;
 }
 
-template <class F>
-RM_HD inline ShadeResult<F> unshaded() {
-  ShadeResult<F> r;
-  r.color = Vec3<F>(F(0.0f));
-  r.normal = Vec3<F>(F(0.0f));
-  r.iterations = F(0.0f);
-  return r;
+// The random numbers of a sample's reflection at bounce b (0: off the primary ray's hit), for
+// glossy reflections: keyed by (seed, pixel, sample) like samplePosition's.
+RM_HD inline void bounceJitter(const CompiledScene& scene, int px, int py, int si, int bounce,
+                               float& u, float& v) {
+  const RenderSettings& s = scene.settings;
+  const uint32_t pixelIndex =
+      static_cast<uint32_t>(py) * static_cast<uint32_t>(s.width) + static_cast<uint32_t>(px);
+  if (s.sampler == Sampler::Sobol) {
+    sampling::sobol2(hash32(hash32(s.seed) ^ pixelIndex), 3u + static_cast<uint32_t>(bounce),
+                     static_cast<uint32_t>(si), u, v);
+  } else {
+    SampleStream rng(hash32(s.seed ^ (0x51ed27u * static_cast<uint32_t>(bounce + 1))), pixelIndex,
+                     static_cast<uint32_t>(si));
+    u = rng.next(), v = rng.next();
+  }
 }
 
-// Stages 3-6 for one ray per lane.
+// A reflection's contribution, its brightest component limited to render.clamp_indirect (hue
+// kept): glossy reflections of small bright highlights are rare samples of great weight
+// ("fireflies") that would take thousands of samples to average out. A quality trade-off, off
+// with 0.
 template <class F>
+RM_HD inline Vec3<F> clampIndirect(const RenderSettings& s, const Vec3<F>& c) {
+  if (!(s.clampIndirect > 0.0f)) return c;
+  const F m = maxComponent(c);
+  return select(m > F(s.clampIndirect), c * (F(s.clampIndirect) / max(m, F(1e-30f))), c);
+}
+
+// A reflection whose weight is below this is not followed.
+constexpr float kMinReflection = 1e-3f;
+
+// Where a reflected ray from a surface point starts: on the line through the point, as far back
+// as the path that led there (`travelled`), so that its surface threshold and its length count
+// the whole path from the camera, as the primary ray's do.
+template <class F>
+RM_HD inline Vec3<F> bounceOrigin(const SurfacePoint<F>& sp, F travelled) {
+  return sp.reflectOrigin - sp.reflectDir * travelled;
+}
+
+// Stages 3-6 for one sample per lane whose primary ray is (ro, rd), with its reflections up to
+// render.bounces; jitter(bounce, u, v) gives the lanes' bounceJitter.
+template <class F, class Jitter>
 RM_HD inline SampleResult<F> traceSample(const CompiledScene& scene, const Vec3<F>& ro,
                                          const Vec3<F>& rd, F start, float pixelAngle,
-                                         RayCounters& counters) {
+                                         Jitter&& jitter, RayCounters& counters) {
+  const int bounces = scene.settings.bounces;
   const MaskOf<F> all = F(0.0f) == F(0.0f);
   counters.primaryRays += static_cast<uint64_t>(countActive(all));
   MarchState<F> m;
   beginPrimary(scene, m, ro, rd, start);
   while (any(m.active)) marchStep(scene, pixelAngle, m, counters.primaryEvals);
-  ShadeResult<F> shaded = unshaded<F>();
-  if (any(m.hit))
-    shaded = shadeHit(scene, hitPoint(ro, rd, m.t), rd, m.eps, m.hit, pixelAngle, counters);
-  return composeSample(scene, rd, m.hit, m.t, m.steps, shaded);
+  SampleResult<F> out;
+  out.hit = m.hit;
+  out.steps = m.steps;
+  out.depth = select(m.hit, m.t, F(INFINITY));
+  out.normal = Vec3<F>(F(0.0f));
+  out.iterations = F(0.0f);
+  SurfacePoint<F> sp;
+  Vec3<F> surface(F(0.0f));
+  if (any(m.hit)) {
+    F u(0.5f), v(0.5f);
+    if (scene.reflective) jitter(0, u, v);
+    sp = shadeHit(scene, hitPoint(ro, rd, m.t), rd, m.eps, m.hit, u, v, 0, pixelAngle, counters);
+    out.normal = select(m.hit, sp.normal, Vec3<F>(F(0.0f)));
+    out.iterations = select(m.hit, sp.iterations, F(0.0f));
+    surface = sp.color;
+  }
+  out.color = segmentColor(scene, ro, rd, F(0.0f), m.hit, m.t, m.glow, m.closest, surface);
+  if (bounces == 0 || !scene.reflective || none(m.hit)) return out;
+  // Reflections: each bounce's colour, weighted by the reflections on the way, through the fog
+  // between its two surfaces.
+  Vec3<F> weight = select(m.hit, sp.reflectWeight, Vec3<F>(F(0.0f)));
+  F travelled = m.t;
+  for (int b = 1; b <= bounces; ++b) {
+    const MaskOf<F> go = maxComponent(weight) > F(kMinReflection);
+    if (none(go)) break;
+    const Vec3<F> bo = bounceOrigin(sp, travelled), bd = sp.reflectDir;
+    const F t0 = travelled + sp.reflectStart;
+    counters.bounceRays += static_cast<uint64_t>(countActive(go));
+    beginPrimary(scene, m, bo, bd, select(go, t0, F(-1.0f)));
+    while (any(m.active)) marchStep(scene, pixelAngle, m, counters.bounceEvals);
+    surface = Vec3<F>(F(0.0f));
+    if (any(m.hit)) {
+      F u, v;
+      jitter(b, u, v);
+      sp = shadeHit(scene, hitPoint(bo, bd, m.t), bd, m.eps, m.hit, u, v, b, pixelAngle, counters);
+      surface = sp.color;
+    }
+    const Vec3<F> c = segmentColor(scene, bo, bd, t0, m.hit, m.t, m.glow, m.closest, surface);
+    out.color = select(go, out.color + clampIndirect(scene.settings, weight * c), out.color);
+    weight = select(go & m.hit, weight * sp.reflectWeight, Vec3<F>(F(0.0f)));
+    travelled = m.t;
+  }
+  return out;
 }
 
 }  // namespace rm

@@ -19,7 +19,11 @@ RM_HD inline Vec3<F> skyColor(const Environment& e, const Vec3<F>& rd) {
 template <class F>
 struct LaneMaterial {
   Vec3<F> color;
-  F specular, shininess;
+  F specular, shininess;  // phong
+  F metallic, roughness;  // pbr
+  F reflection;           // phong
+  MaskOf<F> pbr;          // lanes whose material is physically based
+  bool anyPbr;
 };
 
 template <class F>
@@ -28,6 +32,11 @@ RM_HD inline LaneMaterial<F> materialAt(const Program& prog, F index, const Surf
   out.color = Vec3<F>(F(0.0f));
   out.specular = F(0.0f);
   out.shininess = F(1.0f);
+  out.metallic = F(0.0f);
+  out.roughness = F(1.0f);
+  out.reflection = F(0.0f);
+  out.pbr = F(0.0f) != F(0.0f);
+  out.anyPbr = false;
   for (int m = 0; m < prog.numMaterials; ++m) {
     const MaskOf<F> is = index == F(static_cast<float>(m));
     if (none(is)) continue;
@@ -41,12 +50,44 @@ RM_HD inline LaneMaterial<F> materialAt(const Program& prog, F index, const Surf
     out.color = select(is, c, out.color);
     out.specular = select(is, F(mt.specular), out.specular);
     out.shininess = select(is, F(mt.shininess), out.shininess);
+    out.metallic = select(is, F(mt.metallic), out.metallic);
+    out.roughness = select(is, F(mt.roughness), out.roughness);
+    out.reflection = select(is, F(mt.reflection), out.reflection);
+    if (mt.model == ShadingModel::Pbr) {
+      out.pbr = out.pbr | is;
+      out.anyPbr = true;
+    }
   }
   return out;
 }
 
-// What shading needs of a hit point: its normal, material, ambient term, and where secondary
-// rays start.
+// Schlick's approximation of the Fresnel reflectance.
+template <class F>
+RM_HD inline Vec3<F> fresnelSchlick(const Vec3<F>& f0, F cosTheta) {
+  const F m = F(1.0f) - clamp(cosTheta, F(0.0f), F(1.0f));
+  const F m5 = m * m * m * m * m;
+  return f0 + (Vec3<F>(F(1.0f)) - f0) * m5;
+}
+
+// The reflectance a rough surface integrates over its whole specular lobe, seen at n.v: Karis'
+// analytic fit of the split-sum environment BRDF ("Physically Based Shading on Mobile", 2014).
+template <class F>
+RM_HD inline Vec3<F> environmentBrdf(const Vec3<F>& f0, F roughness, F nv) {
+  const F rx = roughness * F(-1.0f) + F(1.0f), ry = roughness * F(-0.0275f) + F(0.0425f);
+  const F rz = roughness * F(-0.572f) + F(1.04f), rw = roughness * F(0.022f) + F(-0.04f);
+  const F a004 = min(rx * rx, exp(nv * F(-6.43245f))) * rx + ry;
+  const F a = a004 * F(-1.04f) + rz, b = a004 * F(1.04f) + rw;
+  return f0 * a + Vec3<F>(b);
+}
+
+// Specular colour at normal incidence: 4 % for dielectrics, the colour itself for metals.
+template <class F>
+RM_HD inline Vec3<F> baseReflectance(const LaneMaterial<F>& m) {
+  return mix(Vec3<F>(F(0.04f)), m.color, m.metallic);
+}
+
+// What shading needs of a hit point: its normal, material, ambient term, where secondary rays
+// start, and its reflection.
 template <class F>
 struct SurfacePoint {
   Vec3<F> normal;
@@ -55,11 +96,38 @@ struct SurfacePoint {
   LaneMaterial<F> material;
   Vec3<F> color;  // ambient (and occluded) light so far; lights add to it
   F iterations;
+  F ao;                   // the ambient occlusion factor (1: open)
+  Vec3<F> reflectWeight;  // how much of the light arriving along reflectDir the surface reflects
+  Vec3<F> reflectDir;
+  Vec3<F> reflectOrigin;  // the reflected ray's line passes here, on the surface
+  F reflectStart;         // and it starts this far along it, clear of the surface
+  Vec3<F> skyDir;         // where a last bounce looks up the sky: the lobe's dominant direction
 };
 
+// A reflection's direction: the mirror direction of rd, or for a rough pbr material the mirror
+// direction about a microfacet normal drawn from the GGX distribution by (u, v) in [0, 1)^2.
 template <class F>
-RM_HD inline SurfacePoint<F> surfaceAt(const CompiledScene& scene, const Vec3<F>& p, F eps,
-                                       MaskOf<F> hit, RayCounters& counters) {
+RM_HD inline Vec3<F> reflectionDirection(const Vec3<F>& rd, const Vec3<F>& n, F alpha, F u, F v) {
+  const Vec3<F> mirror = rd - n * (F(2.0f) * dot(rd, n));
+  const F cosT = sqrt((F(1.0f) - v) / max(F(1.0f) + (alpha * alpha - F(1.0f)) * v, F(1e-12f)));
+  const F sinT = sqrt(max(F(1.0f) - cosT * cosT, F(0.0f)));
+  const F phi = u * F(6.28318531f);
+  // An orthonormal frame about n (Duff et al., "Building an Orthonormal Basis, Revisited", 2017).
+  const F sign = select(n.z >= F(0.0f), F(1.0f), F(-1.0f));
+  const F a = F(-1.0f) / (sign + n.z);
+  const F b = n.x * n.y * a;
+  const Vec3<F> t1(F(1.0f) + sign * n.x * n.x * a, sign * b, -sign * n.x);
+  const Vec3<F> t2(b, sign + n.y * n.y * a, -n.y);
+  const Vec3<F> h = t1 * (sinT * cos(phi)) + t2 * (sinT * sin(phi)) + n * cosT;
+  const Vec3<F> glossy = rd - h * (F(2.0f) * dot(rd, h));
+  return select(dot(glossy, n) > F(1e-4f), glossy, mirror);
+}
+
+// Stage 4. (u, v): the sample's random numbers for a glossy reflection (bounceJitter, sample.h).
+template <class F>
+RM_HD inline SurfacePoint<F> surfaceAt(const CompiledScene& scene, const Vec3<F>& p,
+                                       const Vec3<F>& rd, F eps, MaskOf<F> hit, F u, F v,
+                                       RayCounters& counters) {
   SurfacePoint<F> sp;
   const SdfSample<F> sample = evaluate<true>(scene.program, p);
   sp.normal = surfaceNormal(scene.program, p, max(eps, F(scene.settings.normalEpsilon)));
@@ -67,17 +135,52 @@ RM_HD inline SurfacePoint<F> surfaceAt(const CompiledScene& scene, const Vec3<F>
       static_cast<uint64_t>((1 + normalEvaluations(scene.program)) * countActive(hit));
   sp.material = materialAt(scene.program, sample.material, sample.info);
   sp.iterations = sample.info.iterations;
-  F ao(1.0f);
+  sp.ao = F(1.0f);
   if (scene.env.aoStrength > 0.0f)
-    ao = ambientOcclusion(scene, p, sp.normal, hit, counters.aoEvals);
-  sp.color = sp.material.color * Vec3<F>::from(scene.env.ambient) * ao;
+    sp.ao = ambientOcclusion(scene, p, sp.normal, hit, counters.aoEvals);
+  const LaneMaterial<F>& m = sp.material;
+  const Vec3<F> ambient = Vec3<F>::from(scene.env.ambient) * sp.ao;
+  // Phong: the mirror takes its share of the light from the rest.
+  sp.color = m.color * ambient * (F(1.0f) - m.reflection);
+  sp.reflectWeight = Vec3<F>(m.reflection);
+  F alpha(0.0f);
+  if (m.anyPbr) {
+    // Pbr: the diffuse part sees the ambient light; the specular lobe, whatever its reflection
+    // finds (the scene or the sky), weighted by the lobe's integrated Fresnel reflectance.
+    const F nv = max(-dot(sp.normal, rd), F(1e-4f));
+    const Vec3<F> pbrColor = m.color * ambient * (F(1.0f) - m.metallic);
+    sp.color = select(m.pbr, pbrColor, sp.color);
+    sp.reflectWeight =
+        select(m.pbr, environmentBrdf(baseReflectance(m), m.roughness, nv), sp.reflectWeight);
+    alpha = select(m.pbr, max(m.roughness * m.roughness, F(1e-4f)), alpha);
+  }
+  sp.reflectDir = scene.reflective ? reflectionDirection(rd, sp.normal, alpha, u, v) : rd;
+  // A last bounce sees the sky without noise: along the lobe's dominant direction (Lagarde and de
+  // Rousiers, "Moving Frostbite to PBR", 2014), which leans from the mirror direction toward the
+  // normal as the surface gets rougher.
+  const Vec3<F> mirror = rd - sp.normal * (F(2.0f) * dot(rd, sp.normal));
+  sp.skyDir = mirror;
+  if (m.anyPbr) {
+    const F r = select(m.pbr, m.roughness, F(0.0f));
+    const F f = (F(1.0f) - r) * (sqrt(F(1.0f) - r) + r);
+    sp.skyDir = select(m.pbr, normalize(mix(sp.normal, mirror, f)), mirror);
+  }
   // Outside the threshold that stopped the primary ray.
   sp.origin = p + sp.normal * (eps * F(2.0f));
   sp.rayStart = eps * F(2.0f);
+  // A reflected ray leaves from the surface itself (the primary ray stopped up to eps before it),
+  // starting where it is 2 eps clear of a plane there: an offset along the normal would move the
+  // mirror image by twice that (pixels near the contact of an object with its reflection).
+  sp.reflectOrigin = p - sp.normal * sample.distance;
+  sp.reflectStart =
+      eps * F(2.0f) / clamp(dot(sp.normal, sp.reflectDir), F(0.1f), F(1.0f)) + sample.distance;
   return sp;
 }
 
-// One light's unshadowed contribution at a surface point, and the shadow ray that decides it.
+constexpr float kReflectedHighlightAlpha = 0.3f;
+
+// One light's unshadowed contribution at a surface point, and the shadow ray that decides it;
+// bounce: 0 at the primary ray's hit, b at the b-th reflection's.
 template <class F>
 struct LightSample {
   Vec3<F> dir;  // unit, toward the light
@@ -88,7 +191,8 @@ struct LightSample {
 
 template <class F>
 RM_HD inline LightSample<F> lightSample(const Light& light, const SurfacePoint<F>& sp,
-                                        const Vec3<F>& rd, float maxDistance, MaskOf<F> hit) {
+                                        const Vec3<F>& rd, float maxDistance, MaskOf<F> hit,
+                                        int bounce) {
   LightSample<F> ls;
   F falloff;
   if (light.type == LightType::Directional) {
@@ -103,12 +207,39 @@ RM_HD inline LightSample<F> lightSample(const Light& light, const SurfacePoint<F
     ls.tMax = dist;
     falloff = F(1.0f) / dist2;
   }
+  const LaneMaterial<F>& m = sp.material;
   const F ndl = dot(sp.normal, ls.dir);
   ls.lit = hit & (ndl > F(0.0f));
   const Vec3<F> h = normalize(ls.dir - rd);
-  const F spec = sp.material.specular * pow(max(dot(sp.normal, h), F(0.0f)), sp.material.shininess);
-  ls.contribution =
-      (sp.material.color * ndl + Vec3<F>(spec)) * Vec3<F>::from(light.radiance) * falloff;
+  const F nh = max(dot(sp.normal, h), F(0.0f));
+  const F spec = m.specular * pow(nh, m.shininess);
+  Vec3<F> reflected = (m.color * ndl + Vec3<F>(spec)) * (F(1.0f) - m.reflection);
+  if (m.anyPbr) {
+    // Cook-Torrance: D the GGX distribution, Smith-Schlick visibility (k = (r + 1)^2 / 8, Karis
+    // 2013), Schlick's Fresnel; the diffuse part keeps what the Fresnel term does not reflect.
+    // Scaled by pi like the Lambert term above (radiance is given as irradiance / pi).
+    const F nl = max(ndl, F(1e-4f));
+    const F nv = max(-dot(sp.normal, rd), F(1e-4f));
+    // The lobe widened by the light's angular radius (after Karis 2013's sphere lights), so that
+    // a small sun on a smooth surface is a highlight of its size, not a point of unbounded
+    // brightness.
+    // Seen in a reflection (bounce > 0) the lobe is at least kReflectedHighlightAlpha wide (path
+    // regularisation, Kaplanyan and Dachsbacher 2013): a glossy reflection finds a sharp highlight
+    // in few of its samples, which would leave it as scattered bright pixels.
+    const float minAlpha = bounce > 0 ? kReflectedHighlightAlpha : 1e-3f;
+    const F alpha =
+        min(max(m.roughness * m.roughness, F(minAlpha)) + F(0.5f * light.angularRadius), F(1.0f));
+    const F a2 = alpha * alpha;
+    const F dd = nh * nh * (a2 - F(1.0f)) + F(1.0f);
+    const F k = (m.roughness + F(1.0f)) * (m.roughness + F(1.0f)) * F(0.125f);
+    const F vis = F(1.0f) / ((nl * (F(1.0f) - k) + k) * (nv * (F(1.0f) - k) + k));
+    const Vec3<F> fr = fresnelSchlick(baseReflectance(m), max(dot(ls.dir, h), F(0.0f)));
+    const F specular = a2 / (dd * dd) * vis * F(0.25f) * nl;  // pi D vis / 4, times n.l
+    const Vec3<F> diffuse = m.color * (F(1.0f) - m.metallic) * nl;
+    const Vec3<F> pbr = (Vec3<F>(F(1.0f)) - fr) * diffuse + fr * specular;
+    reflected = select(m.pbr, pbr, reflected);
+  }
+  ls.contribution = reflected * Vec3<F>::from(light.radiance) * falloff;
   return ls;
 }
 
@@ -119,23 +250,26 @@ RM_HD inline Vec3<F> addLight(const Vec3<F>& color, MaskOf<F> lit, const Vec3<F>
   return select(lit, color + contribution * visibility, color);
 }
 
+// The reflection of a hit that follows no further ray (its last bounce): the sky along the lobe's
+// dominant direction, as occluded as the ambient light.
 template <class F>
-struct ShadeResult {
-  Vec3<F> color;
-  Vec3<F> normal;
-  F iterations;
-};
+RM_HD inline Vec3<F> skyReflection(const Environment& e, const SurfacePoint<F>& sp) {
+  return sp.reflectWeight * skyColor(e, sp.skyDir) * sp.ao;
+}
 
-// Colour of the hit lanes at p, seen along rd: the surface, then each light in order with its
-// shadow ray. (The packet tracer runs the same stages over compacted hits and shadow rays.)
+// Colour of the hit lanes at p, seen along rd: the surface (at the last bounce with the sky in its
+// reflection), then each light in order with its shadow ray. (The packet tracer runs the same
+// stages over compacted hits and shadow rays.)
 template <class F>
-RM_HD inline ShadeResult<F> shadeHit(const CompiledScene& scene, const Vec3<F>& p,
-                                     const Vec3<F>& rd, F eps, MaskOf<F> hit, float pixelAngle,
-                                     RayCounters& counters) {
-  SurfacePoint<F> sp = surfaceAt(scene, p, eps, hit, counters);
+RM_HD inline SurfacePoint<F> shadeHit(const CompiledScene& scene, const Vec3<F>& p,
+                                      const Vec3<F>& rd, F eps, MaskOf<F> hit, F u, F v, int bounce,
+                                      float pixelAngle, RayCounters& counters) {
+  SurfacePoint<F> sp = surfaceAt(scene, p, rd, eps, hit, u, v, counters);
+  if (scene.reflective && bounce == scene.settings.bounces)
+    sp.color = sp.color + skyReflection(scene.env, sp);
   for (int li = 0; li < scene.numLights; ++li) {
     const Light& light = scene.lights[li];
-    const LightSample<F> ls = lightSample(light, sp, rd, scene.settings.maxDistance, hit);
+    const LightSample<F> ls = lightSample(light, sp, rd, scene.settings.maxDistance, hit, bounce);
     if (none(ls.lit)) continue;
     F vis(1.0f);
     if (light.shadows != ShadowMode::None) {
@@ -145,18 +279,39 @@ RM_HD inline ShadeResult<F> shadeHit(const CompiledScene& scene, const Vec3<F>& 
     }
     sp.color = addLight(sp.color, ls.lit, ls.contribution, vis);
   }
-  ShadeResult<F> r;
-  r.color = sp.color;
-  r.normal = sp.normal;
-  r.iterations = sp.iterations;
-  return r;
+  return sp;
 }
 
+// The fraction of the light along [t0, t1] of a ray that fog takes away (and replaces with its
+// own colour): uniform fog, or height fog whose density falls exponentially with z, integrated
+// in closed form along the ray.
 template <class F>
-RM_HD inline Vec3<F> applyFog(const Environment& e, const Vec3<F>& color, F t) {
-  if (e.fogDensity <= 0.0f) return color;
-  const F k = F(1.0f) - exp(-t * F(e.fogDensity));
-  return mix(color, Vec3<F>::from(e.fogColor), k);
+RM_HD inline F fogAmount(const Environment& e, const Vec3<F>& ro, const Vec3<F>& rd, F t0, F t1) {
+  if (e.fogDensity <= 0.0f) return F(0.0f);
+  const F len = max(t1 - t0, F(0.0f));
+  F tau = len * F(e.fogDensity);
+  if (e.fogFalloff > 0.0f) {
+    const F z0 = fma(rd.z, t0, ro.z) - F(e.fogHeight);
+    const F base = exp(clamp(z0 * F(-e.fogFalloff), F(-80.0f), F(80.0f)));
+    // The density's integral over the segment: len (1 - e^-x) / x, x = falloff rd.z len.
+    const F x = rd.z * len * F(e.fogFalloff);
+    const MaskOf<F> flat = abs(x) < F(1e-4f);
+    const F xs = select(flat, F(1.0f), x);
+    const F shape =
+        select(flat, F(1.0f) - x * F(0.5f), (F(1.0f) - exp(clamp(-xs, F(-80.0f), F(80.0f)))) / xs);
+    tau = tau * base * shape;
+  }
+  return F(1.0f) - exp(-min(tau, F(80.0f)));
+}
+
+// The fog's colour seen along rd: its own, and the sun's light it scatters toward the camera.
+template <class F>
+RM_HD inline Vec3<F> fogColor(const Environment& e, const Vec3<F>& rd) {
+  const Vec3<F> base = Vec3<F>::from(e.fogColor);
+  if (!(maxComponent(e.fogSunColor) > 0.0f)) return base;
+  F c = max(dot(rd, Vec3<F>::from(e.fogSunDirection)), F(0.0f));
+  c = c * c, c = c * c, c = c * c;  // ^8: a forward-scattering lobe
+  return base + Vec3<F>::from(e.fogSunColor) * c;
 }
 
 }  // namespace rm

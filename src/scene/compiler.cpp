@@ -12,6 +12,8 @@
 namespace rm {
 namespace {
 
+constexpr float kSunAngularRadius = 0.0047f;
+
 // A sphere containing a subtree's surfaces, in the frame of its parent: more precisely one outside
 // which the subtree's estimate is at least the distance to the sphere (so positive). The
 // invariant holds for each shape (sdf/shape.h, boundingRadius) and every step below keeps it:
@@ -236,6 +238,9 @@ std::unique_ptr<CompiledScene> compileScene(const Scene& scene) {
   cam.focusDistance = c.focusDistance;
   frame->motionBlur = 0;
   frame->shutterClose = cam;
+  frame->reflective = 0;
+  for (const Material& m : scene.materials)
+    if (m.model == ShadingModel::Pbr || m.reflection > 0.0f) frame->reflective = 1;
 
   frame->settings = scene.settings;
   frame->env = scene.env;
@@ -243,7 +248,20 @@ std::unique_ptr<CompiledScene> compileScene(const Scene& scene) {
     throw SceneError(scene.file, 1, 1,
                      "too many lights (at most " + std::to_string(CompiledScene::kMaxLights) + ")");
   frame->numLights = static_cast<int>(scene.lights.size());
-  for (size_t i = 0; i < scene.lights.size(); ++i) frame->lights[i] = scene.lights[i];
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    Light& l = frame->lights[i];
+    l = scene.lights[i];
+    l.angularRadius =
+        l.shadows == ShadowMode::Soft ? std::atan(1.0f / l.softness) : kSunAngularRadius;
+  }
+  frame->env.fogSunDirection = Vec3f(0.0f, 0.0f, 1.0f);
+  frame->env.fogSunColor = Vec3f(0.0f);
+  for (const Light& l : scene.lights)
+    if (l.type == LightType::Directional) {
+      frame->env.fogSunDirection = l.vector;
+      frame->env.fogSunColor = l.radiance * scene.fogSun;
+      break;
+    }
   return frame;
 }
 

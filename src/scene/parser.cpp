@@ -52,6 +52,8 @@ RenderSettings defaultRenderSettings() {
   s.filterRadius = 1.5f;
   s.toneMap = ToneMap::Aces;
   s.whiteBalance[0] = s.whiteBalance[1] = s.whiteBalance[2] = 1.0f;
+  s.bounces = 1;
+  s.clampIndirect = 2.0f;
   return s;
 }
 
@@ -66,6 +68,15 @@ Environment defaultEnvironment() {
   e.aoSamples = 5;
   e.fogDensity = 0.0f;
   e.fogColor = Vec3f(0.72f, 0.78f, 0.86f);
+  e.fogFalloff = 0.0f;
+  e.fogHeight = 0.0f;
+  e.fogSunDirection = Vec3f(0.0f, 0.0f, 1.0f);
+  e.fogSunColor = Vec3f(0.0f);
+  e.glowIntensity = 0.0f;
+  e.glowColor = Vec3f(0.35f, 0.55f, 1.0f);
+  e.glowCore = Vec3f(1.0f, 0.85f, 0.6f);
+  e.glowSteps = 64.0f;
+  e.glowRadius = 0.01f;
   return e;
 }
 
@@ -78,6 +89,10 @@ Material defaultMaterial() {
   m.coloring = Coloring::Solid;
   m.colorScale = 1.0f;
   m.colorOffset = 0.0f;
+  m.model = ShadingModel::Phong;
+  m.metallic = 0.0f;
+  m.roughness = 0.5f;
+  m.reflection = 0.0f;
   return m;
 }
 
@@ -386,7 +401,7 @@ class SceneParser {
     MapReader top(r_, root, "the scene");
     if (auto n = top.get("render")) render(*n, s.settings);
     if (auto n = top.get("camera")) camera(*n, s.camera);
-    if (auto n = top.get("environment")) environment(*n, s.env);
+    if (auto n = top.get("environment")) environment(*n, s.env, s.fogSun);
     if (auto n = top.get("materials")) materials(*n, s);
     if (auto n = top.get("lights")) {
       lights(*n, s.lights);
@@ -453,6 +468,9 @@ class SceneParser {
                                           : PixelFilter::Box;
       s.filterRadius = s.filter == PixelFilter::Box ? 0.5f : 1.5f;
     }
+    if (auto v = m.get("bounces")) s.bounces = r_.integer(*v, "render.bounces", 0, 16);
+    if (auto v = m.get("clamp_indirect"))
+      s.clampIndirect = r_.number(*v, "render.clamp_indirect", 0.0f, kNoMax);
     if (auto v = m.get("tone_map"))
       s.toneMap = r_.word(*v, "render.tone_map", {"aces", "none"}) == "aces" ? ToneMap::Aces
                                                                              : ToneMap::None;
@@ -513,7 +531,7 @@ class SceneParser {
     m.finish();
   }
 
-  void environment(const YAML::Node& n, Environment& e) {
+  void environment(const YAML::Node& n, Environment& e, float& fogSun) {
     MapReader m(r_, n, "environment");
     if (auto v = m.get("zenith")) e.zenith = r_.color(*v, "environment.zenith");
     if (auto v = m.get("horizon")) e.horizon = r_.color(*v, "environment.horizon");
@@ -534,7 +552,21 @@ class SceneParser {
       MapReader f(r_, *v, "environment.fog");
       if (auto x = f.get("density")) e.fogDensity = r_.number(*x, "fog.density", 0.0f);
       if (auto x = f.get("color")) e.fogColor = r_.color(*x, "fog.color");
+      if (auto x = f.get("falloff")) e.fogFalloff = r_.number(*x, "fog.falloff", 0.0f, 1e4f);
+      if (auto x = f.get("height")) e.fogHeight = r_.number(*x, "fog.height");
+      if (auto x = f.get("sun")) fogSun = r_.number(*x, "fog.sun", 0.0f, kMaxColor);
       f.finish();
+    }
+    if (auto v = m.get("glow")) {
+      MapReader g(r_, *v, "environment.glow");
+      e.glowIntensity = 1.0f;
+      if (auto x = g.get("intensity"))
+        e.glowIntensity = r_.number(*x, "glow.intensity", 0.0f, kMaxColor);
+      if (auto x = g.get("color")) e.glowColor = r_.color(*x, "glow.color");
+      if (auto x = g.get("core_color")) e.glowCore = r_.color(*x, "glow.core_color");
+      if (auto x = g.get("steps")) e.glowSteps = r_.number(*x, "glow.steps", 0.0f, 1e6f, true);
+      if (auto x = g.get("radius")) e.glowRadius = r_.number(*x, "glow.radius", 0.0f, 10.0f, true);
+      g.finish();
     }
     m.finish();
   }
@@ -587,14 +619,34 @@ class SceneParser {
   Material material(const YAML::Node& n, const std::string& what) {
     Material mt = defaultMaterial();
     MapReader m(r_, n, what);
+    if (auto v = m.get("model"))
+      mt.model = r_.word(*v, what + ".model", {"phong", "pbr"}) == "pbr" ? ShadingModel::Pbr
+                                                                         : ShadingModel::Phong;
+    const bool pbr = mt.model == ShadingModel::Pbr;
+    // Keys of the other model are refused, not ignored.
+    auto only = [&](const char* key, bool forPbr) {
+      auto v = m.get(key);
+      if (v && forPbr != pbr)
+        r_.fail(*v, what + "." + key +
+                        (forPbr ? ": only for `model: pbr` materials"
+                                : ": not for `model: pbr` materials (their highlight and "
+                                  "reflection come from metallic and roughness)"));
+      return v;
+    };
     if (auto v = m.get("color")) {
       const Vec3f c = r_.color(*v, what + ".color");
       mt.color[0] = c.x, mt.color[1] = c.y, mt.color[2] = c.z;
     }
-    if (auto v = m.get("specular"))
+    if (auto v = only("specular", false))
       mt.specular = r_.number(*v, what + ".specular", 0.0f, kMaxColor);
-    if (auto v = m.get("shininess"))
+    if (auto v = only("shininess", false))
       mt.shininess = r_.number(*v, what + ".shininess", 1.0f, 10000.0f);
+    if (auto v = only("reflection", false))
+      mt.reflection = r_.number(*v, what + ".reflection", 0.0f, 1.0f);
+    if (auto v = only("metallic", true))
+      mt.metallic = r_.number(*v, what + ".metallic", 0.0f, 1.0f);
+    if (auto v = only("roughness", true))
+      mt.roughness = r_.number(*v, what + ".roughness", 0.0f, 1.0f);
     if (auto v = m.get("coloring")) {
       const std::string c = r_.word(*v, what + ".coloring", {"solid", "orbit_trap", "iterations"});
       mt.coloring = c == "solid"        ? Coloring::Solid

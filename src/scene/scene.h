@@ -65,6 +65,7 @@ struct Scene {
   CameraSpec camera;
   std::vector<Light> lights;
   Environment env{};
+  float fogSun = 0.0f;  // environment.fog.sun: the first directional light's share in the fog
   std::vector<Material> materials;  // materials[0] is the default material
   SceneNode root;
   std::optional<anim::Animation> animation;  // the `animation` section, if any

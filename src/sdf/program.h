@@ -44,6 +44,10 @@ struct Instr {
 
 enum class Coloring : int32_t { Solid = 0, OrbitTrap = 1, Iterations = 2 };
 
+// Phong: Lambert diffuse and a Blinn-Phong highlight; Pbr: Cook-Torrance with the GGX
+// distribution, Smith visibility and Schlick's Fresnel (metallic / roughness).
+enum class ShadingModel : int32_t { Phong = 0, Pbr = 1 };
+
 struct Material {
   float color[3];
   float color2[3];  // second colour of the orbit-trap / iteration gradient
@@ -52,6 +56,10 @@ struct Material {
   Coloring coloring;
   float colorScale;  // gradient position t = clamp(value * colorScale + colorOffset, 0, 1)
   float colorOffset;
+  ShadingModel model;
+  float metallic;    // pbr: 0 dielectric, 1 metal (the colour tints reflections)
+  float roughness;   // pbr: 0 mirror .. 1 matte; the glossiness of reflections
+  float reflection;  // phong: the mirror reflection's weight, 0..1
 };
 
 // Trivial: value-initialise (Program p{}) to zero it.

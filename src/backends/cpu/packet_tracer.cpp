@@ -53,11 +53,13 @@ template <template <class> class State>
 struct alignas(64) Lanes {
   State<LaneArray> s;
   int32_t ray[W];
+  bool glow;  // the members of State::zipGlow change (glow is on)
 
   void put(int i, const State<float>& x, int32_t r) {
     auto set = [i](auto& lanes, const auto& v) { setLane(lanes, i, v); };
     State<float>::zipFixed(s, x, set);
     State<float>::zipChanging(s, x, set);
+    if (glow) State<float>::zipGlow(s, x, set);
     ray[i] = r;
   }
   State<float> lane(int i) const {
@@ -65,6 +67,11 @@ struct alignas(64) Lanes {
     auto get = [i](auto& v, const auto& lanes) { getLane(v, lanes, i); };
     State<float>::zipFixed(x, s, get);
     State<float>::zipChanging(x, s, get);
+    if (glow) {
+      State<float>::zipGlow(x, s, get);
+    } else {
+      State<float>::zipGlow(x, x, [](auto& v, const auto&) { v = {}; });
+    }
     return x;
   }
   State<P> load() const {
@@ -72,11 +79,14 @@ struct alignas(64) Lanes {
     auto load = [](auto& v, const auto& lanes) { loadFrom(v, lanes); };
     State<P>::zipFixed(x, s, load);
     State<P>::zipChanging(x, s, load);
+    if (glow) State<P>::zipGlow(x, s, load);
     return x;
   }
   // Only what a step changes.
   void store(const State<P>& x) {
-    State<P>::zipChanging(s, x, [](auto& lanes, const auto& v) { storeTo(lanes, v); });
+    const auto store = [](auto& lanes, const auto& v) { storeTo(lanes, v); };
+    State<P>::zipChanging(s, x, store);
+    if (glow) State<P>::zipGlow(s, x, store);
   }
   bool active(int i) const { return s.active.v[i] != 0.0f; }
 };
@@ -85,8 +95,9 @@ struct alignas(64) Lanes {
 // finished without a step, begin has recorded it), step(packet state) advances every lane once,
 // finish(state, r) records the state of ray r, which has just finished.
 template <template <class> class State, class Begin, class Step, class Finish>
-void marchQueue(int n, RayCounters& c, Begin begin, Step step, Finish finish) {
+void marchQueue(int n, bool glow, RayCounters& c, Begin begin, Step step, Finish finish) {
   Lanes<State> L;
+  L.glow = glow;
   int next = 0, busy = 0;
   for (int i = 0; i < W; ++i) L.ray[i] = -1, L.s.active.v[i] = 0.0f;
   for (;;) {
@@ -117,22 +128,23 @@ void marchQueue(int n, RayCounters& c, Begin begin, Step step, Finish finish) {
   }
 }
 
-// Stage 3 for the primary rays 0..n-1 of the workspace; rays that miss the scene bound (or whose
-// pre-pass cone was empty) finish without a step.
-void marchPrimary(const CompiledScene& scene, float angle, PacketWorkspace& ws, int n,
-                  RayCounters& c) {
+// Stage 3 for the rays 0..n-1 of the workspace (primary or reflected); rays that miss the scene
+// bound (or whose pre-pass cone was empty) finish without a step.
+void marchRays(const CompiledScene& scene, float angle, PacketWorkspace& ws, int n, RayCounters& c,
+               uint64_t& evals) {
   auto record = [&ws](const MarchState<float>& s, int r) {
     ws.t[r] = s.t, ws.hit[r] = s.hit ? 1.0f : 0.0f, ws.steps[r] = s.steps, ws.eps[r] = s.eps;
+    ws.closest[r] = s.closest, ws.glow[r] = s.glow;
   };
   marchQueue<MarchState>(
-      n, c,
+      n, scene.env.glowIntensity > 0.0f, c,
       [&](int r, MarchState<float>& s) {
         beginPrimary(scene, s, Vec3f(ws.ox[r], ws.oy[r], ws.oz[r]),
                      Vec3f(ws.dx[r], ws.dy[r], ws.dz[r]), ws.tMin[r]);
         if (!s.active) record(s, r);
         return s.active;
       },
-      [&](MarchState<P>& s) { marchStep(scene, angle, s, c.primaryEvals); }, record);
+      [&](MarchState<P>& s) { marchStep(scene, angle, s, evals); }, record);
 }
 
 // Stage 5's shadow rays 0..n-1 of the workspace for one light; leaves visibility in sVis.
@@ -140,7 +152,7 @@ void marchShadows(const CompiledScene& scene, const Light& light, float angle, P
                   int n, RayCounters& c) {
   auto record = [&ws](const ShadowState<float>& s, int r) { ws.sVis[r] = shadowVisibility(s); };
   marchQueue<ShadowState>(
-      n, c,
+      n, false, c,
       [&](int r, ShadowState<float>& s) {
         shadowBegin(scene, light, s, Vec3f(ws.sox[r], ws.soy[r], ws.soz[r]),
                     Vec3f(ws.sdx[r], ws.sdy[r], ws.sdz[r]), ws.sStart[r], ws.sEnd[r], true);
@@ -155,13 +167,17 @@ void ensure(V& v, size_t n) {
   if (v.size() < n) v.resize(n);
 }
 
-// Stages 4 and 5 for the hit samples of the chunk: surface, lights, shadow rays; leaves the
-// shaded colours in red/green/blue.
-void shadeHits(const CompiledScene& scene, float angle, PacketWorkspace& ws, RayCounters& c) {
+// Stages 4 and 5 for the hits of the rays in the workspace (their random numbers in ju, jv):
+// surface, lights, shadow rays; leaves the shaded colours in red/green/blue and the reflections
+// per hit; bounce as for shadeHit.
+void shadeHits(const CompiledScene& scene, float angle, PacketWorkspace& ws, int bounce,
+               RayCounters& c) {
   const int nh = static_cast<int>(ws.hits.size());
   const int nl = scene.numLights;
   const size_t perLight = static_cast<size_t>(nh) * (nl > 0 ? nl : 1);
-  for (auto* v : {&ws.hox, &ws.hoy, &ws.hoz, &ws.hStart}) ensure(*v, static_cast<size_t>(nh));
+  for (auto* v : {&ws.hox, &ws.hoy, &ws.hoz, &ws.hStart, &ws.rwr, &ws.rwg, &ws.rwb, &ws.rdx,
+                  &ws.rdy, &ws.rdz, &ws.rox, &ws.roy, &ws.roz, &ws.rStart})
+    ensure(*v, static_cast<size_t>(nh));
   for (auto* v : {&ws.cr, &ws.cg, &ws.cb, &ws.lvis, &ws.ldx, &ws.ldy, &ws.ldz, &ws.lEnd})
     ensure(*v, perLight);
   for (auto* v :
@@ -171,9 +187,11 @@ void shadeHits(const CompiledScene& scene, float angle, PacketWorkspace& ws, Ray
 
   for (int base = 0; base < nh; base += W) {
     const int count = nh - base < W ? nh - base : W;
-    alignas(64) float px[W], py[W], pz[W], rx[W], ry[W], rz[W], ep[W], valid[W];
+    alignas(64) float px[W], py[W], pz[W], rx[W], ry[W], rz[W], ep[W], valid[W], u[W], v[W];
     for (int i = 0; i < W; ++i) {
-      const int r = ws.hits[base + (i < count ? i : 0)];
+      const int h = base + (i < count ? i : 0);
+      const int r = ws.hits[h];
+      u[i] = ws.ju[h], v[i] = ws.jv[h];
       const Vec3f q = hitPoint(Vec3f(ws.ox[r], ws.oy[r], ws.oz[r]),
                                Vec3f(ws.dx[r], ws.dy[r], ws.dz[r]), ws.t[r]);
       px[i] = q.x, py[i] = q.y, pz[i] = q.z;
@@ -184,15 +202,23 @@ void shadeHits(const CompiledScene& scene, float angle, PacketWorkspace& ws, Ray
     const M mask = maskOf(valid);
     const Vec3<P> p(loadLanes(px), loadLanes(py), loadLanes(pz));
     const Vec3<P> rd(loadLanes(rx), loadLanes(ry), loadLanes(rz));
-    const SurfacePoint<P> sp = surfaceAt(scene, p, loadLanes(ep), mask, c);
+    SurfacePoint<P> sp =
+        surfaceAt(scene, p, rd, loadLanes(ep), mask, loadLanes(u), loadLanes(v), c);
     c.laneSlots +=
         static_cast<uint64_t>(W) * (1 + normalEvaluations(scene.program) +
                                     (scene.env.aoStrength > 0.0f ? scene.env.aoSamples : 0));
-    alignas(64) float lane[11][W];
-    const P fields[11] = {sp.color.x,  sp.color.y,  sp.color.z,    sp.normal.x,
-                          sp.normal.y, sp.normal.z, sp.iterations, sp.origin.x,
-                          sp.origin.y, sp.origin.z, sp.rayStart};
-    for (int k = 0; k < 11; ++k) storeLanes(fields[k], lane[k]);
+    // As in shadeHit: the last bounce's reflection (the sky's), then the lights.
+    if (scene.reflective && bounce == scene.settings.bounces)
+      sp.color = sp.color + skyReflection(scene.env, sp);
+    alignas(64) float lane[21][W];
+    const P fields[21] = {sp.color.x,         sp.color.y,         sp.color.z,
+                          sp.normal.x,        sp.normal.y,        sp.normal.z,
+                          sp.iterations,      sp.origin.x,        sp.origin.y,
+                          sp.origin.z,        sp.rayStart,        sp.reflectWeight.x,
+                          sp.reflectWeight.y, sp.reflectWeight.z, sp.reflectDir.x,
+                          sp.reflectDir.y,    sp.reflectDir.z,    sp.reflectOrigin.x,
+                          sp.reflectOrigin.y, sp.reflectOrigin.z, sp.reflectStart};
+    for (int k = 0; k < 21; ++k) storeLanes(fields[k], lane[k]);
     for (int i = 0; i < count; ++i) {
       const int r = ws.hits[base + i];
       ws.red[r] = lane[0][i], ws.green[r] = lane[1][i], ws.blue[r] = lane[2][i];
@@ -200,10 +226,16 @@ void shadeHits(const CompiledScene& scene, float angle, PacketWorkspace& ws, Ray
       ws.iterations[r] = lane[6][i];
       ws.hox[base + i] = lane[7][i], ws.hoy[base + i] = lane[8][i], ws.hoz[base + i] = lane[9][i];
       ws.hStart[base + i] = lane[10][i];
+      ws.rwr[base + i] = lane[11][i], ws.rwg[base + i] = lane[12][i];
+      ws.rwb[base + i] = lane[13][i];
+      ws.rdx[base + i] = lane[14][i], ws.rdy[base + i] = lane[15][i];
+      ws.rdz[base + i] = lane[16][i];
+      ws.rox[base + i] = lane[17][i], ws.roy[base + i] = lane[18][i];
+      ws.roz[base + i] = lane[19][i], ws.rStart[base + i] = lane[20][i];
     }
     for (int li = 0; li < nl; ++li) {
       const LightSample<P> ls =
-          lightSample(scene.lights[li], sp, rd, scene.settings.maxDistance, mask);
+          lightSample(scene.lights[li], sp, rd, scene.settings.maxDistance, mask, bounce);
       alignas(64) float out[8][W];
       storeMask(ls.lit, out[0]);
       const P lf[7] = {ls.dir.x,          ls.dir.y,          ls.dir.z,         ls.tMax,
@@ -331,24 +363,79 @@ void renderTilePackets(const CompiledScene& scene, const schedule::Rect& rect, S
       }
     }
     c.primaryRays += static_cast<uint64_t>(n);
-    marchPrimary(scene, angle, ws, n, c);
-    ws.hits.clear();
-    for (int i = 0; i < n; ++i)
-      if (ws.hit[i] != 0.0f) ws.hits.push_back(i);
-    shadeHits(scene, angle, ws, c);
-    // Stages 6 and 7, in sample order.
-    for (int i = 0; i < n; ++i) {
-      const bool hit = ws.hit[i] != 0.0f;
-      ShadeResult<float> shaded = unshaded<float>();
-      if (hit) {
-        shaded.color = Vec3f(ws.red[i], ws.green[i], ws.blue[i]);
-        shaded.normal = Vec3f(ws.nx[i], ws.ny[i], ws.nz[i]);
-        shaded.iterations = ws.iterations[i];
+    for (auto* v : {&ws.closest, &ws.glow, &ws.wr, &ws.wg, &ws.wb, &ws.t0})
+      ensure(*v, static_cast<size_t>(n));
+    ensure(ws.slotSample, static_cast<size_t>(n));
+    ensure(ws.results, static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) ws.slotSample[i] = i, ws.t0[i] = 0.0f;
+    marchRays(scene, angle, ws, n, c, c.primaryEvals);
+    // Stages 4-6 for the primary rays, then for each bounce's reflected rays, compacted into the
+    // first slots; the samples' colours add up in `results`.
+    const int bounces = scene.settings.bounces;
+    int slots = n;
+    for (int bounce = 0; slots > 0; ++bounce) {
+      ws.hits.clear();
+      for (int r = 0; r < slots; ++r)
+        if (ws.hit[r] != 0.0f) ws.hits.push_back(r);
+      const size_t nh = ws.hits.size();
+      ensure(ws.ju, nh), ensure(ws.jv, nh);
+      for (size_t h = 0; h < nh && !scene.reflective; ++h) ws.ju[h] = ws.jv[h] = 0.5f;
+      for (size_t h = 0; h < nh && scene.reflective; ++h) {
+        const int i = ws.slotSample[ws.hits[h]];
+        const int local = ws.pixel[i];
+        bounceJitter(scene, x0 + local % tw, y0 + local / tw,
+                     samples.begin + static_cast<int>((begin + i) % spp), bounce, ws.ju[h],
+                     ws.jv[h]);
       }
-      const SampleResult<float> s = composeSample<float>(scene, Vec3f(ws.dx[i], ws.dy[i], ws.dz[i]),
-                                                         hit, ws.t[i], ws.steps[i], shaded);
-      addSample(ws.acc[ws.pixel[i]], samples.begin + static_cast<int>((begin + i) % spp), s, c);
+      shadeHits(scene, angle, ws, bounce, c);
+      for (int r = 0; r < slots; ++r) {
+        const bool hit = ws.hit[r] != 0.0f;
+        const Vec3f ro(ws.ox[r], ws.oy[r], ws.oz[r]), rd(ws.dx[r], ws.dy[r], ws.dz[r]);
+        const Vec3f color =
+            segmentColor<float>(scene, ro, rd, ws.t0[r], hit, ws.t[r], ws.glow[r], ws.closest[r],
+                                hit ? Vec3f(ws.red[r], ws.green[r], ws.blue[r]) : Vec3f(0.0f));
+        SampleResult<float>& out = ws.results[ws.slotSample[r]];
+        if (bounce == 0) {
+          out.color = color;
+          out.hit = hit;
+          out.steps = ws.steps[r];
+          out.depth = hit ? ws.t[r] : INFINITY;
+          out.normal = hit ? Vec3f(ws.nx[r], ws.ny[r], ws.nz[r]) : Vec3f(0.0f);
+          out.iterations = hit ? ws.iterations[r] : 0.0f;
+        } else {
+          out.color = out.color +
+                      clampIndirect(scene.settings, Vec3f(ws.wr[r], ws.wg[r], ws.wb[r]) * color);
+        }
+      }
+      if (bounce == bounces || !scene.reflective) break;
+      // The next bounce's rays: hits whose reflection still weighs enough, in slot order (a slot
+      // is rewritten only after it has been read).
+      int next = 0;
+      for (size_t h = 0; h < nh; ++h) {
+        const int r = ws.hits[h];
+        const Vec3f w = (bounce == 0 ? Vec3f(1.0f) : Vec3f(ws.wr[r], ws.wg[r], ws.wb[r])) *
+                        Vec3f(ws.rwr[h], ws.rwg[h], ws.rwb[h]);
+        if (!(maxComponent(w) > kMinReflection)) continue;
+        SurfacePoint<float> sp;
+        sp.reflectOrigin = Vec3f(ws.rox[h], ws.roy[h], ws.roz[h]);
+        sp.reflectDir = Vec3f(ws.rdx[h], ws.rdy[h], ws.rdz[h]);
+        const Vec3f o = bounceOrigin(sp, ws.t[r]);
+        const float start = ws.t[r] + ws.rStart[h];
+        const int j = next++;
+        ws.slotSample[j] = ws.slotSample[r];
+        ws.wr[j] = w.x, ws.wg[j] = w.y, ws.wb[j] = w.z;
+        ws.ox[j] = o.x, ws.oy[j] = o.y, ws.oz[j] = o.z;
+        ws.dx[j] = sp.reflectDir.x, ws.dy[j] = sp.reflectDir.y, ws.dz[j] = sp.reflectDir.z;
+        ws.tMin[j] = start, ws.t0[j] = start;
+      }
+      slots = next;
+      c.bounceRays += static_cast<uint64_t>(slots);
+      if (slots > 0) marchRays(scene, angle, ws, slots, c, c.bounceEvals);
     }
+    // Stage 7, in sample order.
+    for (int i = 0; i < n; ++i)
+      addSample(ws.acc[ws.pixel[i]], samples.begin + static_cast<int>((begin + i) % spp),
+                ws.results[i], c);
   }
   for (int y = 0; y < th; ++y)
     for (int x = 0; x < tw; ++x) mergePixel(film.at(x0 + x, y0 + y), ws.acc[y * tw + x]);

@@ -23,14 +23,21 @@ struct PacketWorkspace {
   std::vector<FilmPixel> acc;  // the tile's film pixels, row-major, added to the film at its end
   // One entry per sample of the tile chunk (structure of arrays).
   std::vector<float> ox, oy, oz, dx, dy, dz;
-  std::vector<float> t, eps, steps, hit;
+  std::vector<float> t, eps, steps, hit, closest, glow;
   std::vector<float> red, green, blue, nx, ny, nz, iterations;
   std::vector<int32_t> pixel;
-  std::vector<float> tMin;        // where each ray starts (the pre-pass), -1: known to miss
+  std::vector<float> tMin;  // where each ray starts (the pre-pass), -1: known to miss
+  std::vector<SampleResult<float>> results;  // per sample: its colour so far, primary values
+  // Reflections: per ray slot, the sample it belongs to, the weight of what it sees and where
+  // its segment starts (the rays of one bounce are compacted into the slots above).
+  std::vector<int32_t> slotSample;
+  std::vector<float> wr, wg, wb, t0;
   std::vector<float> blockStart;  // per 4x4 block of the tile: the cone pre-pass result
   // Hit samples (indices into the above), and per hit where its secondary rays start.
   std::vector<int32_t> hits;
   std::vector<float> hox, hoy, hoz, hStart;
+  // Per hit: the random numbers of its glossy reflection, its reflection's weight and direction.
+  std::vector<float> ju, jv, rwr, rwg, rwb, rdx, rdy, rdz, rox, roy, roz, rStart;
   // Per (light, hit): unshadowed contribution, visibility (-1: light does not reach), direction
   // and length of the shadow ray.
   std::vector<float> cr, cg, cb, lvis, ldx, ldy, ldz, lEnd;

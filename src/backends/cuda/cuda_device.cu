@@ -56,7 +56,7 @@ struct KernelJob {
   int sampleBegin, sampleEnd;
 };
 
-constexpr int kCounterFields = 8;
+constexpr int kCounterFields = 10;
 static_assert(sizeof(RayCounters) == kCounterFields * sizeof(uint64_t));
 
 __device__ inline unsigned long long warpSum(unsigned long long v) {

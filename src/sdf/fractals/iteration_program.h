@@ -402,7 +402,7 @@ struct IterationProgram {
     bool done = false;
     if (uniform) {
       using iter::Op;
-      const int a = op[0], b = steps == 2 ? op[1] : int(iter::kNone);
+      const int a = steps > 0 ? op[0] : int(iter::kNone), b = steps == 2 ? op[1] : int(iter::kNone);
       if constexpr (!kW && !kEscape) {
         if (a == iter::kMengerFold && b == iter::kNone)
           fixed(Op<iter::kMengerFold>(), Op<iter::kNone>()), done = true;
