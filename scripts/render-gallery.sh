@@ -16,6 +16,7 @@ gallery=(
   "mandelbulb 320 --spp 4"
   "materials 180 --spp 16"
   "glow_fog 180 --spp 4"
+  "path_traced 240 --spp 64"
   "menger 240 --spp 4"
   "spheres_and_menger 240 --spp 4"
   "sphere_menger_intersection 240 --spp 4"

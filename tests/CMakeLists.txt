@@ -7,6 +7,7 @@ add_executable(raymarch_tests
   parser_test.cpp
   render_test.cpp
   effects_test.cpp
+  passes_test.cpp
   io_test.cpp
   schedule_test.cpp
   engine_test.cpp
@@ -73,6 +74,25 @@ add_test(NAME CliRenderTinyWroteFiles
   COMMAND ${CMAKE_COMMAND} -E sha256sum ${RM_CLI_OUT}/tiny.png ${RM_CLI_OUT}/tiny.exr)
 set_tests_properties(CliRenderTinyPng CliRenderTinyExr PROPERTIES FIXTURES_SETUP CliTiny)
 set_tests_properties(CliRenderTinyWroteFiles PROPERTIES FIXTURES_REQUIRED "CliOut;CliTiny")
+
+# Passes: an EXR with them; GPU backends refuse them, naming what to do.
+add_test(NAME CliRenderPassesExr
+  COMMAND raymarch render ${RM_CLI_GOOD} ${RM_CLI_TINY} --passes -o ${RM_CLI_OUT}/passes.exr)
+set_tests_properties(CliRenderPassesExr PROPERTIES FIXTURES_REQUIRED CliOut)
+add_test(NAME CliRenderPassesOnGpuRefused
+  COMMAND raymarch render ${RM_CLI_GOOD} ${RM_CLI_TINY} --passes --backend cuda-emulated
+          -o ${RM_CLI_OUT}/passes-gpu.exr)
+set_tests_properties(CliRenderPassesOnGpuRefused PROPERTIES WILL_FAIL TRUE)
+add_test(NAME CliRenderPassesOnGpuMessage
+  COMMAND raymarch render ${RM_CLI_GOOD} ${RM_CLI_TINY} --passes --backend cuda-emulated
+          -o ${RM_CLI_OUT}/passes-gpu.exr)
+set_tests_properties(CliRenderPassesOnGpuMessage PROPERTIES PASS_REGULAR_EXPRESSION
+  "render passes \\(render.passes, --passes\\) are kept by the cpu and cpu-scalar backends.*--backend cpu")
+add_test(NAME CliRenderPassesPngNote
+  COMMAND raymarch render ${RM_CLI_GOOD} --width 8 --height 8 --spp 1 --threads 1 --passes
+          -o ${RM_CLI_OUT}/passes.png)
+set_tests_properties(CliRenderPassesPngNote PROPERTIES FIXTURES_REQUIRED CliOut
+  PASS_REGULAR_EXPRESSION "render passes are written as EXR layers; '[^']*passes\\.png' is not an EXR")
 
 # An output in a directory that does not exist: a clear message, and no file or directory made.
 add_test(NAME CliRenderMissingDirectory
@@ -193,7 +213,7 @@ endif()
 foreach(case set_values shorthands aspect_scale_preview progress_json stdin_stdout output_conflicts
         output_directories long_names_and_links signals signals_while_writing full_disk memory
         commands alpha validate_hostile gpu_backends animation_frame_is_a_still sequence_resume
-        frames_errors video_and_contact_sheet)
+        frames_errors video_and_contact_sheet progressive_interrupt)
   add_test(NAME CliBehaviour.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_behaviour.sh
            $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-behaviour ${case})
   set_tests_properties(CliBehaviour.${case} PROPERTIES TIMEOUT 60)

@@ -329,6 +329,30 @@ assert all(l['costs_from'] in (-2,-1) or l['costs_from']<l['frame'] for l in lin
   [ "$rc" != 130 ] || grep -q "the finished frames are in place" int.txt || fail "SIGINT message: $(cat int.txt)"
   no_temporaries b
   ;;
+progressive_interrupt)
+  # The path-traced mode renders rounds of samples: SIGINT after one writes the image so far.
+  P=$SRC/examples/path_traced.yaml
+  "$R" render "$P" --width 320 --height 240 --spp 4096 --threads 1 --progress none -o p.png \
+    2>int.txt &
+  pid=$!
+  for _ in $(seq 1 600); do
+    grep -q "samples per pixel" int.txt 2>/dev/null && break
+    sleep 0.05
+  done
+  grep -q "raymarch: 1 of 4096 samples per pixel" int.txt || fail "no round reported: $(cat int.txt)"
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  [ "$rc" = 130 ] || fail "SIGINT: exit status $rc: $(cat int.txt)"
+  grep -Eq "interrupted after [0-9]+ of 4096 samples per pixel .*the image so far was written to 'p.png'" int.txt ||
+    fail "SIGINT message: $(cat int.txt)"
+  [ -s p.png ] || fail "no image written"
+  no_temporaries .
+  # The rounds of both CPU renderers add up to the same image.
+  expect 0 "" "$R" render "$P" --width 40 --height 30 --spp 8 -q -o a.png
+  expect 0 "" "$R" render "$P" --width 40 --height 30 --spp 8 -q --backend cpu-scalar -o b.png
+  cmp -s a.png b.png || fail "cpu and cpu-scalar path-traced images differ"
+  ;;
 frames_errors)
   O=$SRC/examples/mandelbulb_orbit.yaml
   expect 2 "frame 96 \(in '0-96'\) is past the animation's last frame, 95" "$R" render "$O" --frames 0-96 -o f%d.png

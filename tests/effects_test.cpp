@@ -231,3 +231,101 @@ TEST(Glow, RaysNearTheSurfaceGlow) {
 }
 
 }  // namespace
+
+// Path tracing (render.integrator: path) against closed forms. A convex diffuse object under a
+// uniform sky of radiance 1 ("furnace test") reflects its albedo: every path leaves it after one
+// bounce, so each sample is exactly the albedo; a reflecting (phong) one, reflection + albedo.
+TEST(PathTracing, AConvexObjectUnderAUniformSkyShowsItsAlbedo) {
+  const std::string sky =
+      "camera: {position: [0, -4, 0], target: [0, 0, 0], fov: 30}\n"
+      "lights: []\n"
+      "environment: {zenith: [1, 1, 1], horizon: [1, 1, 1], ground: [1, 1, 1], "
+      "ambient: [0.5, 0.5, 0.5], ambient_occlusion: {strength: 1}}\n"
+      "object: {sphere: {radius: 1}, material: m}\n";
+  struct Case {
+    std::string material;
+    int spp;
+    double expected[3];
+    double tolerance;
+  };
+  const Case cases[] = {
+      {"m: {color: [0.6, 0.4, 0.2], specular: 0}", 1, {0.6, 0.4, 0.2}, 2e-4},
+      // Each sample follows either lobe, weighted by its probability: the mean over the samples.
+      {"m: {color: [0.6, 0.4, 0.2], specular: 0, reflection: 0.25}",
+       64,
+       {0.25 + 0.75 * 0.6, 0.25 + 0.75 * 0.4, 0.25 + 0.75 * 0.2},
+       0.02},
+  };
+  for (const Case& c : cases)
+    for (int bounces : {1, 3}) {
+      SCOPED_TRACE(c.material + ", bounces " + std::to_string(bounces));
+      const auto scene = compile("render: {width: 24, height: 24, spp: " + std::to_string(c.spp) +
+                                 ", integrator: path, bounces: " + std::to_string(bounces) +
+                                 ", tone_map: none}\nmaterials: {" + c.material + "}\n" + sky);
+      EXPECT_EQ(scene->env.aoStrength, 0.0f) << "paths replace ambient occlusion";
+      for (rm::Backend b : {rm::Backend::Cpu, rm::Backend::CpuScalar}) {
+        const rm::FilmRegion film = renderScene(scene, b);
+        int checked = 0;
+        double worst = 0.0;
+        // The pixels well inside the sphere's disc (about 8 pixels across the middle).
+        for (int y = 8; y < 16; ++y)
+          for (int x = 8; x < 16; ++x) {
+            const rm::PixelResult p = film.pixel(x, y);
+            if (p.alpha < 1.0f) continue;
+            ++checked;
+            worst = std::max({worst, std::fabs(p.color.x - c.expected[0]),
+                              std::fabs(p.color.y - c.expected[1]),
+                              std::fabs(p.color.z - c.expected[2])});
+          }
+        EXPECT_GT(checked, 40);
+        EXPECT_LT(worst, c.tolerance);
+      }
+    }
+}
+
+// Inside a closed spherical room of radius R and albedo a, lit by a point light of radiance I at
+// its centre: every wall point receives a I / R^2 directly and the same again, times a, from each
+// bounce before (the walls are uniformly bright at every order), so the paths of B bounces see
+// a I / R^2 (1 + a + ... + a^B) wherever they look. Interreflection, in closed form.
+TEST(PathTracing, AClosedRoomAddsUpItsInterreflections) {
+  for (int bounces : {0, 1, 2, 4}) {
+    SCOPED_TRACE("bounces " + std::to_string(bounces));
+    const auto scene = compile(
+        "render: {width: 16, height: 12, spp: 4, integrator: path, tone_map: none, "
+        "epsilon_mode: absolute, epsilon: 1e-5, bounces: " +
+        std::to_string(bounces) +
+        ", clamp_indirect: 0}\n"
+        "camera: {position: [0.6, -0.3, 0.2], target: [0, 1, 0], fov: 60}\n"
+        "lights: [{type: point, position: [0, 0, 0], intensity: 2, shadows: hard}]\n"
+        "environment: {zenith: [0, 0, 0], horizon: [0, 0, 0], ground: [0, 0, 0]}\n"
+        "materials: {wall: {color: [0.5, 0.5, 0.5], specular: 0}}\n"
+        "object: {subtraction: [{box: {size: [4, 4, 4]}}, {sphere: {radius: 2}}], "
+        "material: wall}\n");
+    const double a = 0.5, direct = a * scene->lights[0].radiance.x / 4.0;
+    double expected = 0.0;
+    for (int k = 0; k <= bounces; ++k) expected += direct * std::pow(a, k);
+    for (rm::Backend b : {rm::Backend::Cpu, rm::Backend::CpuScalar}) {
+      const rm::FilmRegion film = renderScene(scene, b);
+      double worst = 0.0;
+      for (int y = 0; y < film.height(); ++y)
+        for (int x = 0; x < film.width(); ++x)
+          worst = std::max(worst, std::fabs(film.pixel(x, y).color.x - expected) / expected);
+      EXPECT_LT(worst, 0.01) << "expected " << expected;
+    }
+  }
+}
+
+TEST(PathTracing, TheIntegratorKeyAndItsDefaults) {
+  const std::string base = "object: {sphere: {}}\n";
+  const rm::Scene direct = rm::parseScene(base, "t");
+  EXPECT_EQ(direct.settings.integrator, rm::Integrator::Direct);
+  const rm::Scene path = rm::parseScene("render: {integrator: path}\n" + base, "t");
+  EXPECT_EQ(path.settings.integrator, rm::Integrator::Path);
+  EXPECT_EQ(path.settings.bounces, 4);
+  EXPECT_EQ(path.settings.clampIndirect, 10.0f);
+  const rm::Scene given =
+      rm::parseScene("render: {bounces: 2, integrator: path, clamp_indirect: 3}\n" + base, "t");
+  EXPECT_EQ(given.settings.bounces, 2);
+  EXPECT_EQ(given.settings.clampIndirect, 3.0f);
+  EXPECT_THROW(rm::parseScene("render: {integrator: photons}\n" + base, "t"), rm::SceneError);
+}

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -103,6 +104,7 @@ struct RenderArgs {
   std::string shorthand[std::size(kShorthands)];
   double scale = 0.0;
   bool preview = false, alpha = false, quiet = false, stats = false, allowNonFinite = false;
+  bool passes = false;
   std::string statsJson, showSplits, tileTimes, timeline;
   int threads = 0, bitDepth = 8;
   std::vector<std::string> disable;
@@ -140,6 +142,7 @@ Scene readScene(const RenderArgs& a, const std::vector<SceneEdit>& frameEdits) {
                       std::string(kShorthands[i].option) + " " + a.shorthand[i]});
       sppGiven = sppGiven || std::string(kShorthands[i].key) == "render.spp";
     }
+  if (a.passes) user.push_back({"render.passes", "true", "--passes"});
   std::vector<SceneEdit> size;
   if (!a.width.empty()) size.push_back({"render.width", a.width, "--width " + a.width});
   if (!a.height.empty()) size.push_back({"render.height", a.height, "--height " + a.height});
@@ -285,6 +288,9 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
   cmd->add_option("--bit-depth", a.bitDepth, "PNG bits per channel: 8 or 16")
       ->check(CLI::IsMember({8, 16}))
       ->capture_default_str();
+  cmd->add_flag("--passes", a.passes,
+                "Also render the passes for compositing (render.passes: diffuse, specular, ...) "
+                "as layers of an EXR output");
   cmd->add_flag("--alpha", a.alpha,
                 "Transparency: the sky is left out (rendered black); PNG gets an alpha channel "
                 "(the fraction of each pixel's samples that hit a surface) and straight colour, "
@@ -397,6 +403,11 @@ static cluster::FrameHandler frameHandler(const RenderArgs& a, Renderer& local,
 static ProgressMode progressMode(const RenderArgs& a);
 static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend);
 static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films);
+static void checkPasses(const RenderArgs& a, const RenderSettings& s, const RendererChoice& c,
+                        const std::string& image);
+static RenderStats renderProgressively(Renderer& renderer, const RenderJob& job, FilmRegion& film,
+                                       const RenderControl& control, int& samplesDone,
+                                       const std::function<void(int)>& roundDone);
 static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& scene,
                                      const RenderStats& stats, int frame);
 
@@ -489,6 +500,8 @@ int RenderCommand::runLocal() {
   const std::unique_ptr<Renderer> renderer =
       clusterOr(makeRenderer(choice.backend, choice.options), a.output);
 
+  checkPasses(a, s, choice, a.output);
+
   // 4. Memory: the film and what writing needs (and the GPU's host copy), against what there is.
   if (!enoughMemory(a, s, choice.onGpu ? 2 : 1)) return kExitResources;
 
@@ -555,8 +568,20 @@ int RenderCommand::runLocal() {
   control.progress = [&progress](double f) { progress.update(f); };
   control.cancel = &interruptFlag();
   RenderStats stats;
+  // The path-traced mode renders in rounds of samples (1, 1, 2, 4, ... per pixel) that add up in
+  // the film, so that an interrupted render still writes the image of the rounds done.
+  const bool progressive = s.integrator == Integrator::Path && !onCluster && s.spp > 1;
+  int samplesDone = 0;
   try {
-    if (!nothingLeft) stats = renderer->render(job, film, control);
+    if (nothingLeft) {
+    } else if (progressive) {
+      stats = renderProgressively(*renderer, job, film, control, samplesDone, [&](int done) {
+        if (mode == ProgressMode::None && !a.quiet)
+          std::fprintf(stderr, "raymarch: %d of %d samples per pixel\n", done, s.spp);
+      });
+    } else {
+      stats = renderer->render(job, film, control);
+    }
   } catch (const cluster::ClusterError& e) {
     if (checkpoint)
       throw cluster::ClusterError(std::string(e.what()) + "; the finished tasks are in '" +
@@ -565,6 +590,18 @@ int RenderCommand::runLocal() {
     throw;
   }
   if (onCluster) rankStats = static_cast<cluster::ClusterRenderer&>(*renderer).lastRanks();
+  if (interruptFlag() && progressive && samplesDone > 0) {
+    if (mode == ProgressMode::Bar) std::fputc('\n', stderr);
+    io::ImageOptions image = imageOptions(a, *compiled, stats, -1);
+    image.cancel = nullptr;  // the image of the finished rounds is written whatever comes now
+    io::writeImage(a.output, film, image);
+    std::fprintf(stderr,
+                 "raymarch: interrupted after %d of %d samples per pixel (some pixels have more); "
+                 "the image so far was written to %s\n",
+                 samplesDone, s.spp,
+                 a.output == "-" ? "standard output" : ("'" + a.output + "'").c_str());
+    return interruptedStatus();
+  }
   if (interruptFlag()) {
     if (mode == ProgressMode::Bar) std::fputc('\n', stderr);
     std::fprintf(stderr, "raymarch: interrupted; nothing was written%s\n",
@@ -636,6 +673,43 @@ static ProgressMode progressMode(const RenderArgs& a) {
   return mode;
 }
 
+// Renders job's samples in rounds [0, 1), [1, 2), [2, 4), [4, 8), ... (each a whole-image job)
+// added into film; samplesDone: the samples per pixel of the rounds finished. A cancelled round
+// still adds the tasks it finished. roundDone(samples) follows each finished round.
+static RenderStats renderProgressively(Renderer& renderer, const RenderJob& job, FilmRegion& film,
+                                       const RenderControl& control, int& samplesDone,
+                                       const std::function<void(int)>& roundDone) {
+  const SampleRange all = jobSamples(job);
+  const int total = all.end - all.begin;
+  RenderStats stats;
+  samplesDone = 0;
+  while (samplesDone < total) {
+    const int count = std::max(1, std::min(samplesDone, total - samplesDone));
+    RenderJob round = job;
+    round.samples = {all.begin + samplesDone, all.begin + samplesDone + count};
+    FilmRegion part = filmFor(round);
+    RenderControl c;
+    c.cancel = control.cancel;
+    const int before = samplesDone;
+    if (control.progress)
+      c.progress = [&](double f) { control.progress((before + f * count) / total); };
+    const RenderStats r = renderer.render(round, part, c);
+    film.merge(part);
+    const double seconds = stats.seconds + r.seconds;
+    const double decompose = stats.decomposeSeconds + r.decomposeSeconds;
+    RayCounters counters = stats.counters;
+    counters.add(r.counters);
+    stats = r;
+    stats.seconds = seconds;
+    stats.decomposeSeconds = decompose;
+    stats.counters = counters;
+    if (r.cancelled) break;
+    samplesDone += count;
+    if (samplesDone < total) roundDone(samplesDone);
+  }
+  return stats;
+}
+
 static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend) {
   RendererChoice c;
   c.options.threads = a.threads;
@@ -662,14 +736,32 @@ static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend) {
   return c;
 }
 
+// Passes (render.passes) are kept by the CPU renderers in this process only, and written to EXR.
+static void checkPasses(const RenderArgs& a, const RenderSettings& s, const RendererChoice& c,
+                        const std::string& image) {
+  if (!s.passes) return;
+  const cluster::MpiSession* mpi = cluster::currentMpiSession();
+  if (c.onGpu || (mpi && mpi->size() > 1))
+    throw UsageError(std::string("render passes (render.passes, --passes) are kept by the cpu and "
+                                 "cpu-scalar backends in one process only, not ") +
+                     (c.onGpu ? "by --backend " + a.backend : std::string("across MPI ranks")) +
+                     " (yet); render them with --backend cpu");
+  if (!a.quiet && io::imageFormatOf(image).value_or(io::ImageFormat::Png) != io::ImageFormat::Exr)
+    std::fprintf(stderr,
+                 "raymarch: note: render passes are written as EXR layers; '%s' is not an EXR "
+                 "file, so it holds the beauty image only\n",
+                 image.c_str());
+}
+
 static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films) {
   const uint64_t pixels = static_cast<uint64_t>(s.width) * static_cast<uint64_t>(s.height);
   const std::string image =
       anim::hasFramePattern(a.output) ? anim::framePath(a.output, 0) : a.output;
+  const size_t perPixel = sizeof(FilmPixel) + (s.passes ? sizeof(PassPixel) : 0);
   const uint64_t need =
-      pixels * sizeof(FilmPixel) * static_cast<uint64_t>(films) +
+      pixels * perPixel * static_cast<uint64_t>(films) +
       io::imageWriteBytes(s.width, s.height,
-                          io::imageFormatOf(image).value_or(io::ImageFormat::Png)) +
+                          io::imageFormatOf(image).value_or(io::ImageFormat::Png), s.passes != 0) +
       (a.showSplits.empty() ? 0 : pixels * 3 * sizeof(float)) + (uint64_t(64) << 20);
   std::optional<uint64_t> limit = availableMemory();
   if (!a.maxMemory.empty()) {
@@ -681,7 +773,7 @@ static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films
     std::fprintf(stderr,
                  "raymarch: a %d x %d image needs about %s of memory (the film keeps %zu bytes a "
                  "pixel), but %s %s; render it smaller (--scale, --width)\n",
-                 s.width, s.height, formatBytes(need).c_str(), sizeof(FilmPixel),
+                 s.width, s.height, formatBytes(need).c_str(), perPixel,
                  formatBytes(*limit).c_str(),
                  a.maxMemory.empty() ? "are available" : "is the --max-memory limit");
     return false;
@@ -720,8 +812,16 @@ static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& s
            " degrees, aperture " + number(scene.camera.aperture) + ", focus distance " +
            number(scene.camera.focusDistance)},
       {"raymarch.channels",
-       "A: fraction of samples that hit; Z: distance to the first sample's hit (+inf: sky); "
-       "N: world-space normal; steps: mean primary steps; iterations: fractal iterations"}};
+       std::string(
+           "A: fraction of samples that hit; Z: distance to the first sample's hit "
+           "(+inf: sky); N: world-space normal; steps: mean primary steps; iterations: fractal "
+           "iterations") +
+           (s.passes ? "; diffuse, specular, ambient, reflection, emission, background, fog: light "
+                       "passes that add up to R, G, B; shadow: direct light the shadows took "
+                       "away; AO: occlusion factor; materialID: the first sample's material (1.. "
+                       "in scene order, 0 default, -1 sky); trap: its orbit trap; P: its world "
+                       "position"
+                     : "")}};
   if (frame >= 0) image.metadata.push_back({"raymarch.frame", std::to_string(frame)});
   image.hasCamera = true;
   cameraMatrices(scene, image.worldToCamera, image.worldToNDC);
@@ -881,6 +981,8 @@ int RenderCommand::runSequence() {
   const std::unique_ptr<Renderer> renderer =
       clusterOr(makeRenderer(choice.backend, choice.options), a.output);
   const std::shared_ptr<const CompiledScene> first = animator.compiledAt(frames.front());
+  checkPasses(a, first->settings, choice,
+              sheetOnly ? std::string("the contact sheet") : pathOf(frames.front()));
   if (!enoughMemory(a, first->settings,
                     (choice.onGpu ? 2 : 1) * std::max(1, renderer->maxInFlight())))
     return kExitResources;

@@ -6,6 +6,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "cluster/protocol.h"
@@ -149,6 +150,9 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
 ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job, FilmRegion& film,
                              const ClusterOptions& o, const RenderControl& control) {
   validateJob(job, film);
+  if (film.hasPasses())
+    throw std::invalid_argument(
+        "cluster render: render passes are kept by the CPU renderers only (yet)");
   const Clock::time_point t0 = Clock::now();
   ClusterStats out;
   RenderStats& stats = out.render;

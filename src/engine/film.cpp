@@ -33,6 +33,10 @@ FilmRegion::FilmRegion(int imageWidth, int imageHeight, const schedule::Rect& re
   pixels_.assign(static_cast<size_t>(rect.area()), emptyFilmPixel());
 }
 
+void FilmRegion::enablePasses() {
+  if (passes_.empty()) passes_.assign(pixels_.size(), emptyPassPixel());
+}
+
 bool FilmRegion::contains(const schedule::Rect& r) const {
   return r.x0 >= rect_.x0 && r.y0 >= rect_.y0 && r.x1 <= rect_.x1 && r.y1 <= rect_.y1;
 }
@@ -43,9 +47,15 @@ void FilmRegion::merge(const FilmRegion& other) {
   if (!contains(other.rect_))
     throw std::invalid_argument("film merge: " + schedule::describe(other.rect_) +
                                 " does not lie inside " + schedule::describe(rect_));
+  if (other.hasPasses() && !hasPasses())
+    throw std::invalid_argument("film merge: the film merged in has passes, this one has none");
   const schedule::Rect& r = other.rect_;
+  const bool passes = hasPasses() && other.hasPasses();
   for (int y = r.y0; y < r.y1; ++y)
-    for (int x = r.x0; x < r.x1; ++x) mergePixel(at(x, y), other.at(x, y));
+    for (int x = r.x0; x < r.x1; ++x) {
+      mergePixel(at(x, y), other.at(x, y));
+      if (passes) mergePasses(passAt(x, y), other.passAt(x, y));
+    }
 }
 
 #if defined(__GNUC__) && !defined(__clang__)
@@ -56,6 +66,13 @@ void FilmRegion::merge(const FilmRegion& other) {
 __attribute__((optimize("no-tree-vectorize")))
 #endif
 void FilmRegion::collapseSamples() {
+  for (size_t i = 0; i < passes_.size(); ++i) {
+    if (!(pixels_[i].weight > 0.0f)) continue;
+    const double inv = 1.0 / static_cast<double>(pixels_[i].weight);
+    for (auto& pass : passes_[i].light)
+      for (double& v : pass) v *= inv;
+    passes_[i].ao *= inv;
+  }
   for (FilmPixel& p : pixels_) p = collapsedPixel(p);
 }
 

@@ -32,11 +32,18 @@ class FilmRegion {
   FilmPixel& at(int x, int y) { return pixels_[index(x, y)]; }
   const FilmPixel& at(int x, int y) const { return pixels_[index(x, y)]; }
   PixelResult pixel(int x, int y) const { return resolvePixel(at(x, y)); }
+  // The light passes (render.passes): kept only once enablePasses() has been called (filmFor does
+  // for a scene that asks for them), beside the pixels, with the same layout.
+  void enablePasses();
+  bool hasPasses() const { return !passes_.empty(); }
+  PassPixel& passAt(int x, int y) { return passes_[index(x, y)]; }
+  const PassPixel& passAt(int x, int y) const { return passes_[index(x, y)]; }
   // The pixels, rows of rect() top to bottom, contiguous (for sending a film as bytes).
   FilmPixel* data() { return pixels_.data(); }
   const FilmPixel* data() const { return pixels_.data(); }
 
-  // Adds `other`'s pixels to this film's; other.rect() must lie inside rect() (same image size).
+  // Adds `other`'s pixels to this film's; other.rect() must lie inside rect() (same image size),
+  // and its passes if both keep them (other's passes, if only it keeps them, are an error).
   void merge(const FilmRegion& other);
   // Each pixel as one sample a PNG shows the same (collapsedPixel): what a cluster rank sends
   // for a PNG, a pixel's samples all being in one task. The film no longer adds up with others of
@@ -59,6 +66,7 @@ class FilmRegion {
   int imageWidth_ = 0, imageHeight_ = 0;
   schedule::Rect rect_{0, 0, 0, 0};
   std::vector<FilmPixel> pixels_;
+  std::vector<PassPixel> passes_;
 };
 
 }  // namespace rm

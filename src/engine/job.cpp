@@ -54,7 +54,9 @@ void validateJob(const RenderJob& job, const FilmRegion& film) {
 }
 
 FilmRegion filmFor(const RenderJob& job) {
-  return FilmRegion(job.scene->settings.width, job.scene->settings.height, jobRegion(job));
+  FilmRegion film(job.scene->settings.width, job.scene->settings.height, jobRegion(job));
+  if (job.scene->settings.passes) film.enablePasses();
+  return film;
 }
 
 std::vector<schedule::Task> measuredTasks(const RenderStats& stats) {

@@ -51,6 +51,27 @@ void exrBand(const FilmRegion& film, const Display& display, int y0, int rows,
       out[7][i] = p.normal.z;
       out[8][i] = p.steps;
       out[9][i] = p.iterations;
+      if (!film.hasPasses()) continue;
+      // The passes: light passes as mean colours through the linear display transform (so that
+      // they add up to R, G, B), then AO, material, trap and position.
+      const FilmPixel& fp = film.at(r.x0 + x, r.y0 + y);
+      const PassPixel& q = film.passAt(r.x0 + x, r.y0 + y);
+      const double inv = fp.weight > 0.0f ? 1.0 / static_cast<double>(fp.weight) : 0.0;
+      size_t k = 10;
+      for (const auto& light : q.light) {
+        const Vec3f c = display.linear(Vec3f(static_cast<float>(light[0] * inv),
+                                             static_cast<float>(light[1] * inv),
+                                             static_cast<float>(light[2] * inv)));
+        out[k++][i] = c.x;
+        out[k++][i] = c.y;
+        out[k++][i] = c.z;
+      }
+      out[k++][i] = fp.weight > 0.0f ? static_cast<float>(q.ao * inv) : 1.0f;
+      out[k++][i] = q.material;
+      out[k++][i] = q.trap;
+      out[k++][i] = q.position[0];
+      out[k++][i] = q.position[1];
+      out[k++][i] = q.position[2];
     }
 }
 
@@ -78,17 +99,25 @@ void checkImagePath(const std::string& path) {
   checkWritable(path);
 }
 
-const std::vector<std::string>& exrChannelNames() {
+const std::vector<std::string>& exrChannelNames(bool passes) {
   static const std::vector<std::string> names = {"R",   "G",   "B",   "A",     "Z",
                                                  "N.X", "N.Y", "N.Z", "steps", "iterations"};
-  return names;
+  static const std::vector<std::string> withPasses = [] {
+    std::vector<std::string> v = names;
+    for (const char* layer : kLightPassNames)
+      for (const char* c : {".R", ".G", ".B"}) v.push_back(std::string(layer) + c);
+    for (const char* c : {"AO", "materialID", "trap", "P.X", "P.Y", "P.Z"}) v.push_back(c);
+    return v;
+  }();
+  return passes ? withPasses : names;
 }
 
 std::vector<Channel> exrChannels(const FilmRegion& film, const Display& display) {
   const size_t n = static_cast<size_t>(film.width()) * film.height();
   std::vector<Channel> ch;
   std::vector<float*> out;
-  for (const std::string& name : exrChannelNames()) ch.push_back({name, std::vector<float>(n)});
+  for (const std::string& name : exrChannelNames(film.hasPasses()))
+    ch.push_back({name, std::vector<float>(n)});
   for (Channel& c : ch) out.push_back(c.data.data());
   exrBand(film, display, 0, film.height(), out);
   return ch;
@@ -109,7 +138,7 @@ void writeImage(const std::string& path, const FilmRegion& film, const ImageOpti
   ExrSpec spec;
   spec.width = film.width();
   spec.height = film.height();
-  spec.channels = exrChannelNames();
+  spec.channels = exrChannelNames(film.hasPasses());
   spec.strings = o.metadata;
   spec.hasCamera = o.hasCamera;
   std::copy_n(o.worldToCamera, 16, spec.worldToCamera);
@@ -122,11 +151,11 @@ void writeImage(const std::string& path, const FilmRegion& film, const ImageOpti
       o.cancel);
 }
 
-size_t imageWriteBytes(int width, int height, ImageFormat format) {
+size_t imageWriteBytes(int width, int height, ImageFormat format, bool passes) {
   const size_t w = static_cast<size_t>(width);
   if (format == ImageFormat::Png) return w * 4 * (sizeof(float) + 2) + (1u << 20);
-  // A band of 64 rows of 10 float channels, and OpenEXR's own line buffers (about as much).
-  return 2 * w * 64 * exrChannelNames().size() * sizeof(float) + (1u << 20) +
+  // A band of 64 rows of float channels, and OpenEXR's own line buffers (about as much).
+  return 2 * w * 64 * exrChannelNames(passes).size() * sizeof(float) + (1u << 20) +
          static_cast<size_t>(height) * 16;
 }
 

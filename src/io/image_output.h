@@ -12,6 +12,19 @@
 //   steps       mean primary marching steps of the pixel's samples
 //   iterations  the first sample's fractal iterations (smooth escape count for the Mandelbulb);
 //               0 on the sky and on primitives
+// With render.passes, also (the light passes add up to R, G, B):
+//   diffuse.R/G/B, specular.*   the lights' direct light, diffuse and specular parts
+//   ambient.*                   ambient light, as occluded
+//   reflection.*                what reflections bring (reflected rays, the sky in them)
+//   emission.*                  glow
+//   background.*                the sky where the primary ray escaped
+//   fog.*                       the fog's own light (the passes above are seen through the fog)
+//   shadow.*                    direct light that shadows took away (not part of R, G, B)
+//   AO                          the mean ambient occlusion factor (1: open, and the sky)
+//   materialID                  the first sample's material: 1, 2, ... in the order the scene
+//                               lists them, 0 the default material, -1 the sky
+//   trap                        the first sample's orbit trap (0: sky, or no trap)
+//   P.X P.Y P.Z                 the first sample's world-space hit position (0 on the sky)
 #pragma once
 
 #include <atomic>
@@ -43,8 +56,11 @@ struct ImageOptions {
 // Throws FileError unless `path` names a known image format in a writable place (before a render).
 void checkImagePath(const std::string& path);
 
-// The EXR channel names, in order.
-const std::vector<std::string>& exrChannelNames();
+// The light passes' EXR layer names, in PassPixel's order (render/film_pixel.h).
+inline constexpr const char* kLightPassNames[] = {"diffuse",  "specular",   "ambient", "reflection",
+                                                  "emission", "background", "fog",     "shadow"};
+// The EXR channel names, in order (passes: of a film that keeps them).
+const std::vector<std::string>& exrChannelNames(bool passes = false);
 // The EXR channels of a film, whole (for tests and small images; writeImage streams them).
 std::vector<Channel> exrChannels(const FilmRegion& film, const Display& display);
 
@@ -56,6 +72,6 @@ void writeImage(const std::string& path, const FilmRegion& film, const ImageOpti
 std::vector<uint16_t> pngSamples(const FilmRegion& film, const ImageOptions& options);
 
 // The bytes writeImage needs besides the film, for a film of this size.
-size_t imageWriteBytes(int width, int height, ImageFormat format);
+size_t imageWriteBytes(int width, int height, ImageFormat format, bool passes = false);
 
 }  // namespace rm::io

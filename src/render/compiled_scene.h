@@ -59,6 +59,11 @@ struct Environment {
 
 enum class EpsilonMode : int32_t { Absolute = 0, Pixel = 1 };
 
+// How a sample's light is gathered: `Direct`, the lights, the ambient light (with occlusion) and
+// reflections; `Path`, path tracing: every hit continues the path along its reflection or its
+// diffuse lobe, for global illumination from the sky and the lights.
+enum class Integrator : int32_t { Direct = 0, Path = 1 };
+
 struct RenderSettings {
   int32_t width, height;
   int32_t spp;
@@ -79,6 +84,8 @@ struct RenderSettings {
   float whiteBalance[3];  // linear gains
   int32_t bounces;        // reflected rays a sample may follow (0: reflections see the sky)
   float clampIndirect;    // the largest component of a reflection's contribution (0: no limit)
+  int32_t passes;         // 1: samples also record their light split (SamplePasses, sample.h)
+  Integrator integrator;
 };
 
 // The display transform the settings ask for.

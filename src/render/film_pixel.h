@@ -13,6 +13,10 @@ namespace rm {
 
 constexpr int32_t kNoSample = 0x7fffffff;
 
+RM_HD inline bool finite3(const Vec3f& v) {
+  return isFinite(v.x) && isFinite(v.y) && isFinite(v.z);
+}
+
 struct FilmPixel {
   double color[3];      // sum of the samples' linear colours
   double steps;         // sum of their primary marching steps
@@ -34,10 +38,6 @@ RM_HD inline FilmPixel emptyFilmPixel() {
   p.normal[0] = p.normal[1] = p.normal[2] = 0.0f;
   p.iterations = 0.0f;
   return p;
-}
-
-RM_HD inline bool finite3(const Vec3f& v) {
-  return isFinite(v.x) && isFinite(v.y) && isFinite(v.z);
 }
 
 // Stage 7: sample number `sample` of the pixel. A colour that is not finite is counted and
@@ -75,6 +75,71 @@ RM_HD inline void mergePixel(FilmPixel& into, const FilmPixel& other) {
     into.depth = other.depth;
     for (int c = 0; c < 3; ++c) into.normal[c] = other.normal[c];
     into.iterations = other.iterations;
+  }
+}
+
+// With render.passes, a film also keeps this per pixel (beside its FilmPixel): sums of the light
+// passes over its samples (SamplePasses, sample.h), and the first sample's hit values. Sums are
+// doubles and merge exactly, as FilmPixel's colour does.
+constexpr int kLightPasses = 8;  // diffuse, specular, ambient, reflection, emission, background,
+                                 // fog, shadow: in SamplePasses' order
+struct PassPixel {
+  double light[kLightPasses][3];
+  double ao;
+  int32_t firstSample;  // the sample the values below are from (kNoSample: none yet)
+  float position[3];
+  float material;
+  float trap;
+};
+
+RM_HD inline PassPixel emptyPassPixel() {
+  PassPixel p;
+  for (int k = 0; k < kLightPasses; ++k) p.light[k][0] = p.light[k][1] = p.light[k][2] = 0.0;
+  p.ao = 0.0;
+  p.firstSample = kNoSample;
+  p.position[0] = p.position[1] = p.position[2] = 0.0f;
+  p.material = -1.0f;
+  p.trap = 0.0f;
+  return p;
+}
+
+// The light passes of a sample, in PassPixel's order.
+RM_HD inline void lightPasses(const SamplePasses<float>& s, Vec3f (&out)[kLightPasses]) {
+  out[0] = s.diffuse, out[1] = s.specular, out[2] = s.ambient, out[3] = s.reflection;
+  out[4] = s.emission, out[5] = s.background, out[6] = s.fog, out[7] = s.shadow;
+}
+
+// Stage 7 for the passes of sample number `sample` (after addSample, whose colour test they
+// follow: a sample whose colour is not finite adds nothing but its count).
+RM_HD inline void addPasses(PassPixel& px, int sample, const SampleResult<float>& s) {
+  const bool finite = finite3(s.color);
+  Vec3f light[kLightPasses];
+  lightPasses(s.passes, light);
+  for (int k = 0; k < kLightPasses; ++k) {
+    const Vec3f v = finite && finite3(light[k]) ? light[k] : Vec3f(0.0f);
+    px.light[k][0] += static_cast<double>(v.x);
+    px.light[k][1] += static_cast<double>(v.y);
+    px.light[k][2] += static_cast<double>(v.z);
+  }
+  px.ao += isFinite(s.passes.ao) ? static_cast<double>(s.passes.ao) : 1.0;
+  if (sample < px.firstSample) {
+    px.firstSample = sample;
+    const Vec3f p = finite3(s.passes.position) ? s.passes.position : Vec3f(0.0f);
+    px.position[0] = p.x, px.position[1] = p.y, px.position[2] = p.z;
+    px.material = s.passes.material;
+    px.trap = isFinite(s.passes.trap) ? s.passes.trap : 0.0f;
+  }
+}
+
+RM_HD inline void mergePasses(PassPixel& into, const PassPixel& other) {
+  for (int k = 0; k < kLightPasses; ++k)
+    for (int c = 0; c < 3; ++c) into.light[k][c] += other.light[k][c];
+  into.ao += other.ao;
+  if (other.firstSample < into.firstSample) {
+    into.firstSample = other.firstSample;
+    for (int c = 0; c < 3; ++c) into.position[c] = other.position[c];
+    into.material = other.material;
+    into.trap = other.trap;
   }
 }
 

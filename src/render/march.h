@@ -143,7 +143,9 @@ RM_HD inline F coneMarch(const CompiledScene& scene, const Vec3<F>& ro, const Ve
                          float k, MaskOf<F>& empty, uint64_t& evals, int& steps) {
   F t(0.0f), tEnd(scene.settings.maxDistance);
   MaskOf<F> active = F(0.0f) == F(0.0f);
-  clipToBound(scene.program, ro, axis, t, tEnd, active);
+  // The scene's bound grown by the cone's radius (t k at distance t), as a soft shadow's is by its
+  // penumbra: a cone whose axis misses the bound may still hold rays that hit.
+  clipToBound(scene.program, ro, axis, t, tEnd, active, 1.0f / (k * 1.01f));
   empty = !active;
   // Near a surface the steps shrink geometrically; stop once the sphere is within 25% of the
   // cone's radius, which is still covered.

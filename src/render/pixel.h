@@ -8,9 +8,11 @@
 
 namespace rm {
 
-// start: blockStart() of the pixel's block.
+// start: blockStart() of the pixel's block; passes: the pixel's pass sums (with render.passes;
+// null: none kept).
 RM_HD inline void renderPixelFrom(const CompiledScene& scene, int px, int py, int begin, int end,
-                                  float start, FilmPixel& out, RayCounters& counters) {
+                                  float start, FilmPixel& out, RayCounters& counters,
+                                  PassPixel* passes = nullptr) {
   const float angle = pixelAngle(scene);
   for (int si = begin; si < end; ++si) {
     const Ray ray = primaryRay(scene, px, py, si);
@@ -19,13 +21,14 @@ RM_HD inline void renderPixelFrom(const CompiledScene& scene, int px, int py, in
         [&](int bounce, float& u, float& v) { bounceJitter(scene, px, py, si, bounce, u, v); },
         counters);
     addSample(out, si, r, counters);
+    if (passes) addPasses(*passes, si, r);
   }
 }
 
 RM_HD inline void renderPixel(const CompiledScene& scene, int px, int py, int begin, int end,
-                              FilmPixel& out, RayCounters& counters) {
+                              FilmPixel& out, RayCounters& counters, PassPixel* passes = nullptr) {
   renderPixelFrom(scene, px, py, begin, end, blockStart(scene, px, py, counters.primaryEvals), out,
-                  counters);
+                  counters, passes);
 }
 
 }  // namespace rm

@@ -146,6 +146,24 @@ RM_HD inline Vec3<F> hitPoint(const Vec3<F>& ro, const Vec3<F>& rd, F t) {
   return fma(rd, t, ro);
 }
 
+// With render.passes: a sample's colour split into the light passes a compositor adds back up
+// (beauty = diffuse + specular + ambient + reflection + emission + background + fog, up to
+// rounding), with the light shadows took away and the primary hit's values.
+template <class F>
+struct SamplePasses {
+  Vec3<F> diffuse, specular;  // the lights' direct light, diffuse and specular parts
+  Vec3<F> ambient;            // ambient light, as occluded
+  Vec3<F> reflection;         // what the reflections bring (the reflected rays, the sky)
+  Vec3<F> emission;           // glow
+  Vec3<F> background;         // the sky, where the primary ray escapes
+  Vec3<F> fog;                // the fog's own light
+  Vec3<F> shadow;             // direct light that shadows took away (not in the sum)
+  Vec3<F> position;           // the primary hit's world position (0 on the sky)
+  F ao;                       // the ambient occlusion factor (1: open, and on the sky)
+  F material;                 // the material's index (0: the default one; -1: the sky)
+  F trap;                     // the fractal's orbit trap at the hit (0: the sky, or no trap)
+};
+
 // What a finished sample contributes to its pixel.
 template <class F>
 struct SampleResult {
@@ -155,7 +173,41 @@ struct SampleResult {
   F steps;
   F iterations;
   MaskOf<F> hit;
+  SamplePasses<F> passes;  // set with render.passes only
 };
+
+// What the segment [t0, t] of a ray brings besides its surface or sky: the fraction of that the
+// fog takes away (fog), the fog's colour it puts in its place, and the glow.
+template <class F>
+struct SegmentLight {
+  F fog;
+  Vec3<F> fogColor;
+  Vec3<F> glow;
+};
+
+template <class F>
+RM_HD inline SegmentLight<F> segmentLight(const CompiledScene& scene, const Vec3<F>& ro,
+                                          const Vec3<F>& rd, F t0, MaskOf<F> hit, F t, F glow,
+                                          F closest) {
+  const Environment& e = scene.env;
+  SegmentLight<F> out;
+  out.fog = F(0.0f);
+  out.fogColor = Vec3<F>(F(0.0f));
+  out.glow = Vec3<F>(F(0.0f));
+  if (e.fogDensity > 0.0f) {
+    const F end = e.fogFalloff > 0.0f ? select(hit, t, F(scene.settings.maxDistance)) : t;
+    F k = fogAmount(e, ro, rd, t0, end);
+    if (!(e.fogFalloff > 0.0f)) k = select(hit, k, F(0.0f));
+    out.fog = k;
+    out.fogColor = fogColor(e, rd);
+  }
+  if (e.glowIntensity > 0.0f) {
+    const F amount = glow * F(e.glowIntensity / e.glowSteps);
+    const F near = exp(-closest * F(1.0f / e.glowRadius));
+    out.glow = mix(Vec3<F>::from(e.glowColor), Vec3<F>::from(e.glowCore), near) * amount;
+  }
+  return out;
+}
 
 // Stage 6. What the segment [t0, t] of a ray (ro, rd) that stopped there brings to the camera:
 // the shaded surface (`surface`, read in the hit lanes) or the sky, through the fog, and the glow
@@ -166,19 +218,34 @@ RM_HD inline Vec3<F> segmentColor(const CompiledScene& scene, const Vec3<F>& ro,
                                   F t0, MaskOf<F> hit, F t, F glow, F closest,
                                   const Vec3<F>& surface) {
   const Environment& e = scene.env;
+  const SegmentLight<F> s = segmentLight(scene, ro, rd, t0, hit, t, glow, closest);
   Vec3<F> c = select(hit, surface, skyColor(e, rd));
-  if (e.fogDensity > 0.0f) {
-    const F end = e.fogFalloff > 0.0f ? select(hit, t, F(scene.settings.maxDistance)) : t;
-    F k = fogAmount(e, ro, rd, t0, end);
-    if (!(e.fogFalloff > 0.0f)) k = select(hit, k, F(0.0f));
-    c = mix(c, fogColor(e, rd), k);
-  }
-  if (e.glowIntensity > 0.0f) {
-    const F amount = glow * F(e.glowIntensity / e.glowSteps);
-    const F near = exp(-closest * F(1.0f / e.glowRadius));
-    c = c + mix(Vec3<F>::from(e.glowColor), Vec3<F>::from(e.glowCore), near) * amount;
-  }
+  if (e.fogDensity > 0.0f) c = mix(c, s.fogColor, s.fog);
+  if (e.glowIntensity > 0.0f) c = c + s.glow;
   return c;
+}
+
+// The passes of a primary ray's segment (as segmentColor composes it): the surface's split
+// (sp, in the hit lanes) or the sky, each through the fog, the fog's light and the glow.
+template <class F>
+RM_HD inline void primaryPasses(const CompiledScene& scene, const Vec3<F>& ro, const Vec3<F>& rd,
+                                MaskOf<F> hit, F t, F glow, F closest, const SurfacePoint<F>& sp,
+                                SamplePasses<F>& out) {
+  const SegmentLight<F> s = segmentLight(scene, ro, rd, F(0.0f), hit, t, glow, closest);
+  const F keep = F(1.0f) - s.fog;
+  const Vec3<F> zero(F(0.0f));
+  out.diffuse = select(hit, sp.diffuse * keep, zero);
+  out.specular = select(hit, sp.specular * keep, zero);
+  out.ambient = select(hit, sp.ambientLight * keep, zero);
+  out.reflection = select(hit, sp.skyLight * keep, zero);
+  out.shadow = select(hit, sp.shadow * keep, zero);
+  out.background = select(hit, zero, skyColor(scene.env, rd) * keep);
+  out.fog = s.fogColor * s.fog;
+  out.emission = s.glow;
+  out.position = select(hit, hitPoint(ro, rd, t), zero);
+  out.ao = select(hit, sp.ao, F(1.0f));
+  out.material = select(hit, sp.materialIndex, F(-1.0f));
+  out.trap = select(hit & (sp.trap < F(1e29f)), sp.trap, F(0.0f));
 }
 
 // The random numbers of a sample's reflection at bounce b (0: off the primary ray's hit), for
@@ -216,8 +283,9 @@ constexpr float kMinReflection = 1e-3f;
 // as the path that led there (`travelled`), so that its surface threshold and its length count
 // the whole path from the camera, as the primary ray's do.
 template <class F>
-RM_HD inline Vec3<F> bounceOrigin(const SurfacePoint<F>& sp, F travelled) {
-  return sp.reflectOrigin - sp.reflectDir * travelled;
+RM_HD inline Vec3<F> bounceOrigin(const Vec3<F>& reflectOrigin, const Vec3<F>& reflectDir,
+                                  F travelled) {
+  return reflectOrigin - reflectDir * travelled;
 }
 
 // Stages 3-6 for one sample per lane whose primary ray is (ro, rd), with its reflections up to
@@ -238,7 +306,8 @@ RM_HD inline SampleResult<F> traceSample(const CompiledScene& scene, const Vec3<
   out.depth = select(m.hit, m.t, F(INFINITY));
   out.normal = Vec3<F>(F(0.0f));
   out.iterations = F(0.0f);
-  SurfacePoint<F> sp;
+  const bool passes = scene.settings.passes != 0;
+  SurfacePoint<F> sp = emptySurfacePoint<F>();
   Vec3<F> surface(F(0.0f));
   if (any(m.hit)) {
     F u(0.5f), v(0.5f);
@@ -249,6 +318,7 @@ RM_HD inline SampleResult<F> traceSample(const CompiledScene& scene, const Vec3<
     surface = sp.color;
   }
   out.color = segmentColor(scene, ro, rd, F(0.0f), m.hit, m.t, m.glow, m.closest, surface);
+  if (passes) primaryPasses(scene, ro, rd, m.hit, m.t, m.glow, m.closest, sp, out.passes);
   if (bounces == 0 || !scene.reflective || none(m.hit)) return out;
   // Reflections: each bounce's colour, weighted by the reflections on the way, through the fog
   // between its two surfaces.
@@ -257,7 +327,7 @@ RM_HD inline SampleResult<F> traceSample(const CompiledScene& scene, const Vec3<
   for (int b = 1; b <= bounces; ++b) {
     const MaskOf<F> go = maxComponent(weight) > F(kMinReflection);
     if (none(go)) break;
-    const Vec3<F> bo = bounceOrigin(sp, travelled), bd = sp.reflectDir;
+    const Vec3<F> bo = bounceOrigin(sp.reflectOrigin, sp.reflectDir, travelled), bd = sp.reflectDir;
     const F t0 = travelled + sp.reflectStart;
     counters.bounceRays += static_cast<uint64_t>(countActive(go));
     beginPrimary(scene, m, bo, bd, select(go, t0, F(-1.0f)));
@@ -270,7 +340,10 @@ RM_HD inline SampleResult<F> traceSample(const CompiledScene& scene, const Vec3<
       surface = sp.color;
     }
     const Vec3<F> c = segmentColor(scene, bo, bd, t0, m.hit, m.t, m.glow, m.closest, surface);
-    out.color = select(go, out.color + clampIndirect(scene.settings, weight * c), out.color);
+    const Vec3<F> reflected = clampIndirect(scene.settings, weight * c);
+    out.color = select(go, out.color + reflected, out.color);
+    if (passes)
+      out.passes.reflection = select(go, out.passes.reflection + reflected, out.passes.reflection);
     weight = select(go & m.hit, weight * sp.reflectWeight, Vec3<F>(F(0.0f)));
     travelled = m.t;
   }

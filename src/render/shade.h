@@ -102,22 +102,76 @@ struct SurfacePoint {
   Vec3<F> reflectOrigin;  // the reflected ray's line passes here, on the surface
   F reflectStart;         // and it starts this far along it, clear of the surface
   Vec3<F> skyDir;         // where a last bounce looks up the sky: the lobe's dominant direction
+  F materialIndex;        // into Program::materials
+  F trap;                 // the fractal's orbit trap at the hit (1e30: none)
+  // With render.passes, shadeHit's colour split by light (it sums to `color`): the ambient light,
+  // the last bounce's sky reflection, the lights' diffuse and specular parts, and the light the
+  // shadows took away (not part of `color`).
+  Vec3<F> ambientLight, skyLight, diffuse, specular, shadow;
 };
+
+// A surface point of no surface (lanes that hit nothing read it through selects).
+template <class F>
+RM_HD inline SurfacePoint<F> emptySurfacePoint() {
+  SurfacePoint<F> sp;
+  const Vec3<F> zero(F(0.0f));
+  sp.normal = sp.origin = sp.color = sp.reflectWeight = sp.reflectDir = sp.reflectOrigin = zero;
+  sp.skyDir = sp.ambientLight = sp.skyLight = sp.diffuse = sp.specular = sp.shadow = zero;
+  sp.rayStart = sp.iterations = sp.reflectStart = sp.materialIndex = F(0.0f);
+  sp.ao = F(1.0f);
+  sp.trap = F(1e30f);
+  sp.material.color = zero;
+  sp.material.specular = sp.material.metallic = sp.material.reflection = F(0.0f);
+  sp.material.shininess = sp.material.roughness = F(1.0f);
+  sp.material.pbr = F(0.0f) != F(0.0f);
+  sp.material.anyPbr = false;
+  return sp;
+}
+
+// The mirror direction of rd about the unit normal n.
+template <class F>
+RM_HD inline Vec3<F> mirrorDirection(const Vec3<F>& rd, const Vec3<F>& n) {
+  return rd - n * (F(2.0f) * dot(rd, n));
+}
+
+// An orthonormal frame (t1, t2, n) about the unit vector n (Duff et al., "Building an Orthonormal
+// Basis, Revisited", 2017).
+template <class F>
+RM_HD inline void orthonormalBasis(const Vec3<F>& n, Vec3<F>& t1, Vec3<F>& t2) {
+  const F sign = select(n.z >= F(0.0f), F(1.0f), F(-1.0f));
+  const F a = F(-1.0f) / (sign + n.z);
+  const F b = n.x * n.y * a;
+  t1 = Vec3<F>(F(1.0f) + sign * n.x * n.x * a, sign * b, -sign * n.x);
+  t2 = Vec3<F>(b, sign + n.y * n.y * a, -n.y);
+}
+
+// A direction about the unit normal n, cosine-distributed over its hemisphere, from (u, v) in
+// [0, 1)^2 (Malley's method).
+template <class F>
+RM_HD inline Vec3<F> cosineDirection(const Vec3<F>& n, F u, F v) {
+  Vec3<F> t1, t2;
+  orthonormalBasis(n, t1, t2);
+  const F r = sqrt(u), phi = v * F(6.28318531f);
+  const F z = sqrt(max(F(1.0f) - u, F(0.0f)));
+  return normalize(t1 * (r * cos(phi)) + t2 * (r * sin(phi)) + n * z);
+}
+
+// The luminance of a linear Rec. 709 colour.
+template <class F>
+RM_HD inline F luminance(const Vec3<F>& c) {
+  return c.x * F(0.2126f) + c.y * F(0.7152f) + c.z * F(0.0722f);
+}
 
 // A reflection's direction: the mirror direction of rd, or for a rough pbr material the mirror
 // direction about a microfacet normal drawn from the GGX distribution by (u, v) in [0, 1)^2.
 template <class F>
 RM_HD inline Vec3<F> reflectionDirection(const Vec3<F>& rd, const Vec3<F>& n, F alpha, F u, F v) {
-  const Vec3<F> mirror = rd - n * (F(2.0f) * dot(rd, n));
+  const Vec3<F> mirror = mirrorDirection(rd, n);
   const F cosT = sqrt((F(1.0f) - v) / max(F(1.0f) + (alpha * alpha - F(1.0f)) * v, F(1e-12f)));
   const F sinT = sqrt(max(F(1.0f) - cosT * cosT, F(0.0f)));
   const F phi = u * F(6.28318531f);
-  // An orthonormal frame about n (Duff et al., "Building an Orthonormal Basis, Revisited", 2017).
-  const F sign = select(n.z >= F(0.0f), F(1.0f), F(-1.0f));
-  const F a = F(-1.0f) / (sign + n.z);
-  const F b = n.x * n.y * a;
-  const Vec3<F> t1(F(1.0f) + sign * n.x * n.x * a, sign * b, -sign * n.x);
-  const Vec3<F> t2(b, sign + n.y * n.y * a, -n.y);
+  Vec3<F> t1, t2;
+  orthonormalBasis(n, t1, t2);
   const Vec3<F> h = t1 * (sinT * cos(phi)) + t2 * (sinT * sin(phi)) + n * cosT;
   const Vec3<F> glossy = rd - h * (F(2.0f) * dot(rd, h));
   return select(dot(glossy, n) > F(1e-4f), glossy, mirror);
@@ -134,6 +188,8 @@ RM_HD inline SurfacePoint<F> surfaceAt(const CompiledScene& scene, const Vec3<F>
   counters.normalEvals +=
       static_cast<uint64_t>((1 + normalEvaluations(scene.program)) * countActive(hit));
   sp.material = materialAt(scene.program, sample.material, sample.info);
+  sp.materialIndex = sample.material;
+  sp.trap = sample.info.trap;
   sp.iterations = sample.info.iterations;
   sp.ao = F(1.0f);
   if (scene.env.aoStrength > 0.0f)
@@ -154,16 +210,35 @@ RM_HD inline SurfacePoint<F> surfaceAt(const CompiledScene& scene, const Vec3<F>
         select(m.pbr, environmentBrdf(baseReflectance(m), m.roughness, nv), sp.reflectWeight);
     alpha = select(m.pbr, max(m.roughness * m.roughness, F(1e-4f)), alpha);
   }
+  // (Without a reflecting material nothing reads reflectDir: it is left as the ray's direction.)
   sp.reflectDir = scene.reflective ? reflectionDirection(rd, sp.normal, alpha, u, v) : rd;
   // A last bounce sees the sky without noise: along the lobe's dominant direction (Lagarde and de
   // Rousiers, "Moving Frostbite to PBR", 2014), which leans from the mirror direction toward the
   // normal as the surface gets rougher.
-  const Vec3<F> mirror = rd - sp.normal * (F(2.0f) * dot(rd, sp.normal));
+  const Vec3<F> mirror = mirrorDirection(rd, sp.normal);
   sp.skyDir = mirror;
   if (m.anyPbr) {
     const F r = select(m.pbr, m.roughness, F(0.0f));
     const F f = (F(1.0f) - r) * (sqrt(F(1.0f) - r) + r);
     sp.skyDir = select(m.pbr, normalize(mix(sp.normal, mirror, f)), mirror);
+  }
+  if (scene.settings.integrator == Integrator::Path) {
+    // Path tracing: the path goes on along the reflection lobe or the diffuse one, picked by u in
+    // proportion to their weights' luminance, its weight divided by the choice's probability
+    // (u, rescaled, then draws the direction in the lobe picked).
+    const Vec3<F> albedo =
+        select(m.pbr, m.color * (F(1.0f) - m.metallic), m.color * (F(1.0f) - m.reflection));
+    const F ls = luminance(sp.reflectWeight), ld = luminance(albedo);
+    const F pSpec = select(ls + ld > F(0.0f), ls / max(ls + ld, F(1e-12f)), F(0.0f));
+    const MaskOf<F> glossy = u < pSpec;
+    const F us = min(u / max(pSpec, F(1e-12f)), F(0.99999994f));
+    const F ud = min((u - pSpec) / max(F(1.0f) - pSpec, F(1e-12f)), F(0.99999994f));
+    const Vec3<F> diffuseDir = cosineDirection(sp.normal, max(ud, F(0.0f)), v);
+    sp.reflectDir = select(glossy, reflectionDirection(rd, sp.normal, alpha, us, v), diffuseDir);
+    sp.reflectWeight = select(glossy, sp.reflectWeight / max(pSpec, F(1e-12f)),
+                              albedo / max(F(1.0f) - pSpec, F(1e-12f)));
+    // A path's last hit sees the sky along its direction (without a ray).
+    sp.skyDir = select(glossy, sp.skyDir, diffuseDir);
   }
   // Outside the threshold that stopped the primary ray.
   sp.origin = p + sp.normal * (eps * F(2.0f));
@@ -186,7 +261,8 @@ struct LightSample {
   Vec3<F> dir;  // unit, toward the light
   F tMax;       // shadow ray length
   Vec3<F> contribution;
-  MaskOf<F> lit;  // lanes facing the light
+  Vec3<F> diffuse;  // the diffuse part of the contribution (the rest is specular)
+  MaskOf<F> lit;    // lanes facing the light
 };
 
 template <class F>
@@ -214,6 +290,7 @@ RM_HD inline LightSample<F> lightSample(const Light& light, const SurfacePoint<F
   const F nh = max(dot(sp.normal, h), F(0.0f));
   const F spec = m.specular * pow(nh, m.shininess);
   Vec3<F> reflected = (m.color * ndl + Vec3<F>(spec)) * (F(1.0f) - m.reflection);
+  Vec3<F> diffusePart = m.color * ndl * (F(1.0f) - m.reflection);
   if (m.anyPbr) {
     // Cook-Torrance: D the GGX distribution, Smith-Schlick visibility (k = (r + 1)^2 / 8, Karis
     // 2013), Schlick's Fresnel; the diffuse part keeps what the Fresnel term does not reflect.
@@ -238,8 +315,10 @@ RM_HD inline LightSample<F> lightSample(const Light& light, const SurfacePoint<F
     const Vec3<F> diffuse = m.color * (F(1.0f) - m.metallic) * nl;
     const Vec3<F> pbr = (Vec3<F>(F(1.0f)) - fr) * diffuse + fr * specular;
     reflected = select(m.pbr, pbr, reflected);
+    diffusePart = select(m.pbr, (Vec3<F>(F(1.0f)) - fr) * diffuse, diffusePart);
   }
   ls.contribution = reflected * Vec3<F>::from(light.radiance) * falloff;
+  ls.diffuse = diffusePart * Vec3<F>::from(light.radiance) * falloff;
   return ls;
 }
 
@@ -265,8 +344,14 @@ RM_HD inline SurfacePoint<F> shadeHit(const CompiledScene& scene, const Vec3<F>&
                                       const Vec3<F>& rd, F eps, MaskOf<F> hit, F u, F v, int bounce,
                                       float pixelAngle, RayCounters& counters) {
   SurfacePoint<F> sp = surfaceAt(scene, p, rd, eps, hit, u, v, counters);
-  if (scene.reflective && bounce == scene.settings.bounces)
+  const bool passes = scene.settings.passes != 0;
+  const Vec3<F> zero(F(0.0f));
+  sp.ambientLight = sp.color;
+  sp.skyLight = sp.diffuse = sp.specular = sp.shadow = zero;
+  if (scene.reflective && bounce == scene.settings.bounces) {
+    if (passes) sp.skyLight = skyReflection(scene.env, sp);
     sp.color = sp.color + skyReflection(scene.env, sp);
+  }
   for (int li = 0; li < scene.numLights; ++li) {
     const Light& light = scene.lights[li];
     const LightSample<F> ls = lightSample(light, sp, rd, scene.settings.maxDistance, hit, bounce);
@@ -278,6 +363,11 @@ RM_HD inline SurfacePoint<F> shadeHit(const CompiledScene& scene, const Vec3<F>&
                       counters.shadowEvals);
     }
     sp.color = addLight(sp.color, ls.lit, ls.contribution, vis);
+    if (passes) {
+      sp.diffuse = addLight(sp.diffuse, ls.lit, ls.diffuse, vis);
+      sp.specular = addLight(sp.specular, ls.lit, ls.contribution - ls.diffuse, vis);
+      sp.shadow = addLight(sp.shadow, ls.lit, ls.contribution, F(1.0f) - vis);
+    }
   }
   return sp;
 }

@@ -244,6 +244,12 @@ std::unique_ptr<CompiledScene> compileScene(const Scene& scene) {
 
   frame->settings = scene.settings;
   frame->env = scene.env;
+  if (scene.settings.integrator == Integrator::Path) {
+    // Paths find the light that the ambient term and its occlusion stand for in the direct mode.
+    frame->reflective = 1;
+    frame->env.ambient = Vec3f(0.0f);
+    frame->env.aoStrength = 0.0f;
+  }
   if (scene.lights.size() > static_cast<size_t>(CompiledScene::kMaxLights))
     throw SceneError(scene.file, 1, 1,
                      "too many lights (at most " + std::to_string(CompiledScene::kMaxLights) + ")");

@@ -53,6 +53,8 @@ RenderSettings defaultRenderSettings() {
   s.toneMap = ToneMap::Aces;
   s.whiteBalance[0] = s.whiteBalance[1] = s.whiteBalance[2] = 1.0f;
   s.bounces = 1;
+  s.passes = 0;
+  s.integrator = Integrator::Direct;
   s.clampIndirect = 2.0f;
   return s;
 }
@@ -468,9 +470,18 @@ class SceneParser {
                                           : PixelFilter::Box;
       s.filterRadius = s.filter == PixelFilter::Box ? 0.5f : 1.5f;
     }
+    if (auto v = m.get("integrator")) {
+      s.integrator = r_.word(*v, "render.integrator", {"direct", "path"}) == "path"
+                         ? Integrator::Path
+                         : Integrator::Direct;
+      // Paths need more bounces than reflections, and their indirect light is brighter.
+      if (s.integrator == Integrator::Path) s.bounces = 4, s.clampIndirect = 10.0f;
+    }
     if (auto v = m.get("bounces")) s.bounces = r_.integer(*v, "render.bounces", 0, 16);
     if (auto v = m.get("clamp_indirect"))
       s.clampIndirect = r_.number(*v, "render.clamp_indirect", 0.0f, kNoMax);
+    if (auto v = m.get("passes"))
+      s.passes = r_.word(*v, "render.passes", {"true", "false"}) == "true" ? 1 : 0;
     if (auto v = m.get("tone_map"))
       s.toneMap = r_.word(*v, "render.tone_map", {"aces", "none"}) == "aces" ? ToneMap::Aces
                                                                              : ToneMap::None;

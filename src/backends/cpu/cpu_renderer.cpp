@@ -26,10 +26,11 @@ void renderRectScalar(const CompiledScene& scene, const schedule::Rect& r, Sampl
   starts.resize(static_cast<size_t>(blocks.count()));
   for (int b = 0; b < blocks.count(); ++b)
     starts[b] = blockStart(scene, blocks.pixelX(b), blocks.pixelY(b), c.primaryEvals);
+  const bool passes = scene.settings.passes && film.hasPasses();
   for (int y = r.y0; y < r.y1; ++y)
     for (int x = r.x0; x < r.x1; ++x)
       renderPixelFrom(scene, x, y, samples.begin, samples.end, starts[blocks.of(x, y)],
-                      film.at(x, y), c);
+                      film.at(x, y), c, passes ? &film.passAt(x, y) : nullptr);
 }
 
 }  // namespace

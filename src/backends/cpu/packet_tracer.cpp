@@ -305,10 +305,99 @@ void conePrepass(const CompiledScene& scene, const ConeBlocks& blocks, PacketWor
   }
 }
 
+// Lanes of a packet as floats: load from / store to memory.
+struct alignas(64) LaneValues {
+  float v[W];
+};
+inline Vec3<P> loadVec(const LaneValues (&a)[3]) {
+  return Vec3<P>(loadLanes(a[0].v), loadLanes(a[1].v), loadLanes(a[2].v));
+}
+inline void storeVec(const Vec3<P>& p, LaneValues (&a)[3]) {
+  storeLanes(p.x, a[0].v), storeLanes(p.y, a[1].v), storeLanes(p.z, a[2].v);
+}
+
+// The tile with its passes: traceSample on lane groups of W consecutive samples (pixel-major),
+// each group's lanes read back into per-sample results.
+void renderTileLanes(const CompiledScene& scene, const schedule::Rect& rect, SampleRange samples,
+                     FilmRegion& film, RayCounters& c, PacketWorkspace& ws) {
+  const int spp = samples.end - samples.begin;
+  const float angle = pixelAngle(scene);
+  const int tw = rect.width(), th = rect.height();
+  ws.acc.assign(static_cast<size_t>(tw) * th, emptyFilmPixel());
+  ws.passAcc.assign(static_cast<size_t>(tw) * th, emptyPassPixel());
+  const ConeBlocks blocks(rect.x0, rect.y0, rect.x1, rect.y1);
+  conePrepass(scene, blocks, ws, c);
+  const int64_t total = static_cast<int64_t>(tw) * th * spp;
+  for (int64_t base = 0; base < total; base += W) {
+    int px[W], py[W], si[W];
+    LaneValues o[3], d[3], start;
+    for (int i = 0; i < W; ++i) {
+      const int64_t g = base + i < total ? base + i : total - 1;
+      const int local = static_cast<int>(g / spp);
+      px[i] = rect.x0 + local % tw, py[i] = rect.y0 + local / tw;
+      si[i] = samples.begin + static_cast<int>(g % spp);
+      const Ray ray = primaryRay(scene, px[i], py[i], si[i]);
+      o[0].v[i] = ray.origin.x, o[1].v[i] = ray.origin.y, o[2].v[i] = ray.origin.z;
+      d[0].v[i] = ray.direction.x, d[1].v[i] = ray.direction.y, d[2].v[i] = ray.direction.z;
+      start.v[i] = ws.blockStart[blocks.of(px[i], py[i])];
+    }
+    auto jitter = [&](int bounce, P& u, P& v) {
+      LaneValues ju, jv;
+      for (int i = 0; i < W; ++i)
+        bounceJitter(scene, px[i], py[i], si[i], bounce, ju.v[i], jv.v[i]);
+      u = loadLanes(ju.v), v = loadLanes(jv.v);
+    };
+    const SampleResult<P> s =
+        traceSample<P>(scene, loadVec(o), loadVec(d), loadLanes(start.v), angle, jitter, c);
+    // (Lane slots are not counted here: the lane utilisation is the refilling tracer's figure.)
+    // Each vector field of the result, then each scalar one, as lanes.
+    const Vec3<P>* vecs[] = {&s.color,           &s.normal,
+                             &s.passes.diffuse,  &s.passes.specular,
+                             &s.passes.ambient,  &s.passes.reflection,
+                             &s.passes.emission, &s.passes.background,
+                             &s.passes.fog,      &s.passes.shadow,
+                             &s.passes.position};
+    constexpr int kVecs = sizeof vecs / sizeof vecs[0];
+    LaneValues vl[kVecs][3];
+    for (int k = 0; k < kVecs; ++k) storeVec(*vecs[k], vl[k]);
+    const P scalars[] = {
+        s.depth,     s.steps,           s.iterations, select(s.hit, P(1.0f), P(0.0f)),
+        s.passes.ao, s.passes.material, s.passes.trap};
+    constexpr int kScalars = sizeof scalars / sizeof scalars[0];
+    LaneValues sl[kScalars];
+    for (int k = 0; k < kScalars; ++k) storeLanes(scalars[k], sl[k].v);
+    for (int i = 0; i < W && base + i < total; ++i) {
+      auto vec = [&](int k) { return Vec3f(vl[k][0].v[i], vl[k][1].v[i], vl[k][2].v[i]); };
+      SampleResult<float> r;
+      r.color = vec(0), r.normal = vec(1);
+      SamplePasses<float>& q = r.passes;
+      q.diffuse = vec(2), q.specular = vec(3), q.ambient = vec(4), q.reflection = vec(5);
+      q.emission = vec(6), q.background = vec(7), q.fog = vec(8), q.shadow = vec(9);
+      q.position = vec(10);
+      r.depth = sl[0].v[i], r.steps = sl[1].v[i], r.iterations = sl[2].v[i];
+      r.hit = sl[3].v[i] != 0.0f;
+      q.ao = sl[4].v[i], q.material = sl[5].v[i], q.trap = sl[6].v[i];
+      const size_t at = static_cast<size_t>(py[i] - rect.y0) * tw + (px[i] - rect.x0);
+      addSample(ws.acc[at], si[i], r, c);
+      addPasses(ws.passAcc[at], si[i], r);
+    }
+  }
+  for (int y = 0; y < th; ++y)
+    for (int x = 0; x < tw; ++x) {
+      const size_t at = static_cast<size_t>(y) * tw + x;
+      mergePixel(film.at(rect.x0 + x, rect.y0 + y), ws.acc[at]);
+      mergePasses(film.passAt(rect.x0 + x, rect.y0 + y), ws.passAcc[at]);
+    }
+}
+
 }  // namespace
 
 void renderTilePackets(const CompiledScene& scene, const schedule::Rect& rect, SampleRange samples,
                        FilmRegion& film, RayCounters& c, PacketWorkspace& ws) {
+  if (scene.settings.passes && film.hasPasses()) {
+    renderTileLanes(scene, rect, samples, film, c, ws);
+    return;
+  }
   const int spp = samples.end - samples.begin;
   const float angle = pixelAngle(scene);
   const int x0 = rect.x0, y0 = rect.y0, tw = rect.width(), th = rect.height();
@@ -379,8 +468,11 @@ void renderTilePackets(const CompiledScene& scene, const schedule::Rect& rect, S
         if (ws.hit[r] != 0.0f) ws.hits.push_back(r);
       const size_t nh = ws.hits.size();
       ensure(ws.ju, nh), ensure(ws.jv, nh);
-      for (size_t h = 0; h < nh && !scene.reflective; ++h) ws.ju[h] = ws.jv[h] = 0.5f;
-      for (size_t h = 0; h < nh && scene.reflective; ++h) {
+      for (size_t h = 0; h < nh; ++h) {
+        if (!scene.reflective) {
+          ws.ju[h] = ws.jv[h] = 0.5f;
+          continue;
+        }
         const int i = ws.slotSample[ws.hits[h]];
         const int local = ws.pixel[i];
         bounceJitter(scene, x0 + local % tw, y0 + local / tw,
@@ -416,16 +508,14 @@ void renderTilePackets(const CompiledScene& scene, const schedule::Rect& rect, S
         const Vec3f w = (bounce == 0 ? Vec3f(1.0f) : Vec3f(ws.wr[r], ws.wg[r], ws.wb[r])) *
                         Vec3f(ws.rwr[h], ws.rwg[h], ws.rwb[h]);
         if (!(maxComponent(w) > kMinReflection)) continue;
-        SurfacePoint<float> sp;
-        sp.reflectOrigin = Vec3f(ws.rox[h], ws.roy[h], ws.roz[h]);
-        sp.reflectDir = Vec3f(ws.rdx[h], ws.rdy[h], ws.rdz[h]);
-        const Vec3f o = bounceOrigin(sp, ws.t[r]);
+        const Vec3f dir(ws.rdx[h], ws.rdy[h], ws.rdz[h]);
+        const Vec3f o = bounceOrigin(Vec3f(ws.rox[h], ws.roy[h], ws.roz[h]), dir, ws.t[r]);
         const float start = ws.t[r] + ws.rStart[h];
         const int j = next++;
         ws.slotSample[j] = ws.slotSample[r];
         ws.wr[j] = w.x, ws.wg[j] = w.y, ws.wb[j] = w.z;
         ws.ox[j] = o.x, ws.oy[j] = o.y, ws.oz[j] = o.z;
-        ws.dx[j] = sp.reflectDir.x, ws.dy[j] = sp.reflectDir.y, ws.dz[j] = sp.reflectDir.z;
+        ws.dx[j] = dir.x, ws.dy[j] = dir.y, ws.dz[j] = dir.z;
         ws.tMin[j] = start, ws.t0[j] = start;
       }
       slots = next;

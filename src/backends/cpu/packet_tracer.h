@@ -21,6 +21,7 @@ inline constexpr int kPacketLanes = kTwinWidth;
 struct PacketWorkspace {
   std::vector<int32_t> order;  // the tile's pixels in tracing order
   std::vector<FilmPixel> acc;  // the tile's film pixels, row-major, added to the film at its end
+  std::vector<PassPixel> passAcc;  // the same for its passes (render.passes)
   // One entry per sample of the tile chunk (structure of arrays).
   std::vector<float> ox, oy, oz, dx, dy, dz;
   std::vector<float> t, eps, steps, hit, closest, glow;
@@ -46,7 +47,10 @@ struct PacketWorkspace {
   std::vector<int32_t> sSample;
 };
 
-// Renders samples [samples.begin, samples.end) of every pixel of `rect` into `film`.
+// Renders samples [samples.begin, samples.end) of every pixel of `rect` into `film`. With the
+// scene's render.passes and a film that keeps them, the samples go through traceSample on lane
+// groups of consecutive samples (no refill: the passes are its split of the colour), the same
+// image bit for bit.
 void renderTilePackets(const CompiledScene& scene, const schedule::Rect& rect, SampleRange samples,
                        FilmRegion& film, RayCounters& counters, PacketWorkspace& ws);
 

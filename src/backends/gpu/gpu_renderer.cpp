@@ -203,6 +203,9 @@ RenderStats GpuRenderer::render(const RenderJob& job, FilmRegion& film,
 std::unique_ptr<PendingRender> GpuRenderer::submit(const RenderJob& job, FilmRegion& film,
                                                    const RenderControl& control) {
   validateJob(job, film);
+  if (film.hasPasses())
+    throw std::invalid_argument(
+        "GPU renderer: render passes are kept by the CPU renderers only (yet)");
   int buffer = -1;
   for (int i = 0; i < DeviceRuntime::kBuffers && buffer < 0; ++i) {
     const int b = (nextBuffer_ + i) % DeviceRuntime::kBuffers;

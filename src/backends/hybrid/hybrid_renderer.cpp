@@ -40,6 +40,9 @@ HybridRenderer::HybridRenderer(std::unique_ptr<Renderer> cpu, std::unique_ptr<Re
 RenderStats HybridRenderer::render(const RenderJob& job, FilmRegion& film,
                                    const RenderControl& control) {
   validateJob(job, film);
+  if (film.hasPasses())
+    throw std::invalid_argument(
+        "hybrid renderer: render passes are kept by the CPU renderers only (yet)");
   RenderStats stats;
   stats.backend = name();
   stats.threads = threads();
