@@ -129,6 +129,14 @@ add_library(raymarch_anim STATIC
 )
 target_include_directories(raymarch_anim PUBLIC src)
 
+# Environment maps (image-based lighting): OpenEXR and Radiance .hdr (stb_image) readers and the
+# maps' irradiance; the parser loads them.
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
+add_library(raymarch_envmap STATIC src/io/environment_map.cpp)
+target_include_directories(raymarch_envmap PUBLIC src PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(raymarch_envmap PUBLIC raymarch_kernel PRIVATE OpenEXR::OpenEXR ${STB_LIBRARY})
+
 # Scene files: YAML parsing, overrides, compilation into the flat program.
 add_library(raymarch_scene STATIC
   src/scene/parser.cpp
@@ -138,7 +146,8 @@ add_library(raymarch_scene STATIC
   src/scene/overrides.cpp
   ${CMAKE_BINARY_DIR}/generated/default_scene.cpp
 )
-target_link_libraries(raymarch_scene PUBLIC raymarch_kernel raymarch_anim PRIVATE yaml-cpp)
+target_link_libraries(raymarch_scene PUBLIC raymarch_kernel raymarch_anim raymarch_envmap
+                      PRIVATE yaml-cpp)
 
 # An animated scene, frame by frame: the edits of its tracks and camera moves, read by the parser.
 add_library(raymarch_animator STATIC src/anim/animator.cpp)
@@ -244,7 +253,8 @@ include(GNUInstallDirs)
 install(TARGETS raymarch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
-install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples FILES_MATCHING PATTERN "*.yaml"
+        PATTERN "*.hdr")
 
 # The Python module: one more driver of the engine (src/python/module.cpp), installed into the
 # wheel's raymarch/ beside the pure-Python package (python/raymarch/).

@@ -17,6 +17,7 @@ gallery=(
   "materials 180 --spp 16"
   "glow_fog 180 --spp 4"
   "path_traced 240 --spp 64"
+  "studio 180 --spp 16"
   "menger 240 --spp 4"
   "spheres_and_menger 240 --spp 4"
   "sphere_menger_intersection 240 --spp 4"

@@ -8,6 +8,7 @@ add_executable(raymarch_tests
   render_test.cpp
   effects_test.cpp
   passes_test.cpp
+  environment_test.cpp
   io_test.cpp
   schedule_test.cpp
   engine_test.cpp
@@ -17,7 +18,7 @@ add_executable(raymarch_tests
   cluster_test.cpp
 )
 target_link_libraries(raymarch_tests PRIVATE raymarch_scene raymarch_animator raymarch_cluster raymarch_backends raymarch_cpu
-                      raymarch_gpu raymarch_hybrid raymarch_io OpenEXR::OpenEXR GTest::gtest_main)
+                      raymarch_gpu raymarch_hybrid raymarch_io raymarch_envmap OpenEXR::OpenEXR GTest::gtest_main)
 target_compile_definitions(raymarch_tests PRIVATE RAYMARCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # GCC 12 false positive in its own AVX-512 headers once the kernels run on 512-bit packets (as in
 # src/backends/cpu/packet_tracer.cpp).

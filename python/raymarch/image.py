@@ -14,6 +14,10 @@ class Image(np.ndarray):
 
     - depth (H, W; +inf for the sky), normal (H, W, 3), steps (H, W), iterations (H, W): the
       auxiliary channels;
+    - passes: with render.passes, a dict of the passes for compositing by their EXR layer
+      names (diffuse, specular, ambient, reflection, emission, background, fog, shadow: (H, W, 3),
+      adding up to the RGB but shadow; ao, material_id, trap: (H, W); position: (H, W, 3));
+      None without;
     - stats: timings and counters of the render;
     - to_uint8() / to_uint16(): the pixels of the PNG that save() writes (gamma-encoded);
     - save(path): PNG (8 or 16 bit, RGB or RGBA) or EXR with the engine's writers;
@@ -28,6 +32,7 @@ class Image(np.ndarray):
         self.normal = getattr(obj, "normal", None)
         self.steps = getattr(obj, "steps", None)
         self.iterations = getattr(obj, "iterations", None)
+        self.passes = getattr(obj, "passes", None)
         self.stats = getattr(obj, "stats", None)
         self.frame = getattr(obj, "frame", None)
 
@@ -38,6 +43,8 @@ class Image(np.ndarray):
         img._result = result
         img.depth, img.normal = a["depth"], a["normal"]
         img.steps, img.iterations = a["steps"], a["iterations"]
+        known = {"rgba", "depth", "normal", "steps", "iterations"}
+        img.passes = {k: v for k, v in a.items() if k not in known} or None
         img.stats = result.stats()
         img.frame = result.frame if result.frame >= 0 else None
         return img

@@ -76,6 +76,20 @@ def test_auxiliary_arrays_and_stats():
     assert img.to_uint16().dtype == np.uint16
 
 
+def test_passes_add_up_to_the_image():
+    path = ROOT / "examples" / "glow_fog.yaml"
+    scene = rm.Scene.from_yaml(path)
+    scene.render["passes"] = True
+    img = rm.render(scene, width=32, spp=2)
+    assert img.passes is not None
+    light = ["diffuse", "specular", "ambient", "reflection", "emission", "background", "fog"]
+    total = sum(img.passes[k] for k in light)
+    np.testing.assert_allclose(total, img[..., :3], rtol=1e-4, atol=1e-5)
+    assert img.passes["emission"].max() > 0 and img.passes["fog"].max() > 0
+    assert img.passes["material_id"].shape == img.shape[:2]
+    assert rm.render(str(path), width=32, spp=1).passes is None
+
+
 def test_the_aspect_ratio_is_kept_when_one_side_is_given():
     s = rm.Scene(rm.sphere(), render={"width": 64, "height": 32})
     assert rm.render(s, width=32).shape[:2] == (16, 32)

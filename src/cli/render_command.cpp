@@ -404,7 +404,7 @@ static ProgressMode progressMode(const RenderArgs& a);
 static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend);
 static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films);
 static void checkPasses(const RenderArgs& a, const RenderSettings& s, const RendererChoice& c,
-                        const std::string& image);
+                        const std::string& image, bool environmentMap);
 static RenderStats renderProgressively(Renderer& renderer, const RenderJob& job, FilmRegion& film,
                                        const RenderControl& control, int& samplesDone,
                                        const std::function<void(int)>& roundDone);
@@ -500,7 +500,7 @@ int RenderCommand::runLocal() {
   const std::unique_ptr<Renderer> renderer =
       clusterOr(makeRenderer(choice.backend, choice.options), a.output);
 
-  checkPasses(a, s, choice, a.output);
+  checkPasses(a, s, choice, a.output, compiled->env.mapTexels != nullptr);
 
   // 4. Memory: the film and what writing needs (and the GPU's host copy), against what there is.
   if (!enoughMemory(a, s, choice.onGpu ? 2 : 1)) return kExitResources;
@@ -738,9 +738,14 @@ static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend) {
 
 // Passes (render.passes) are kept by the CPU renderers in this process only, and written to EXR.
 static void checkPasses(const RenderArgs& a, const RenderSettings& s, const RendererChoice& c,
-                        const std::string& image) {
-  if (!s.passes) return;
+                        const std::string& image, bool environmentMap) {
   const cluster::MpiSession* mpi = cluster::currentMpiSession();
+  if (environmentMap && (c.onGpu || (mpi && mpi->size() > 1)))
+    throw UsageError(std::string("environment maps (environment.map) are rendered by the cpu and "
+                                 "cpu-scalar backends in one process only, not ") +
+                     (c.onGpu ? "by --backend " + a.backend : std::string("across MPI ranks")) +
+                     " (yet); render with --backend cpu");
+  if (!s.passes) return;
   if (c.onGpu || (mpi && mpi->size() > 1))
     throw UsageError(std::string("render passes (render.passes, --passes) are kept by the cpu and "
                                  "cpu-scalar backends in one process only, not ") +
@@ -982,7 +987,8 @@ int RenderCommand::runSequence() {
       clusterOr(makeRenderer(choice.backend, choice.options), a.output);
   const std::shared_ptr<const CompiledScene> first = animator.compiledAt(frames.front());
   checkPasses(a, first->settings, choice,
-              sheetOnly ? std::string("the contact sheet") : pathOf(frames.front()));
+              sheetOnly ? std::string("the contact sheet") : pathOf(frames.front()),
+              first->env.mapTexels != nullptr);
   if (!enoughMemory(a, first->settings,
                     (choice.onGpu ? 2 : 1) * std::max(1, renderer->maxInFlight())))
     return kExitResources;

@@ -153,6 +153,9 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
   if (film.hasPasses())
     throw std::invalid_argument(
         "cluster render: render passes are kept by the CPU renderers only (yet)");
+  if (job.scene->env.mapTexels)
+    throw std::invalid_argument(
+        "cluster render: environment maps are rendered by the CPU renderers only (yet)");
   const Clock::time_point t0 = Clock::now();
   ClusterStats out;
   RenderStats& stats = out.render;

@@ -68,6 +68,10 @@ RM_HD inline float fms(float a, float b, float c) {
 #endif
 }
 RM_HD inline float mix(float a, float b, float t) { return a + (b - a) * t; }
+// A table lookup per lane: base[row * stride + col], row and col holding whole numbers >= 0.
+RM_HD inline float gather(const float* base, float row, float col, int stride) {
+  return base[static_cast<size_t>(row) * static_cast<size_t>(stride) + static_cast<size_t>(col)];
+}
 RM_HD inline bool isFinite(float x) { return x - x == 0.0f; }
 
 RM_HD inline uint32_t floatBits(float x) {

@@ -66,6 +66,15 @@ inline FloatPack mix(const FloatPack& a, const FloatPack& b, const FloatPack& t)
   return a + (b - a) * t;
 }
 inline MaskPack isFinite(const FloatPack& x) { return (x - x) == FloatPack(0.0f); }
+inline FloatPack gather(const float* base, const FloatPack& row, const FloatPack& col, int stride) {
+  alignas(64) float r[kPackWidth], c[kPackWidth], out[kPackWidth];
+  row.store_aligned(r);
+  col.store_aligned(c);
+  for (int i = 0; i < kPackWidth; ++i)
+    out[i] =
+        base[static_cast<size_t>(r[i]) * static_cast<size_t>(stride) + static_cast<size_t>(c[i])];
+  return FloatPack::load_aligned(out);
+}
 
 // As the scalar splitMantissa and exp2i in lanes.h, per lane.
 inline FloatPack splitMantissa(const FloatPack& x, FloatPack& e) {

@@ -66,6 +66,10 @@ struct TwinPack {
 
 inline constexpr int kTwinWidth = 2 * kPackWidth;
 
+inline TwinPack gather(const float* base, const TwinPack& row, const TwinPack& col, int stride) {
+  return {gather(base, row.a, col.a, stride), gather(base, row.b, col.b, stride)};
+}
+
 RM_TWIN_INLINE TwinPack select(const TwinMask& m, const TwinPack& x, const TwinPack& y) {
   return {select(m.a, x.a, y.a), select(m.b, x.b, y.b)};
 }

@@ -7,14 +7,10 @@
 #include <cmath>
 #include <filesystem>
 
+#include "io/file_names.h"
+
 namespace rm::io {
 namespace {
-
-std::string lowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 void pngRow(const FilmRegion& film, const ImageOptions& o, int y, float* out) {
   const schedule::Rect& r = film.rect();

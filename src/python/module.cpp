@@ -165,7 +165,7 @@ struct RenderResult {
   int height() const { return film.height(); }
 
   // The film as the EXR writer sees it: RGBA (linear colour times exposure, coverage), depth,
-  // normal, steps, iterations.
+  // normal, steps, iterations, and with render.passes the passes.
   nb::dict arrays() const {
     const std::vector<rm::io::Channel> ch =
         rm::io::exrChannels(film, rm::displayOf(scene->settings));
@@ -182,6 +182,23 @@ struct RenderResult {
     d["normal"] = ownedArray(std::move(normal), {h, w, 3});
     d["steps"] = ownedArray(std::vector<float>(ch[8].data), {h, w});
     d["iterations"] = ownedArray(std::vector<float>(ch[9].data), {h, w});
+    if (film.hasPasses()) {
+      // The passes (render.passes), by their EXR layer names: light passes (H, W, 3), then AO,
+      // material ID, trap (H, W) and world position (H, W, 3).
+      size_t k = 10;
+      auto vec3 = [&]() {
+        std::vector<float> v(3 * n);
+        for (size_t i = 0; i < n; ++i)
+          for (int c = 0; c < 3; ++c) v[3 * i + c] = ch[k + c].data[i];
+        k += 3;
+        return ownedArray(std::move(v), {h, w, 3});
+      };
+      for (const char* name : rm::io::kLightPassNames) d[name] = vec3();
+      d["ao"] = ownedArray(std::vector<float>(ch[k++].data), {h, w});
+      d["material_id"] = ownedArray(std::vector<float>(ch[k++].data), {h, w});
+      d["trap"] = ownedArray(std::vector<float>(ch[k++].data), {h, w});
+      d["position"] = vec3();
+    }
     return d;
   }
 

@@ -55,6 +55,15 @@ struct Environment {
   float glowIntensity;  // 0 disables glow
   Vec3f glowColor, glowCore;
   float glowSteps, glowRadius;
+  // Image-based lighting (render/environment.h): an equirectangular map of the light from every
+  // direction, seen by escaping rays and reflections, its irradiance lighting diffuse surfaces as
+  // ambient light. mapTexels: null without a map; otherwise linear RGB texels in host memory
+  // (io/environment_map.h keeps them), which only the CPU renderers read.
+  const float* mapTexels;
+  int32_t mapWidth, mapHeight;
+  float mapIntensity;
+  float mapRotationCos, mapRotationSin;  // the map's turn about +z
+  float mapIrradiance[9][3];             // irradiance / pi, spherical harmonics
 };
 
 enum class EpsilonMode : int32_t { Absolute = 0, Pixel = 1 };

@@ -2,12 +2,15 @@
 // gradient), Blinn-Phong lights with shadows, ambient light with occlusion, sky gradient and fog.
 #pragma once
 
+#include "render/environment.h"
 #include "render/march.h"
 
 namespace rm {
 
+// The sky along rd: the environment map where there is one, else the gradient.
 template <class F>
 RM_HD inline Vec3<F> skyColor(const Environment& e, const Vec3<F>& rd) {
+  if (e.mapTexels) return mapRadiance(e, rd);
   const F up = clamp(rd.z, F(0.0f), F(1.0f));
   const F down = clamp(-rd.z * F(4.0f), F(0.0f), F(1.0f));
   const Vec3<F> horizon = Vec3<F>::from(e.horizon);
@@ -195,7 +198,12 @@ RM_HD inline SurfacePoint<F> surfaceAt(const CompiledScene& scene, const Vec3<F>
   if (scene.env.aoStrength > 0.0f)
     sp.ao = ambientOcclusion(scene, p, sp.normal, hit, counters.aoEvals);
   const LaneMaterial<F>& m = sp.material;
-  const Vec3<F> ambient = Vec3<F>::from(scene.env.ambient) * sp.ao;
+  // The ambient light, and an environment map's irradiance at the normal (paths find the map's
+  // light themselves).
+  Vec3<F> ambient = Vec3<F>::from(scene.env.ambient);
+  if (scene.env.mapTexels && scene.settings.integrator == Integrator::Direct)
+    ambient = ambient + mapIrradiance(scene.env, sp.normal);
+  ambient = ambient * sp.ao;
   // Phong: the mirror takes its share of the light from the rest.
   sp.color = m.color * ambient * (F(1.0f) - m.reflection);
   sp.reflectWeight = Vec3<F>(m.reflection);
@@ -331,9 +339,17 @@ RM_HD inline Vec3<F> addLight(const Vec3<F>& color, MaskOf<F> lit, const Vec3<F>
 
 // The reflection of a hit that follows no further ray (its last bounce): the sky along the lobe's
 // dominant direction, as occluded as the ambient light.
+// With an environment map, a rough pbr lobe sees it blurred: toward the map's irradiance in the
+// lobe's direction as roughness^2 goes to 1 (an approximation of prefiltering, which the map's
+// spherical harmonics give for free).
 template <class F>
 RM_HD inline Vec3<F> skyReflection(const Environment& e, const SurfacePoint<F>& sp) {
-  return sp.reflectWeight * skyColor(e, sp.skyDir) * sp.ao;
+  Vec3<F> sky = skyColor(e, sp.skyDir);
+  if (e.mapTexels && sp.material.anyPbr) {
+    const F r = select(sp.material.pbr, sp.material.roughness, F(0.0f));
+    sky = mix(sky, mapIrradiance(e, sp.skyDir), r * r);
+  }
+  return sp.reflectWeight * sky * sp.ao;
 }
 
 // Colour of the hit lanes at p, seen along rd: the surface (at the last bounce with the sky in its

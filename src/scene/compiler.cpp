@@ -244,6 +244,14 @@ std::unique_ptr<CompiledScene> compileScene(const Scene& scene) {
 
   frame->settings = scene.settings;
   frame->env = scene.env;
+  frame->env.mapTexels = nullptr;
+  if (scene.environmentMap) {
+    const io::EnvironmentMap& map = *scene.environmentMap;
+    frame->env.mapTexels = map.rgb.data();
+    frame->env.mapWidth = map.width;
+    frame->env.mapHeight = map.height;
+    std::memcpy(frame->env.mapIrradiance, map.irradiance, sizeof map.irradiance);
+  }
   if (scene.settings.integrator == Integrator::Path) {
     // Paths find the light that the ambient term and its occlusion stand for in the direct mode.
     frame->reflective = 1;

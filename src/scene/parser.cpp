@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -79,6 +80,10 @@ Environment defaultEnvironment() {
   e.glowCore = Vec3f(1.0f, 0.85f, 0.6f);
   e.glowSteps = 64.0f;
   e.glowRadius = 0.01f;
+  e.mapTexels = nullptr;
+  e.mapIntensity = 1.0f;
+  e.mapRotationCos = 1.0f;
+  e.mapRotationSin = 0.0f;
   return e;
 }
 
@@ -403,7 +408,7 @@ class SceneParser {
     MapReader top(r_, root, "the scene");
     if (auto n = top.get("render")) render(*n, s.settings);
     if (auto n = top.get("camera")) camera(*n, s.camera);
-    if (auto n = top.get("environment")) environment(*n, s.env, s.fogSun);
+    if (auto n = top.get("environment")) environment(*n, s);
     if (auto n = top.get("materials")) materials(*n, s);
     if (auto n = top.get("lights")) {
       lights(*n, s.lights);
@@ -542,8 +547,48 @@ class SceneParser {
     m.finish();
   }
 
-  void environment(const YAML::Node& n, Environment& e, float& fogSun) {
+  // environment.map: a file name, or {file, intensity, rotation}. The file is read here (once per
+  // process), so that a bad one is reported at its line.
+  void environmentMap(const YAML::Node& n, Scene& s) {
+    YAML::Node fileNode = n;
+    if (n.IsMap()) {
+      MapReader m(r_, n, "environment.map");
+      auto f = m.get("file");
+      if (!f) r_.fail(n, "environment.map: expected a 'file' (an .exr or .hdr image)");
+      fileNode = *f;
+      if (auto v = m.get("intensity"))
+        s.env.mapIntensity = r_.number(*v, "environment.map.intensity", 0.0f, kMaxColor);
+      if (auto v = m.get("rotation")) {
+        const double a = r_.number(*v, "environment.map.rotation", -3600.0f, 3600.0f) *
+                         3.14159265358979323846 / 180.0;
+        s.env.mapRotationCos = static_cast<float>(std::cos(a));
+        s.env.mapRotationSin = static_cast<float>(std::sin(a));
+      }
+      m.finish();
+    }
+    if (!fileNode.IsScalar() || fileNode.Scalar().empty())
+      r_.fail(fileNode, "environment.map: expected an image file name (.exr or .hdr)");
+    std::filesystem::path path(fileNode.Scalar());
+    std::error_code ec;
+    // Relative to the scene file's directory (the working directory for standard input).
+    if (path.is_relative() && std::filesystem::is_regular_file(r_.file(), ec))
+      path = std::filesystem::path(r_.file()).parent_path() / path;
+    try {
+      s.environmentMap = io::loadEnvironmentMap(path.string());
+    } catch (const io::EnvironmentMapError& e) {
+      r_.fail(fileNode, std::string("environment.map: ") + e.what());
+    }
+  }
+
+  void environment(const YAML::Node& n, Scene& s) {
+    Environment& e = s.env;
+    float& fogSun = s.fogSun;
     MapReader m(r_, n, "environment");
+    if (auto v = m.get("map")) {
+      environmentMap(*v, s);
+      // The map lights the scene: no other ambient light unless the scene asks for it.
+      if (!m.has("ambient")) e.ambient = Vec3f(0.0f);
+    }
     if (auto v = m.get("zenith")) e.zenith = r_.color(*v, "environment.zenith");
     if (auto v = m.get("horizon")) e.horizon = r_.color(*v, "environment.horizon");
     if (auto v = m.get("ground")) e.ground = r_.color(*v, "environment.ground");

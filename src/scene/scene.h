@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "anim/animation.h"
+#include "io/environment_map.h"
 #include "render/compiled_scene.h"
 
 namespace rm {
@@ -65,6 +66,8 @@ struct Scene {
   CameraSpec camera;
   std::vector<Light> lights;
   Environment env{};
+  // environment.map: the map env.mapTexels points at once compiled (kept by the loader's cache).
+  std::shared_ptr<const io::EnvironmentMap> environmentMap;
   float fogSun = 0.0f;  // environment.fog.sun: the first directional light's share in the fog
   std::vector<Material> materials;  // materials[0] is the default material
   SceneNode root;

@@ -206,6 +206,9 @@ std::unique_ptr<PendingRender> GpuRenderer::submit(const RenderJob& job, FilmReg
   if (film.hasPasses())
     throw std::invalid_argument(
         "GPU renderer: render passes are kept by the CPU renderers only (yet)");
+  if (job.scene->env.mapTexels)
+    throw std::invalid_argument(
+        "GPU renderer: environment maps are rendered by the CPU renderers only (yet)");
   int buffer = -1;
   for (int i = 0; i < DeviceRuntime::kBuffers && buffer < 0; ++i) {
     const int b = (nextBuffer_ + i) % DeviceRuntime::kBuffers;

@@ -43,6 +43,9 @@ RenderStats HybridRenderer::render(const RenderJob& job, FilmRegion& film,
   if (film.hasPasses())
     throw std::invalid_argument(
         "hybrid renderer: render passes are kept by the CPU renderers only (yet)");
+  if (job.scene->env.mapTexels)
+    throw std::invalid_argument(
+        "hybrid renderer: environment maps are rendered by the CPU renderers only (yet)");
   RenderStats stats;
   stats.backend = name();
   stats.threads = threads();

@@ -1,0 +1,38 @@
+// Environment maps for image-based lighting: equirectangular images of the light arriving from
+// every direction, read from OpenEXR (.exr) or Radiance (.hdr) files. A file is read once per
+// process and kept (scenes compiled for every frame of an animation, or by Python, share it): a
+// compiled scene points at its texels (render/environment.h), so they must outlive it.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rm::io {
+
+struct EnvironmentMap {
+  int width = 0, height = 0;
+  // Linear RGB, interleaved; rows from the zenith (top) to the nadir, columns by azimuth
+  // (render/environment.h, mapDirection, gives the layout).
+  std::vector<float> rgb;
+  // The map's irradiance / pi as 9 spherical-harmonic coefficients per channel (projectIrradiance).
+  float irradiance[9][3] = {};
+};
+
+struct EnvironmentMapError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The map in `path` (.exr or .hdr, by extension). Throws EnvironmentMapError naming the file and
+// what is wrong (missing, unreadable, not equirectangular 2:1, too large, not finite).
+std::shared_ptr<const EnvironmentMap> loadEnvironmentMap(const std::string& path);
+
+// A map made in memory (tests, procedural skies): the same checks and the same irradiance.
+std::shared_ptr<const EnvironmentMap> makeEnvironmentMap(int width, int height,
+                                                         std::vector<float> rgb);
+
+// The largest map accepted (a 2:1 image; the texel lookup indexes rows and columns in floats).
+inline constexpr int kMaxEnvironmentWidth = 8192;
+
+}  // namespace rm::io
