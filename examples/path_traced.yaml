@@ -18,7 +18,7 @@ lights:
   - type: directional
     direction: [0.9, -0.35, 0.55]
     color: [1.0, 0.88, 0.72]
-    intensity: 2.2
+    intensity: 1.6
     shadows: hard
 environment:
   zenith: [0.25, 0.42, 0.85]
@@ -26,9 +26,9 @@ environment:
   ground: [0.3, 0.28, 0.25]
 materials:
   white: {color: [0.8, 0.8, 0.78], specular: 0.1, shininess: 20}
-  red: {color: [0.75, 0.12, 0.08], specular: 0}
-  green: {color: [0.12, 0.55, 0.15], specular: 0}
-  sponge: {color: [0.85, 0.8, 0.7], specular: 0.2, shininess: 30}
+  red: {color: [0.62, 0.08, 0.05], specular: 0}
+  green: {color: [0.08, 0.4, 0.1], specular: 0}
+  sponge: {color: [0.72, 0.66, 0.56], specular: 0.2, shininess: 30}
 objects:
   - plane: {normal: [0, 0, 1], offset: 0}
     material: white

@@ -24,9 +24,9 @@ environment:
   map: {file: maps/studio.hdr, intensity: 0.8, rotation: 0}
   ambient_occlusion: {strength: 1.0, distance: 0.4}
 materials:
-  floor: {model: pbr, color: [0.2, 0.19, 0.18], roughness: 0.5}
-  chrome: {model: pbr, color: [0.95, 0.95, 0.95], metallic: 1, roughness: 0.06}
-  copper: {model: pbr, color: [0.95, 0.62, 0.48], metallic: 1, roughness: 0.3}
+  floor: {color: [0.16, 0.155, 0.15], specular: 0.15, shininess: 16}
+  chrome: {model: pbr, color: [0.95, 0.95, 0.95], metallic: 1, roughness: 0.03}
+  copper: {model: pbr, color: [0.95, 0.62, 0.48], metallic: 1, roughness: 0.2}
   ceramic: {model: pbr, color: [0.86, 0.84, 0.8], roughness: 0.25}
 objects:
   - plane: {normal: [0, 0, 1], offset: 0}

@@ -19,6 +19,19 @@ _TRANSFORM_ORDER = ("repeat", "mirror", "scale", "rotate", "translate")
 _MODIFIERS = _TRANSFORM_ORDER + ("material", "blend")
 
 
+
+def _absolute_map_path(tree, directory):
+    """An environment map named relative to its scene file, made absolute: the scene's text
+    (to_yaml) then finds it from anywhere."""
+    env = tree.get("environment") if isinstance(tree, dict) else None
+    if not isinstance(env, dict) or "map" not in env:
+        return
+    m = env["map"]
+    if isinstance(m, str) and not os.path.isabs(m):
+        env["map"] = os.path.join(directory, m)
+    elif isinstance(m, dict) and isinstance(m.get("file"), str) and not os.path.isabs(m["file"]):
+        m["file"] = os.path.join(directory, m["file"])
+
 class SceneError(ValueError):
     """A scene that cannot be read or compiled: the message names the file (or "<string>" for
     text, "<python>" for a scene built here), the line and the column, and what was expected."""
@@ -453,6 +466,8 @@ class Scene:
             raise TypeError("from_yaml takes a path or the scene's text")
         handle = _core.SceneHandle(text, source)  # checks it: SceneError with its location
         tree = _core.yaml_tree(text, source)
+        if source != "<string>":
+            _absolute_map_path(tree, os.path.dirname(os.path.abspath(source)))
         s = cls._from_tree(tree)
         s._source = source
         s._handle, s._handle_text = handle, s.to_yaml()

@@ -109,11 +109,13 @@ objects:
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
-def test_every_example_round_trips_through_python(path):
+def test_every_example_round_trips_through_python(path, monkeypatch):
     s = rm.Scene.from_yaml(path)
     text = s.to_yaml()
     back = rm.Scene.from_yaml(text)
     assert back.program() == s.program()
+    # A scene's text names files (environment maps) relative to the working directory.
+    monkeypatch.chdir(path.parent)
     assert rm.Scene.from_yaml(path.read_text()).program() == s.program()
     assert back.to_yaml() == text
     if s.frames:
