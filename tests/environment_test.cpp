@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "backends/backends.h"
+#include "core/twin_lanes.h"
 #include "io/environment_map.h"
 #include "io/image_io.h"
 #include "render/sample.h"
@@ -27,6 +28,10 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kPiD = 3.14159265358979323846;
+
+void storeLanes(float v, float* out) { out[0] = v; }
+void storeLanes(const rm::FloatPack& v, float* out) { v.store_aligned(out); }
+void storeLanes(const rm::TwinPack& v, float* out) { v.store(out); }
 
 fs::path tempDir() {
   const fs::path d = fs::temp_directory_path() / ("rm-env-" + std::to_string(::getpid()));
@@ -172,6 +177,47 @@ TEST(EnvironmentMap, TheBackgroundIsTheMapAlongEachRay) {
   EXPECT_GT(checked, 1000);
   EXPECT_LT(worst, 2e-3);
   fs::remove_all(d);
+}
+
+// At every texel's centre (its direction from mapDirection, the layout's definition) the lookup
+// is that texel, on the azimuth seam and in the rows at the poles too, for every lane type; a
+// direction that is not finite gives a colour that is not finite (counted and drawn black by the
+// film), never a read outside the map.
+template <class F>
+void lookUpAtTexelCentres() {
+  const int w = 32, h = 16;
+  std::vector<float> rgb(static_cast<size_t>(w) * h * 3);
+  for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<float>((i * 7919) % 1000) / 100.0f;
+  const auto map = rm::io::makeEnvironmentMap(w, h, rgb);
+  for (float rotation : {0.0f, 75.0f}) {
+    const rm::Environment e = environmentWith(*map, rotation);
+    double worst = 0.0;
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        double x, y, z;
+        rm::mapDirection((i + 0.5) / w, (j + 0.5) / h, rotation * kPiD / 180.0, x, y, z);
+        const rm::Vec3<F> got =
+            rm::mapRadiance<F>(e, rm::Vec3<F>(F(static_cast<float>(x)), F(static_cast<float>(y)),
+                                              F(static_cast<float>(z))));
+        alignas(64) float out[3][64];
+        storeLanes(got.x, out[0]), storeLanes(got.y, out[1]);
+        storeLanes(got.z, out[2]);
+        for (int c = 0; c < 3; ++c)
+          worst = std::max(worst, static_cast<double>(std::fabs(
+                                      out[c][0] - rgb[(static_cast<size_t>(j) * w + i) * 3 + c])));
+      }
+    EXPECT_LT(worst, 2e-3) << "rotation " << rotation;
+    const rm::Vec3<F> bad = rm::mapRadiance<F>(e, rm::Vec3<F>(F(NAN), F(0.0f), F(1.0f)));
+    alignas(64) float out[64];
+    storeLanes(bad.x, out);
+    EXPECT_FALSE(std::isfinite(out[0]));
+  }
+}
+
+TEST(EnvironmentMap, TheLookupAtEveryTexelCentreIsThatTexel) {
+  lookUpAtTexelCentres<float>();
+  lookUpAtTexelCentres<rm::FloatPack>();
+  lookUpAtTexelCentres<rm::TwinPack>();
 }
 
 // A white diffuse sphere under a uniform map of radiance 0.7 shows 0.7 wherever it faces the

@@ -14,10 +14,10 @@ class Image(np.ndarray):
 
     - depth (H, W; +inf for the sky), normal (H, W, 3), steps (H, W), iterations (H, W): the
       auxiliary channels;
-    - passes: with render.passes, a dict of the passes for compositing by their EXR layer
-      names (diffuse, specular, ambient, reflection, emission, background, fog, shadow: (H, W, 3),
-      adding up to the RGB but shadow; ao, material_id, trap: (H, W); position: (H, W, 3));
-      None without;
+    - passes: with render.passes, a dict of the passes for compositing: the light passes by
+      their EXR layer names (diffuse, specular, ambient, reflection, emission, background, fog,
+      shadow: (H, W, 3), adding up to the RGB but shadow), and ao, material_id, trap (H, W) and
+      position (H, W, 3) (the EXR's AO, materialID, trap and P); None without;
     - stats: timings and counters of the render;
     - to_uint8() / to_uint16(): the pixels of the PNG that save() writes (gamma-encoded);
     - save(path): PNG (8 or 16 bit, RGB or RGBA) or EXR with the engine's writers;

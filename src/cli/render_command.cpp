@@ -745,6 +745,10 @@ static void checkPasses(const RenderArgs& a, const RenderSettings& s, const Rend
                                  "cpu-scalar backends in one process only, not ") +
                      (c.onGpu ? "by --backend " + a.backend : std::string("across MPI ranks")) +
                      " (yet); render with --backend cpu");
+  if (environmentMap && a.alpha)
+    throw UsageError(
+        "--alpha: the sky of a scene with an environment map (environment.map) is the "
+        "map, which --alpha cannot leave out (yet); render without --alpha");
   if (!s.passes) return;
   if (c.onGpu || (mpi && mpi->size() > 1))
     throw UsageError(std::string("render passes (render.passes, --passes) are kept by the cpu and "

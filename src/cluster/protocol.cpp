@@ -11,6 +11,15 @@
 namespace rm::cluster {
 namespace {
 
+// A compiled scene's environment map is a pointer into the sender's memory: rank 0 refuses such
+// scenes before sending (render_command.cpp); a scene that brings one anyway is refused here.
+void refuseHostPointers(const CompiledScene& scene) {
+  if (scene.env.mapTexels)
+    throw ClusterError(
+        "a scene with an environment map was sent to this rank; environment maps "
+        "are rendered in one process only (yet)");
+}
+
 static_assert(std::is_trivially_copyable_v<FilmPixel>);
 static_assert(std::is_trivially_copyable_v<RayCounters>);
 
@@ -63,6 +72,7 @@ JobMessage decodeJob(const std::vector<uint8_t>& bytes) {
   int32_t head[5];
   std::memcpy(head, bytes.data(), sizeof head);
   std::memcpy(scene.get(), bytes.data() + offsetof(JobWire, scene), sizeof(CompiledScene));
+  refuseHostPointers(*scene);
   j.job = head[0];
   j.samples = {head[1], head[2]};
   j.tileSize = head[3];
@@ -101,6 +111,7 @@ FrameMessage decodeFrame(const std::vector<uint8_t>& bytes) {
   std::memcpy(&f.time, bytes.data() + offsetof(FrameWire, time), sizeof f.time);
   auto scene = std::make_shared<CompiledScene>();
   std::memcpy(scene.get(), bytes.data() + offsetof(FrameWire, scene), sizeof(CompiledScene));
+  refuseHostPointers(*scene);
   f.scene = std::move(scene);
   return f;
 }

@@ -47,10 +47,13 @@ void FilmRegion::merge(const FilmRegion& other) {
   if (!contains(other.rect_))
     throw std::invalid_argument("film merge: " + schedule::describe(other.rect_) +
                                 " does not lie inside " + schedule::describe(rect_));
-  if (other.hasPasses() && !hasPasses())
-    throw std::invalid_argument("film merge: the film merged in has passes, this one has none");
+  if (other.hasPasses() != hasPasses())
+    throw std::invalid_argument(std::string("film merge: ") +
+                                (hasPasses()
+                                     ? "this film keeps passes, the one merged in does not"
+                                     : "the film merged in keeps passes, this one does not"));
   const schedule::Rect& r = other.rect_;
-  const bool passes = hasPasses() && other.hasPasses();
+  const bool passes = hasPasses();
   for (int y = r.y0; y < r.y1; ++y)
     for (int x = r.x0; x < r.x1; ++x) {
       mergePixel(at(x, y), other.at(x, y));

@@ -43,7 +43,7 @@ class FilmRegion {
   const FilmPixel* data() const { return pixels_.data(); }
 
   // Adds `other`'s pixels to this film's; other.rect() must lie inside rect() (same image size),
-  // and its passes if both keep them (other's passes, if only it keeps them, are an error).
+  // and both keep passes or neither does.
   void merge(const FilmRegion& other);
   // Each pixel as one sample a PNG shows the same (collapsedPixel): what a cluster rank sends
   // for a PNG, a pixel's samples all being in one task. The film no longer adds up with others of

@@ -45,6 +45,12 @@ std::vector<float> readExrRgb(const std::string& path, int& w, int& h) {
 
 std::vector<float> readHdrRgb(const std::string& path, int& w, int& h) {
   int channels = 0;
+  // The size first: a map too large is refused before it is decoded.
+  if (stbi_info(path.c_str(), &w, &h, &channels) &&
+      (w > kMaxEnvironmentWidth || h > kMaxEnvironmentWidth))
+    throw EnvironmentMapError("environment map '" + path + "': " + std::to_string(w) + " x " +
+                              std::to_string(h) + " is larger than " +
+                              std::to_string(kMaxEnvironmentWidth) + " wide");
   float* data = stbi_loadf(path.c_str(), &w, &h, &channels, 3);
   if (!data)
     throw EnvironmentMapError("environment map '" + path +
@@ -80,6 +86,12 @@ std::shared_ptr<const EnvironmentMap> makeEnvironmentMap(int width, int height,
   map->height = height;
   map->rgb = std::move(rgb);
   projectIrradiance(map->rgb.data(), width, height, map->irradiance);
+  // Compiled scenes point at the texels and may outlive every Scene that holds the map: maps are
+  // kept for the life of the process.
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<const EnvironmentMap>> kept;
+  std::lock_guard<std::mutex> lock(mutex);
+  kept.push_back(map);
   return map;
 }
 

@@ -1,7 +1,8 @@
 // Environment maps for image-based lighting: equirectangular images of the light arriving from
 // every direction, read from OpenEXR (.exr) or Radiance (.hdr) files. A file is read once per
-// process and kept (scenes compiled for every frame of an animation, or by Python, share it): a
-// compiled scene points at its texels (render/environment.h), so they must outlive it.
+// process (scenes compiled for every frame of an animation, or by Python, share it; a file changed
+// on disk is read again). Every map is kept for the life of the process: a compiled scene points
+// at its texels (render/environment.h), and may outlive the scene it was compiled from.
 #pragma once
 
 #include <memory>

@@ -90,7 +90,10 @@ RM_HD inline Vec3<F> mapRadiance(const Environment& e, const Vec3<F>& d) {
   const Vec3<F> m = mapFrame(e, d);
   const float w = static_cast<float>(e.mapWidth), h = static_cast<float>(e.mapHeight);
   const F theta = acos(clamp(m.z, F(-1.0f), F(1.0f)));
-  const F phi = atan2(m.y, m.x);
+  // A direction that is not finite (from a normal of NaN estimates) reads texel 0 and returns
+  // its non-finite sum, which the film counts and draws black.
+  const MaskOf<F> ok = isFinite(m.x) & isFinite(m.y) & isFinite(m.z);
+  const F phi = select(ok, atan2(m.y, m.x), F(0.0f));
   // u = 0.5 - (phi - pi / 2) / (2 pi), in [0, 1) after wrapping.
   F u = F(0.75f) - phi * F(1.0f / (2.0f * kPi));
   u = u - floor(u);
@@ -111,7 +114,7 @@ RM_HD inline Vec3<F> mapRadiance(const Environment& e, const Vec3<F>& d) {
             dd = gather(base, yb, xb * F(3.0f), stride);
     *channel[c] = mix(mix(a, b, fx), mix(cc, dd, fx), fy);
   }
-  return out * F(e.mapIntensity);
+  return select(ok, out * F(e.mapIntensity), Vec3<F>(m.x + m.y + m.z));
 }
 
 }  // namespace rm

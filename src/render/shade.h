@@ -234,8 +234,11 @@ RM_HD inline SurfacePoint<F> surfaceAt(const CompiledScene& scene, const Vec3<F>
     // Path tracing: the path goes on along the reflection lobe or the diffuse one, picked by u in
     // proportion to their weights' luminance, its weight divided by the choice's probability
     // (u, rescaled, then draws the direction in the lobe picked).
+    // (A pbr surface's diffuse part keeps what its specular lobe does not reflect, as in
+    // lightSample.)
     const Vec3<F> albedo =
-        select(m.pbr, m.color * (F(1.0f) - m.metallic), m.color * (F(1.0f) - m.reflection));
+        select(m.pbr, (Vec3<F>(F(1.0f)) - sp.reflectWeight) * m.color * (F(1.0f) - m.metallic),
+               m.color * (F(1.0f) - m.reflection));
     const F ls = luminance(sp.reflectWeight), ld = luminance(albedo);
     const F pSpec = select(ls + ld > F(0.0f), ls / max(ls + ld, F(1e-12f)), F(0.0f));
     const MaskOf<F> glossy = u < pSpec;
@@ -341,11 +344,13 @@ RM_HD inline Vec3<F> addLight(const Vec3<F>& color, MaskOf<F> lit, const Vec3<F>
 // dominant direction, as occluded as the ambient light.
 // With an environment map, a rough pbr lobe sees it blurred: toward the map's irradiance in the
 // lobe's direction as roughness^2 goes to 1 (an approximation of prefiltering, which the map's
-// spherical harmonics give for free).
+// spherical harmonics give for free); not in the path-traced mode, whose diffuse lanes' skyDir is
+// already a sampled direction.
 template <class F>
-RM_HD inline Vec3<F> skyReflection(const Environment& e, const SurfacePoint<F>& sp) {
+RM_HD inline Vec3<F> skyReflection(const CompiledScene& scene, const SurfacePoint<F>& sp) {
+  const Environment& e = scene.env;
   Vec3<F> sky = skyColor(e, sp.skyDir);
-  if (e.mapTexels && sp.material.anyPbr) {
+  if (e.mapTexels && sp.material.anyPbr && scene.settings.integrator == Integrator::Direct) {
     const F r = select(sp.material.pbr, sp.material.roughness, F(0.0f));
     sky = mix(sky, mapIrradiance(e, sp.skyDir), r * r);
   }
@@ -365,8 +370,8 @@ RM_HD inline SurfacePoint<F> shadeHit(const CompiledScene& scene, const Vec3<F>&
   sp.ambientLight = sp.color;
   sp.skyLight = sp.diffuse = sp.specular = sp.shadow = zero;
   if (scene.reflective && bounce == scene.settings.bounces) {
-    if (passes) sp.skyLight = skyReflection(scene.env, sp);
-    sp.color = sp.color + skyReflection(scene.env, sp);
+    if (passes) sp.skyLight = skyReflection(scene, sp);
+    sp.color = sp.color + skyReflection(scene, sp);
   }
   for (int li = 0; li < scene.numLights; ++li) {
     const Light& light = scene.lights[li];

@@ -209,7 +209,7 @@ void shadeHits(const CompiledScene& scene, float angle, PacketWorkspace& ws, int
                                     (scene.env.aoStrength > 0.0f ? scene.env.aoSamples : 0));
     // As in shadeHit: the last bounce's reflection (the sky's), then the lights.
     if (scene.reflective && bounce == scene.settings.bounces)
-      sp.color = sp.color + skyReflection(scene.env, sp);
+      sp.color = sp.color + skyReflection(scene, sp);
     alignas(64) float lane[21][W];
     const P fields[21] = {sp.color.x,         sp.color.y,         sp.color.z,
                           sp.normal.x,        sp.normal.y,        sp.normal.z,
