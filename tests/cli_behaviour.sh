@@ -331,15 +331,20 @@ assert all(l['costs_from'] in (-2,-1) or l['costs_from']<l['frame'] for l in lin
   ;;
 progressive_interrupt)
   # The path-traced mode renders rounds of samples: SIGINT after one writes the image so far.
+  # Small frames: a round takes milliseconds here and about a second in the sanitizer build, and
+  # the 4096 samples would take minutes.
   P=$SRC/examples/path_traced.yaml
-  "$R" render "$P" --width 320 --height 240 --spp 4096 --threads 1 --progress none -o p.png \
+  "$R" render "$P" --width 96 --height 72 --spp 4096 --threads 1 --progress none -o p.png \
     2>int.txt &
   pid=$!
-  for _ in $(seq 1 600); do
+  for _ in $(seq 1 500); do
     grep -q "samples per pixel" int.txt 2>/dev/null && break
     sleep 0.05
   done
-  grep -q "raymarch: 1 of 4096 samples per pixel" int.txt || fail "no round reported: $(cat int.txt)"
+  if ! grep -q "raymarch: 1 of 4096 samples per pixel" int.txt; then
+    kill -9 $pid
+    fail "no round reported: $(cat int.txt)"
+  fi
   kill -INT $pid
   wait $pid
   rc=$?
