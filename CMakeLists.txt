@@ -129,13 +129,17 @@ add_library(raymarch_anim STATIC
 )
 target_include_directories(raymarch_anim PUBLIC src)
 
-# Environment maps (image-based lighting): OpenEXR and Radiance .hdr (stb_image) readers and the
-# maps' irradiance; the parser loads them.
+# Scene assets: the store of immutable texels that compiled scenes name by content id, and the
+# environment maps (image-based lighting: OpenEXR and Radiance .hdr readers via stb_image, the
+# maps' irradiance) that the parser loads into it.
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
-add_library(raymarch_envmap STATIC src/io/environment_map.cpp)
-target_include_directories(raymarch_envmap PUBLIC src PRIVATE ${STB_INCLUDE_DIR})
-target_link_libraries(raymarch_envmap PUBLIC raymarch_kernel PRIVATE OpenEXR::OpenEXR ${STB_LIBRARY})
+add_library(raymarch_assets STATIC
+  src/assets/texture_store.cpp
+  src/assets/environment_map.cpp
+)
+target_include_directories(raymarch_assets PUBLIC src PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(raymarch_assets PUBLIC raymarch_kernel PRIVATE OpenEXR::OpenEXR ${STB_LIBRARY})
 
 # Scene files: YAML parsing, overrides, compilation into the flat program.
 add_library(raymarch_scene STATIC
@@ -146,7 +150,7 @@ add_library(raymarch_scene STATIC
   src/scene/overrides.cpp
   ${CMAKE_BINARY_DIR}/generated/default_scene.cpp
 )
-target_link_libraries(raymarch_scene PUBLIC raymarch_kernel raymarch_anim raymarch_envmap
+target_link_libraries(raymarch_scene PUBLIC raymarch_kernel raymarch_anim raymarch_assets
                       PRIVATE yaml-cpp)
 
 # An animated scene, frame by frame: the edits of its tracks and camera moves, read by the parser.
@@ -161,8 +165,9 @@ add_library(raymarch_engine STATIC
   src/engine/tasks.cpp
   src/engine/sequence.cpp
   src/engine/field.cpp
+  src/engine/assets.cpp
 )
-target_link_libraries(raymarch_engine PUBLIC raymarch_kernel raymarch_schedule)
+target_link_libraries(raymarch_engine PUBLIC raymarch_kernel raymarch_schedule raymarch_assets)
 set_source_files_properties(src/engine/field.cpp PROPERTIES
                             COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")
 
@@ -212,6 +217,7 @@ add_library(raymarch_cluster STATIC
   src/cluster/cluster_render.cpp
   src/cluster/local_transport.cpp
   src/cluster/protocol.cpp
+  src/cluster/film_columns.cpp
 )
 target_link_libraries(raymarch_cluster PUBLIC raymarch_engine raymarch_io)
 if(RM_HAVE_MPI)

@@ -18,7 +18,7 @@ add_executable(raymarch_tests
   cluster_test.cpp
 )
 target_link_libraries(raymarch_tests PRIVATE raymarch_scene raymarch_animator raymarch_cluster raymarch_backends raymarch_cpu
-                      raymarch_gpu raymarch_hybrid raymarch_io raymarch_envmap OpenEXR::OpenEXR GTest::gtest_main)
+                      raymarch_gpu raymarch_hybrid raymarch_io raymarch_assets OpenEXR::OpenEXR GTest::gtest_main)
 target_compile_definitions(raymarch_tests PRIVATE RAYMARCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # GCC 12 false positive in its own AVX-512 headers once the kernels run on 512-bit packets (as in
 # src/backends/cpu/packet_tracer.cpp).
@@ -76,19 +76,15 @@ add_test(NAME CliRenderTinyWroteFiles
 set_tests_properties(CliRenderTinyPng CliRenderTinyExr PROPERTIES FIXTURES_SETUP CliTiny)
 set_tests_properties(CliRenderTinyWroteFiles PROPERTIES FIXTURES_REQUIRED "CliOut;CliTiny")
 
-# Passes: an EXR with them; GPU backends refuse them, naming what to do.
+# Passes: an EXR with them.
 add_test(NAME CliRenderPassesExr
   COMMAND raymarch render ${RM_CLI_GOOD} ${RM_CLI_TINY} --passes -o ${RM_CLI_OUT}/passes.exr)
 set_tests_properties(CliRenderPassesExr PROPERTIES FIXTURES_REQUIRED CliOut)
-add_test(NAME CliRenderPassesOnGpuRefused
+# Passes on the emulated GPU: the same EXR layers as on the CPU.
+add_test(NAME CliRenderPassesOnGpu
   COMMAND raymarch render ${RM_CLI_GOOD} ${RM_CLI_TINY} --passes --backend cuda-emulated
           -o ${RM_CLI_OUT}/passes-gpu.exr)
-set_tests_properties(CliRenderPassesOnGpuRefused PROPERTIES WILL_FAIL TRUE)
-add_test(NAME CliRenderPassesOnGpuMessage
-  COMMAND raymarch render ${RM_CLI_GOOD} ${RM_CLI_TINY} --passes --backend cuda-emulated
-          -o ${RM_CLI_OUT}/passes-gpu.exr)
-set_tests_properties(CliRenderPassesOnGpuMessage PROPERTIES PASS_REGULAR_EXPRESSION
-  "render passes \\(render.passes, --passes\\) are kept by the cpu and cpu-scalar backends.*--backend cpu")
+set_tests_properties(CliRenderPassesOnGpu PROPERTIES FIXTURES_REQUIRED CliOut)
 add_test(NAME CliRenderPassesPngNote
   COMMAND raymarch render ${RM_CLI_GOOD} --width 8 --height 8 --spp 1 --threads 1 --passes
           -o ${RM_CLI_OUT}/passes.png)
@@ -232,7 +228,7 @@ if(RM_HAVE_MPI AND RM_MPIRUN)
   # Compares two EXR files' pixels (their headers name the backend).
   add_executable(exr_same_pixels exr_same_pixels.cpp)
   target_link_libraries(exr_same_pixels PRIVATE OpenEXR::OpenEXR)
-  foreach(case images stats errors sequence resume netns kill_worker)
+  foreach(case images maps_and_passes stats errors sequence resume netns kill_worker)
     add_test(NAME CliMpi.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_behaviour.sh
              $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi-behaviour ${case})
     set_tests_properties(CliMpi.${case} PROPERTIES

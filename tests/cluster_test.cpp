@@ -359,7 +359,7 @@ TEST(ClusterFrames, EveryFrameIsRenderedOnceAndAFailureNamesItsRank) {
       dealFrames(
           *t[0], frames,
           [&](int f) {
-            return FrameMessage{f, f / 24.0, scene};
+            return FrameMessage{f, f / 24.0, scene, {}};
           },
           *cpu, handler,
           [&](const FrameReport& r) {

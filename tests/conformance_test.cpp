@@ -338,8 +338,11 @@ class PerPixelRenderer final : public rm::Renderer {
       for (int y = t.rect.y0; y < t.rect.y1; ++y)
         for (int x = t.rect.x0; x < t.rect.x1; ++x) {
           rm::FilmPixel px = rm::emptyFilmPixel();
-          rm::renderPixel(*job.scene, x, y, s.begin, s.end, px, stats.counters);
+          rm::PassPixel pp = rm::emptyPassPixel();
+          rm::renderPixel(*job.scene, x, y, s.begin, s.end, px, stats.counters,
+                          film.hasPasses() ? &pp : nullptr);
           rm::mergePixel(film.at(x, y), px);
+          if (film.hasPasses()) rm::mergePasses(film.passAt(x, y), pp);
         }
       rm::TaskRecord rec;
       rec.rect = t.rect;
@@ -484,13 +487,9 @@ TEST_P(RendererConformance, EveryExampleMatchesThePerPixelPipelineBitForBit) {
   const fs::path dir = fs::temp_directory_path() / ("raymarch_conformance_" + GetParam().name +
                                                     "_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string kind = renderer->name();
-  const bool cpuOnly = kind.rfind("cuda", 0) == 0 || kind.rfind("hybrid", 0) == 0;
   for (const std::string& name : exampleNames()) {
     SCOPED_TRACE(name);
     const rm::RenderJob job = rm::wholeImageJob(smallExample(name));
-    // Environment maps are rendered by the CPU renderers only (the GPU ones refuse them).
-    if (cpuOnly && job.scene->env.mapTexels) continue;
     const Comparison c = compareWithReference(*renderer, job);
     if (!c.exact) continue;
     const rm::FilmRegion& got = c.got;
@@ -507,6 +506,27 @@ TEST_P(RendererConformance, EveryExampleMatchesThePerPixelPipelineBitForBit) {
     }
   }
   fs::remove_all(dir);
+}
+
+// The passes for compositing, on the examples that light with materials, an environment map and
+// paths: every renderer keeps the per-pixel pipeline's pass film, bit for bit (and whole images
+// assemble from tiles with their passes).
+TEST_P(RendererConformance, PassesMatchThePerPixelPipelineBitForBit) {
+  const auto renderer = GetParam().make();
+  for (const char* name : {"materials", "studio", "path_traced", "glow_fog"}) {
+    SCOPED_TRACE(name);
+    const auto scene = smallExample(name);
+    scene->settings.passes = 1;
+    rm::schedule::DecomposeOptions d;
+    d.tileSize = 16;
+    const rm::RenderJob job = rm::wholeImageJob(scene, d);
+    const Comparison c = compareWithReference(*renderer, job);
+    ASSERT_TRUE(c.got.hasPasses());
+    double light = 0.0;
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 64; ++x) light += c.want.passAt(x, y).light[0][0];
+    EXPECT_GT(light, 0.0) << "no diffuse light: the passes were not rendered";
+  }
 }
 
 // Camera motion blur (the camera moving and turning during the shutter), also with a lens: the

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "assets/environment_map.h"
 #include "backends/backends.h"
 #include "core/twin_lanes.h"
-#include "io/environment_map.h"
 #include "io/image_io.h"
 #include "render/sample.h"
 #include "scene/scene.h"
@@ -55,9 +55,11 @@ std::vector<float> mapOf(int w, Fn f) {
   return rgb;
 }
 
-rm::Environment environmentWith(const rm::io::EnvironmentMap& map, float rotationDegrees = 0.0f) {
+rm::Environment environmentWith(const rm::assets::EnvironmentMap& map,
+                                float rotationDegrees = 0.0f) {
   rm::Environment e = rm::defaultEnvironment();
-  e.mapTexels = map.rgb.data();
+  e.mapAsset = map.texels->id;
+  e.mapTexels = map.rgb();
   e.mapWidth = map.width;
   e.mapHeight = map.height;
   e.mapIntensity = 1.0f;
@@ -68,7 +70,8 @@ rm::Environment environmentWith(const rm::io::EnvironmentMap& map, float rotatio
 }
 
 // The irradiance / pi at n of a map, by summing every texel's light times the clamped cosine.
-rm::Vec3<double> bruteIrradiance(const rm::io::EnvironmentMap& m, double nx, double ny, double nz) {
+rm::Vec3<double> bruteIrradiance(const rm::assets::EnvironmentMap& m, double nx, double ny,
+                                 double nz) {
   rm::Vec3<double> acc(0.0);
   for (int j = 0; j < m.height; ++j) {
     const double v = (j + 0.5) / m.height;
@@ -77,7 +80,7 @@ rm::Vec3<double> bruteIrradiance(const rm::io::EnvironmentMap& m, double nx, dou
       double x, y, z;
       rm::mapDirection((i + 0.5) / m.width, v, 0.0, x, y, z);
       const double c = std::max(0.0, x * nx + y * ny + z * nz) * solid / kPiD;
-      const float* t = &m.rgb[(static_cast<size_t>(j) * m.width + i) * 3];
+      const float* t = &m.rgb()[(static_cast<size_t>(j) * m.width + i) * 3];
       acc = acc + rm::Vec3<double>(t[0] * c, t[1] * c, t[2] * c);
     }
   }
@@ -88,7 +91,7 @@ rm::Vec3<double> bruteIrradiance(const rm::io::EnvironmentMap& m, double nx, dou
 // exactly in the nine coefficients: the renderer's against the brute-force integral, at random
 // normals.
 TEST(EnvironmentMap, TheIrradianceOfAQuadraticSkyIsExact) {
-  const auto map = rm::io::makeEnvironmentMap(
+  const auto map = rm::assets::makeEnvironmentMap(
       256, 128, mapOf(256, [](double x, double y, double z) {
         return rm::Vec3f(static_cast<float>(1.0 + 0.6 * z + 0.3 * x * y),
                          static_cast<float>(0.8 - 0.4 * x + 0.2 * z * z),
@@ -188,7 +191,7 @@ void lookUpAtTexelCentres() {
   const int w = 32, h = 16;
   std::vector<float> rgb(static_cast<size_t>(w) * h * 3);
   for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<float>((i * 7919) % 1000) / 100.0f;
-  const auto map = rm::io::makeEnvironmentMap(w, h, rgb);
+  const auto map = rm::assets::makeEnvironmentMap(w, h, rgb);
   for (float rotation : {0.0f, 75.0f}) {
     const rm::Environment e = environmentWith(*map, rotation);
     double worst = 0.0;
@@ -269,11 +272,11 @@ TEST(EnvironmentMap, ReadsRadianceHdrFiles) {
       f.write(reinterpret_cast<const char*>(px), 4);
     }
   }
-  const auto map = rm::io::loadEnvironmentMap(path);
+  const auto map = rm::assets::loadEnvironmentMap(path);
   ASSERT_EQ(map->width, 4);
   ASSERT_EQ(map->height, 2);
-  EXPECT_NEAR(map->rgb[0], 0.5, 0.01);
-  EXPECT_NEAR(map->rgb[4 * 3], 2.0, 0.04);
+  EXPECT_NEAR(map->rgb()[0], 0.5, 0.01);
+  EXPECT_NEAR(map->rgb()[4 * 3], 2.0, 0.04);
   fs::remove_all(d);
 }
 

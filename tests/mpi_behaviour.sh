@@ -40,6 +40,22 @@ images)
     -o dof-np3.exr || fail "np 3 depth of field, EXR"
   "${RM_EXR_SAME_PIXELS:?}" dof.exr dof-np3.exr || fail "np 3: a different EXR"
   ;;
+maps_and_passes)
+  # A scene lit by an environment map (its texels go to each rank once) and an EXR with the
+  # compositing passes: under 2 and 3 ranks, the pixels of the single-process render.
+  "$R" render "$SRC/examples/studio.yaml" --width 64 --spp 2 --threads 1 -q -o studio.exr ||
+    fail "single-process studio"
+  "$R" render "$SRC/examples/materials.yaml" --width 64 --spp 2 --threads 1 -q --passes \
+    -o passes.exr || fail "single-process passes"
+  for np in 2 3; do
+    "${MPIRUN[@]}" -np $np "$R" render "$SRC/examples/studio.yaml" --width 64 --spp 2 --threads 1 \
+      -q -o "studio-np$np.exr" || fail "np $np: the environment-mapped scene"
+    "${RM_EXR_SAME_PIXELS:?}" studio.exr "studio-np$np.exr" || fail "np $np: a different studio"
+    "${MPIRUN[@]}" -np $np "$R" render "$SRC/examples/materials.yaml" --width 64 --spp 2 \
+      --threads 1 -q --passes -o "passes-np$np.exr" || fail "np $np: passes"
+    "${RM_EXR_SAME_PIXELS:?}" passes.exr "passes-np$np.exr" || fail "np $np: different passes"
+  done
+  ;;
 stats)
   "${MPIRUN[@]}" -np 2 "$R" render "$SCENE" --width 96 --threads 1 -q -o s.png --tile 24 \
     --stats-json s.json --tile-times t.csv || fail "render"

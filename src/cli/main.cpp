@@ -99,6 +99,8 @@ int main(int argc, char** argv) {
     return fail(kExitOutputError, e.what());
   } catch (const BackendUnavailable& e) {
     return fail(kExitBackend, e.what());
+  } catch (const UnsupportedJob& e) {  // what the backend says it cannot render
+    return fail(kExitBackend, e.what());
   } catch (const cluster::ClusterError& e) {
     return fail(kExitCluster, std::string("the cluster render failed: ") + e.what());
   } catch (const gpu::GpuError& e) {

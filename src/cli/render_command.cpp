@@ -403,8 +403,8 @@ static cluster::FrameHandler frameHandler(const RenderArgs& a, Renderer& local,
 static ProgressMode progressMode(const RenderArgs& a);
 static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend);
 static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films);
-static void checkPasses(const RenderArgs& a, const RenderSettings& s, const RendererChoice& c,
-                        const std::string& image, bool environmentMap);
+static void checkPasses(const RenderArgs& a, const RenderSettings& s, const std::string& image,
+                        bool environmentMap);
 static RenderStats renderProgressively(Renderer& renderer, const RenderJob& job, FilmRegion& film,
                                        const RenderControl& control, int& samplesDone,
                                        const std::function<void(int)>& roundDone);
@@ -500,7 +500,7 @@ int RenderCommand::runLocal() {
   const std::unique_ptr<Renderer> renderer =
       clusterOr(makeRenderer(choice.backend, choice.options), a.output);
 
-  checkPasses(a, s, choice, a.output, compiled->env.mapTexels != nullptr);
+  checkPasses(a, s, a.output, compiled->env.mapAsset != 0);
 
   // 4. Memory: the film and what writing needs (and the GPU's host copy), against what there is.
   if (!enoughMemory(a, s, choice.onGpu ? 2 : 1)) return kExitResources;
@@ -736,25 +736,14 @@ static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend) {
   return c;
 }
 
-// Passes (render.passes) are kept by the CPU renderers in this process only, and written to EXR.
-static void checkPasses(const RenderArgs& a, const RenderSettings& s, const RendererChoice& c,
-                        const std::string& image, bool environmentMap) {
-  const cluster::MpiSession* mpi = cluster::currentMpiSession();
-  if (environmentMap && (c.onGpu || (mpi && mpi->size() > 1)))
-    throw UsageError(std::string("environment maps (environment.map) are rendered by the cpu and "
-                                 "cpu-scalar backends in one process only, not ") +
-                     (c.onGpu ? "by --backend " + a.backend : std::string("across MPI ranks")) +
-                     " (yet); render with --backend cpu");
+// Passes (render.passes) are written to EXR; the sky of a scene with a map is the map.
+static void checkPasses(const RenderArgs& a, const RenderSettings& s, const std::string& image,
+                        bool environmentMap) {
   if (environmentMap && a.alpha)
     throw UsageError(
         "--alpha: the sky of a scene with an environment map (environment.map) is the "
         "map, which --alpha cannot leave out (yet); render without --alpha");
   if (!s.passes) return;
-  if (c.onGpu || (mpi && mpi->size() > 1))
-    throw UsageError(std::string("render passes (render.passes, --passes) are kept by the cpu and "
-                                 "cpu-scalar backends in one process only, not ") +
-                     (c.onGpu ? "by --backend " + a.backend : std::string("across MPI ranks")) +
-                     " (yet); render them with --backend cpu");
   if (!a.quiet && io::imageFormatOf(image).value_or(io::ImageFormat::Png) != io::ImageFormat::Exr)
     std::fprintf(stderr,
                  "raymarch: note: render passes are written as EXR layers; '%s' is not an EXR "
@@ -990,9 +979,9 @@ int RenderCommand::runSequence() {
   const std::unique_ptr<Renderer> renderer =
       clusterOr(makeRenderer(choice.backend, choice.options), a.output);
   const std::shared_ptr<const CompiledScene> first = animator.compiledAt(frames.front());
-  checkPasses(a, first->settings, choice,
+  checkPasses(a, first->settings,
               sheetOnly ? std::string("the contact sheet") : pathOf(frames.front()),
-              first->env.mapTexels != nullptr);
+              first->env.mapAsset != 0);
   if (!enoughMemory(a, first->settings,
                     (choice.onGpu ? 2 : 1) * std::max(1, renderer->maxInFlight())))
     return kExitResources;

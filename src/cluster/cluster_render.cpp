@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cluster/protocol.h"
+#include "engine/assets.h"
 #include "engine/job.h"
 #include "engine/tasks.h"
 
@@ -35,6 +36,16 @@ void checkForLostRanks(const Transport& t, const std::vector<int>& ranks,
       throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) + " sent nothing for " +
                          std::to_string(static_cast<int>(timeout)) + " s while " + doing +
                          "; it is lost (the job stops)");
+}
+
+// The texels of `assets` that rank `to` has not been sent yet (this rank has its own).
+std::vector<std::shared_ptr<const assets::Texels>> texelsFor(Transport& t, int to,
+                                                             const SceneAssets& assets) {
+  std::vector<std::shared_ptr<const assets::Texels>> out;
+  if (to == t.rank()) return out;
+  if (assets.environment && t.firstSend(to, assets.environment->id))
+    out.push_back(assets.environment);
+  return out;
 }
 
 }  // namespace
@@ -73,6 +84,7 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
     RenderJob job;
     Clock::time_point arrived;
     bool auxiliary = true;
+    bool passes = false;
   };
   std::map<int, KnownJob> jobs;
   std::deque<std::pair<int, TaskMessage>> waiting;  // (source, task) whose job has not come
@@ -105,7 +117,7 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
           d.tileSize = j.tileSize;
           RenderJob job = wholeImageJob(j.scene, d);
           job.samples = j.samples;
-          jobs[j.job] = {std::move(job), Clock::now(), j.auxiliary};
+          jobs[j.job] = {std::move(job), Clock::now(), j.auxiliary, j.passes};
           while (jobs.size() > 4) jobs.erase(jobs.begin());  // older jobs are done or dropped
           continue;
         }
@@ -126,7 +138,9 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
       ResultMessage r;
       r.job = task.job;
       r.id = task.id;
-      r.film = filmFor(job);
+      // The film rank 0 merges into keeps passes or not: this one does the same.
+      r.film = FilmRegion(job.scene->settings.width, job.scene->settings.height, task.rect);
+      if (known.passes) r.film.enablePasses();
       r.start = since(t0);
       RenderControl control;
       control.cancel = cancel;
@@ -147,15 +161,18 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
   }
 }
 
+std::optional<std::string> clusterRefuses(const Renderer& local, const RenderJob& job,
+                                          const FilmRegion& film) {
+  if (std::optional<std::string> why = local.refuses(job, film)) return why;
+  return protocolRefuses(*job.scene);
+}
+
 ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job, FilmRegion& film,
                              const ClusterOptions& o, const RenderControl& control) {
   validateJob(job, film);
-  if (film.hasPasses())
-    throw std::invalid_argument(
-        "cluster render: render passes are kept by the CPU renderers only (yet)");
-  if (job.scene->env.mapTexels)
-    throw std::invalid_argument(
-        "cluster render: environment maps are rendered by the CPU renderers only (yet)");
+  if (std::optional<std::string> why = clusterRefuses(local, job, film))
+    throw UnsupportedJob(std::string("mpi+") + local.name() + ": " + *why);
+  const SceneAssets assets = sceneAssets(*job.scene);
   const Clock::time_point t0 = Clock::now();
   ClusterStats out;
   RenderStats& stats = out.render;
@@ -193,12 +210,16 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
     jm.samples = job.samples;
     jm.tileSize = o.workerTile;
     jm.auxiliary = o.auxiliary;
+    jm.passes = film.hasPasses();
     jm.scene = job.scene;
-    const std::vector<uint8_t> bytes = encodeJob(jm);
+    const std::vector<uint8_t> plain = encodeJob(jm);
     for (int r : workers) {
+      // A rank gets the scene's texels with the first job that needs them.
+      jm.texels = texelsFor(t, r, assets);
+      std::vector<uint8_t> bytes = jm.texels.empty() ? plain : encodeJob(jm);
       out.ranks[static_cast<size_t>(r)].bytesReceived += bytes.size();
       ++out.ranks[static_cast<size_t>(r)].messagesReceived;
-      t.send(r, kTagJob, bytes);
+      t.send(r, kTagJob, std::move(bytes));
     }
   }
   std::thread localWorker;
@@ -303,7 +324,9 @@ void dealFrames(Transport& t, const std::vector<int>& frames,
   size_t next = 0, done = 0;
   auto sendFrame = [&](int r) {
     if (next >= frames.size()) return;
-    t.send(r, kTagFrame, encodeFrame(prepare(frames[next++])));
+    FrameMessage f = prepare(frames[next++]);
+    f.texels = texelsFor(t, r, sceneAssets(*f.scene));
+    t.send(r, kTagFrame, encodeFrame(f));
     ++outstanding[static_cast<size_t>(r)];
     lastHeard[static_cast<size_t>(r)] = Clock::now();
   };
@@ -348,6 +371,11 @@ ClusterRenderer::ClusterRenderer(Transport& t, std::unique_ptr<Renderer> local,
       local_(std::move(local)),
       options_(options),
       name_(std::string("mpi+") + local_->name()) {}
+
+std::optional<std::string> ClusterRenderer::refuses(const RenderJob& job,
+                                                    const FilmRegion& film) const {
+  return clusterRefuses(*local_, job, film);
+}
 
 RenderStats ClusterRenderer::render(const RenderJob& job, FilmRegion& film,
                                     const RenderControl& control) {

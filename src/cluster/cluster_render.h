@@ -80,6 +80,8 @@ class ClusterRenderer : public Renderer {
   ClusterRenderer(Transport& t, std::unique_ptr<Renderer> local, ClusterOptions options = {});
   const char* name() const override { return name_.c_str(); }
   int threads() const override { return t_.size(); }
+  // The local renderer's limits and the protocol's.
+  std::optional<std::string> refuses(const RenderJob& job, const FilmRegion& film) const override;
   RenderStats render(const RenderJob& job, FilmRegion& film,
                      const RenderControl& control = {}) override;
   // The last job's per-rank figures.

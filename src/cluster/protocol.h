@@ -14,9 +14,11 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "assets/texture_store.h"
 #include "engine/film.h"
 #include "engine/job.h"
 #include "render/counters.h"
@@ -38,13 +40,19 @@ enum Tag : int {
 constexpr double kHeartbeatSeconds = 1.0;
 
 // A job as the workers need it: its compiled scene (the plain bytes every backend reads), the
-// samples to render and the tile size a worker splits each task into for its threads.
+// samples to render and the tile size a worker splits each task into for its threads, and the
+// texels of the scene's assets that the receiving rank does not have yet (rank 0 sends each asset
+// to a rank once, assets/texture_store.h; a worker keeps them by content id for the later jobs).
+// Decoding keeps the texels and binds the scene to this rank's copies (engine/assets.h): an
+// asset neither sent nor kept is an error.
 struct JobMessage {
   int32_t job = 0;
   SampleRange samples;
   int32_t tileSize = 16;
   bool auxiliary = true;  // results carry the whole film (see above; false: for a PNG)
+  bool passes = false;    // results carry the pass film (render.passes)
   std::shared_ptr<const CompiledScene> scene;
+  std::vector<std::shared_ptr<const assets::Texels>> texels;
 };
 
 struct TaskMessage {
@@ -70,6 +78,13 @@ struct ResultMessage {
   FilmRegion film;  // the task's rectangle
 };
 
+// The most one message carries (MPI counts bytes in an int).
+constexpr uint64_t kMaxMessageBytes = 0x7fffffff;
+
+// What the protocol cannot send of a job's scene (its assets too large for one message), or
+// nothing.
+std::optional<std::string> protocolRefuses(const CompiledScene& scene);
+
 std::vector<uint8_t> encodeJob(const JobMessage& j);
 // Throws ClusterError when the bytes are not a job (a rank of another build sends another size).
 JobMessage decodeJob(const std::vector<uint8_t>& bytes);
@@ -79,6 +94,7 @@ struct FrameMessage {
   int32_t frame = 0;
   double time = 0.0;
   std::shared_ptr<const CompiledScene> scene;
+  std::vector<std::shared_ptr<const assets::Texels>> texels;  // as JobMessage's
 };
 // What the rank says when the frame is written: free text (its statistics line) and the count of
 // non-finite samples.
@@ -97,7 +113,8 @@ std::vector<uint8_t> encodeTask(const TaskMessage& t);
 // Throws ClusterError when the bytes are not a task.
 TaskMessage decodeTask(const std::vector<uint8_t>& bytes);
 
-// auxiliary: false leaves the auxiliary fields out (they decode as an empty pixel's).
+// auxiliary: false leaves the auxiliary fields out (they decode as an empty pixel's). A film with
+// passes carries its pass film too, packed the same way.
 std::vector<uint8_t> encodeResult(const ResultMessage& r, bool auxiliary = true);
 // The head of a result for an image of imageWidth x imageHeight; throws ClusterError when the
 // bytes are not a result (every column's size is checked), or its rectangle is not inside the

@@ -7,7 +7,9 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -43,6 +45,17 @@ class Transport {
 
   // Traffic of this rank, for the statistics.
   std::atomic<uint64_t> bytesSent{0}, messagesSent{0}, bytesReceived{0}, messagesReceived{0};
+
+  // Whether asset `id` still has to go to rank `to` (true once per pair): rank 0 sends a scene's
+  // texels to each rank once, with the first job or frame that needs them.
+  bool firstSend(int to, uint64_t id) {
+    std::lock_guard<std::mutex> lock(assetsMutex_);
+    return assetsSent_.insert({to, id}).second;
+  }
+
+ private:
+  std::mutex assetsMutex_;
+  std::set<std::pair<int, uint64_t>> assetsSent_;
 };
 
 // `size` ranks in one process (threads), connected to each other.

@@ -14,6 +14,16 @@ class FinishedRender final : public PendingRender {
 
 }  // namespace
 
+std::optional<std::string> Renderer::refuses(const RenderJob&, const FilmRegion&) const {
+  return std::nullopt;
+}
+
+void checkJob(const Renderer& renderer, const RenderJob& job, const FilmRegion& film) {
+  validateJob(job, film);
+  if (std::optional<std::string> why = renderer.refuses(job, film))
+    throw UnsupportedJob(std::string(renderer.name()) + ": " + *why);
+}
+
 std::unique_ptr<PendingRender> Renderer::submit(const RenderJob& job, FilmRegion& film,
                                                 const RenderControl& control) {
   return std::make_unique<FinishedRender>(render(job, film, control));

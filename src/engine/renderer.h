@@ -7,6 +7,9 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
 
 #include "engine/film.h"
 #include "engine/job.h"
@@ -36,6 +39,11 @@ class Renderer {
   virtual const char* name() const = 0;
   // The workers it renders with.
   virtual int threads() const = 0;
+  // Why this renderer cannot render `job` into `film`, as a sentence for the user (what to do
+  // instead included), or nothing. The one place where a backend states a limit of its own: every
+  // renderer's render() asks it through checkJob(), and drivers only format the answer.
+  virtual std::optional<std::string> refuses(const RenderJob& job, const FilmRegion& film) const;
+
   // Renders the job (its tasks, or its region decomposed, see planTasks) and adds the samples to
   // `film`, which must hold the job's region.
   virtual RenderStats render(const RenderJob& job, FilmRegion& film,
@@ -50,5 +58,15 @@ class Renderer {
   virtual std::unique_ptr<PendingRender> submit(const RenderJob& job, FilmRegion& film,
                                                 const RenderControl& control = {});
 };
+
+// A job that the renderer cannot render (Renderer::refuses): "<backend>: <reason>".
+class UnsupportedJob : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// validateJob(job, film), then the renderer's refuses(): throws UnsupportedJob with its reason.
+// Every renderer calls it before any work.
+void checkJob(const Renderer& renderer, const RenderJob& job, const FilmRegion& film);
 
 }  // namespace rm

@@ -57,8 +57,12 @@ struct Environment {
   float glowSteps, glowRadius;
   // Image-based lighting (render/environment.h): an equirectangular map of the light from every
   // direction, seen by escaping rays and reflections, its irradiance lighting diffuse surfaces as
-  // ambient light. mapTexels: null without a map; otherwise linear RGB texels in host memory
-  // (io/environment_map.h keeps them), which only the CPU renderers read.
+  // ambient light. mapAsset: the map's texels by content id in the asset store
+  // (assets/texture_store.h; 0: no map), the same on every rank and device. mapTexels: where the
+  // kernel reads them, bound by whoever runs it (engine/assets.h: the compiler binds the host's
+  // copy; a GPU binds its uploaded copy, a cluster worker the copy it received); null without a
+  // map.
+  uint64_t mapAsset;
   const float* mapTexels;
   int32_t mapWidth, mapHeight;
   float mapIntensity;

@@ -244,10 +244,13 @@ std::unique_ptr<CompiledScene> compileScene(const Scene& scene) {
 
   frame->settings = scene.settings;
   frame->env = scene.env;
+  frame->env.mapAsset = 0;
   frame->env.mapTexels = nullptr;
   if (scene.environmentMap) {
-    const io::EnvironmentMap& map = *scene.environmentMap;
-    frame->env.mapTexels = map.rgb.data();
+    // By content id, bound to this process's copy (renderers elsewhere bind their own).
+    const assets::EnvironmentMap& map = *scene.environmentMap;
+    frame->env.mapAsset = map.texels->id;
+    frame->env.mapTexels = map.rgb();
     frame->env.mapWidth = map.width;
     frame->env.mapHeight = map.height;
     std::memcpy(frame->env.mapIrradiance, map.irradiance, sizeof map.irradiance);

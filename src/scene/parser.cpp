@@ -80,6 +80,7 @@ Environment defaultEnvironment() {
   e.glowCore = Vec3f(1.0f, 0.85f, 0.6f);
   e.glowSteps = 64.0f;
   e.glowRadius = 0.01f;
+  e.mapAsset = 0;
   e.mapTexels = nullptr;
   e.mapIntensity = 1.0f;
   e.mapRotationCos = 1.0f;
@@ -574,8 +575,8 @@ class SceneParser {
     if (path.is_relative() && std::filesystem::is_regular_file(r_.file(), ec))
       path = std::filesystem::path(r_.file()).parent_path() / path;
     try {
-      s.environmentMap = io::loadEnvironmentMap(path.string());
-    } catch (const io::EnvironmentMapError& e) {
+      s.environmentMap = assets::loadEnvironmentMap(path.string());
+    } catch (const assets::EnvironmentMapError& e) {
       r_.fail(fileNode, std::string("environment.map: ") + e.what());
     }
   }

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "anim/animation.h"
-#include "io/environment_map.h"
+#include "assets/environment_map.h"
 #include "render/compiled_scene.h"
 
 namespace rm {
@@ -66,8 +66,8 @@ struct Scene {
   CameraSpec camera;
   std::vector<Light> lights;
   Environment env{};
-  // environment.map: the map env.mapTexels points at once compiled (kept by the loader's cache).
-  std::shared_ptr<const io::EnvironmentMap> environmentMap;
+  // environment.map: the map whose texels env.mapAsset names once compiled.
+  std::shared_ptr<const assets::EnvironmentMap> environmentMap;
   float fogSun = 0.0f;  // environment.fog.sun: the first directional light's share in the fog
   std::vector<Material> materials;  // materials[0] is the default material
   SceneNode root;

@@ -43,7 +43,7 @@ CpuRenderer::CpuRenderer(CpuMode mode, int threads)
 
 RenderStats CpuRenderer::render(const RenderJob& job, FilmRegion& film,
                                 const RenderControl& control) {
-  validateJob(job, film);
+  checkJob(*this, job, film);
   const CompiledScene& scene = *job.scene;
   const SampleRange samples = jobSamples(job);
   RenderStats stats;

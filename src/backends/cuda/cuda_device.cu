@@ -43,8 +43,7 @@ __device__ inline unsigned long long globalTimer() {
 struct KernelJob {
   const WorkItem* items;
   int itemCount;
-  FilmPixel* film;
-  int rx0, ry0, pitch;
+  ItemFilm out;                  // the device film (and pass film) of the job's region
   unsigned long long* counters;  // per task: the RayCounters fields, kCounterFields each
   unsigned long long* first;     // per task: the first item's start (globaltimer, ns)
   unsigned long long* last;      // per task: the last item's end
@@ -72,8 +71,7 @@ __device__ inline void runItem(const KernelJob& j, int index, int lane) {
   float start = 0.0f;
   if (lane < 2) start = itemConeStart(scene, it, lane, c.primaryEvals);
   start = __shfl_sync(kFullMask, start, itemConeOf(lane));
-  renderItemLane(scene, it, lane, start, j.sampleBegin, j.sampleEnd, j.film, j.rx0, j.ry0, j.pitch,
-                 c);
+  renderItemLane(scene, it, lane, start, j.sampleBegin, j.sampleEnd, j.out, c);
   __syncwarp();
   const uint64_t* fields = reinterpret_cast<const uint64_t*>(&c);
   unsigned long long* out = j.counters + static_cast<size_t>(it.task) * kCounterFields;
@@ -233,6 +231,11 @@ struct Slot {
   int tasks = 0, streams = 0, items = 0;
   DeviceBuffer<FilmPixel> film;
   PinnedBuffer<FilmPixel> staging;
+  bool passes = false;  // the job keeps passes: passFilm and passStaging hold its region
+  DeviceBuffer<PassPixel> passFilm;
+  PinnedBuffer<PassPixel> passStaging;
+  DeviceBuffer<float> map;            // the environment map's texels on the device
+  uint64_t mapId = 0;                 // whose (0: none uploaded)
   PinnedBuffer<CompiledScene> scene;  // the upload's source, alive until the copy is done
   PinnedBuffer<WorkItem> hostItems;
   DeviceBuffer<WorkItem> items_;
@@ -308,8 +311,9 @@ class CudaRuntime final : public DeviceRuntime {
 
   const DeviceInfo& info() const override { return info_; }
 
-  void beginJob(int buffer, const CompiledScene& scene, const schedule::Rect& region,
-                const std::vector<WorkItem>& items, int tasks, int streams) override {
+  void beginJob(int buffer, const CompiledScene& scene, const SceneAssets& assets, bool passes,
+                const schedule::Rect& region, const std::vector<WorkItem>& items, int tasks,
+                int streams) override {
     Slot& s = slot(buffer);
     if (s.active)
       throw std::logic_error("CUDA: buffer " + std::to_string(buffer) +
@@ -321,6 +325,22 @@ class CudaRuntime final : public DeviceRuntime {
     const size_t t = static_cast<size_t>(std::max(tasks, 1));
     s.film.reserve(pixels, "the device film");
     s.staging.reserve(pixels, "the host film");
+    s.passes = passes;
+    if (passes) {
+      s.passFilm.reserve(pixels, "the device pass film");
+      s.passStaging.reserve(pixels, "the host pass film");
+    }
+    // The environment map, once per slot and map: the slot's previous job is finished, so its
+    // copy is free to replace.
+    if (assets.environment && s.mapId != assets.environment->id) {
+      const std::vector<float>& texels = assets.environment->values;
+      s.mapId = 0;
+      s.map.reserve(texels.size(), "the environment map");
+      check(cudaMemcpy(s.map.get(), texels.data(), texels.size() * sizeof(float),
+                       cudaMemcpyHostToDevice),
+            "cudaMemcpy (the environment map, " + megabytes(texels.size() * sizeof(float)) + ")");
+      s.mapId = assets.environment->id;
+    }
     s.hostItems.reserve(n, "the work items (host)");
     s.items_.reserve(n, "the work items");
     s.counters.reserve(t * kCounterFields, "the counters");
@@ -347,6 +367,7 @@ class CudaRuntime final : public DeviceRuntime {
     // buffers, which the next job overwrites).
     cudaStream_t s0 = s.streamList[0]->get();
     std::memcpy(static_cast<void*>(s.scene.get()), &scene, sizeof(CompiledScene));
+    bindAssets(*s.scene.get(), assets.environment ? s.map.get() : nullptr);
     std::copy(items.begin(), items.end(), s.hostItems.get());
     try {
       upload(s, buffer, items.size(), t, streams);
@@ -358,10 +379,8 @@ class CudaRuntime final : public DeviceRuntime {
     KernelJob& k = s.kernel;
     k.items = s.items_.get();
     k.itemCount = s.items;
-    k.film = s.film.get();
-    k.rx0 = region.x0;
-    k.ry0 = region.y0;
-    k.pitch = region.width();
+    k.out = {s.film.get(), passes ? s.passFilm.get() : nullptr, region.x0, region.y0,
+             region.width()};
     k.counters = s.counters.get();
     k.first = s.first.get();
     k.last = s.last.get();
@@ -455,6 +474,13 @@ class CudaRuntime final : public DeviceRuntime {
                             static_cast<size_t>(rect.width()) * sizeof(FilmPixel),
                             static_cast<size_t>(rect.height()), cudaMemcpyDeviceToHost, st),
           "cudaMemcpy2DAsync (the film back to the host)");
+    if (s.passes) {
+      const size_t passPitch = static_cast<size_t>(s.region.width()) * sizeof(PassPixel);
+      check(cudaMemcpy2DAsync(s.passStaging.get() + offset, passPitch, s.passFilm.get() + offset,
+                              passPitch, static_cast<size_t>(rect.width()) * sizeof(PassPixel),
+                              static_cast<size_t>(rect.height()), cudaMemcpyDeviceToHost, st),
+            "cudaMemcpy2DAsync (the pass film back to the host)");
+    }
     markEnd(s, stream);
   }
 
@@ -532,6 +558,9 @@ class CudaRuntime final : public DeviceRuntime {
   }
 
   const FilmPixel* staging(int buffer) const override { return slots_[buffer].staging.get(); }
+  const PassPixel* passStaging(int buffer) const override {
+    return slots_[buffer].passes ? slots_[buffer].passStaging.get() : nullptr;
+  }
 
   void cancelJob(int buffer) override {
     std::atomic_ref<int>(*slot(buffer).cancel.get()).store(1, std::memory_order_relaxed);

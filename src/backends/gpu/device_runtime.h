@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "backends/gpu/work_item.h"
+#include "engine/assets.h"
 #include "engine/job.h"
 #include "render/counters.h"
 #include "schedule/decomposition.h"
@@ -57,11 +58,14 @@ class DeviceRuntime {
   virtual ~DeviceRuntime() = default;
   virtual const DeviceInfo& info() const = 0;
 
-  // Starts a job in buffer slot `buffer`: the scene goes to the device (constant memory), the
-  // device film and the host staging hold `region`, `items` go to the device, and `tasks` counter
-  // and timing slots are cleared. The slot's previous job must be finished. `streams`: how many
-  // streams the job's launches use (at least 1); all of them start after this call's uploads.
-  virtual void beginJob(int buffer, const CompiledScene& scene, const schedule::Rect& region,
+  // Starts a job in buffer slot `buffer`: the scene goes to the device (constant memory), bound
+  // to the device's copies of its assets (uploaded when the slot does not hold them yet), the
+  // device film and the host staging hold `region` (with `passes`, a pass film beside each),
+  // `items` go to the device, and `tasks` counter and timing slots are cleared. The slot's
+  // previous job must be finished. `streams`: how many streams the job's launches use (at least
+  // 1); all of them start after this call's uploads.
+  virtual void beginJob(int buffer, const CompiledScene& scene, const SceneAssets& assets,
+                        bool passes, const schedule::Rect& region,
                         const std::vector<WorkItem>& items, int tasks, int streams) = 0;
   // Enqueues on `stream` one warp per item of [first, first + count) for samples [begin, end),
   // writing their pixels to the device film. timedTask >= 0: device times bracket the launch and
@@ -82,6 +86,8 @@ class DeviceRuntime {
   virtual JobResult finishJob(int buffer) = 0;
   // The slot's host staging film: the region's pixels, row-major, valid where copied back.
   virtual const FilmPixel* staging(int buffer) const = 0;
+  // Its pass film, laid out the same (null when the job keeps no passes).
+  virtual const PassPixel* passStaging(int buffer) const = 0;
   // Stops a job early: launches not yet begun skip their items (the film is then incomplete).
   virtual void cancelJob(int buffer) = 0;
 };

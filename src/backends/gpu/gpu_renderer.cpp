@@ -157,15 +157,18 @@ class GpuRenderer::Pending final : public PendingRender {
     for (const schedule::Task& t : tasks_)
       for (int y = t.rect.y0; y < t.rect.y1; ++y) rows.push_back({t.rect.x0, t.rect.x1, y});
     const FilmPixel* staged = owner_.runtime_->staging(buffer_);
+    const PassPixel* stagedPasses = owner_.runtime_->passStaging(buffer_);
     const schedule::Rect& region = region_;  // the staging's layout (the film may be larger)
     constexpr int64_t kRowsPerItem = 16;
     const int64_t n = static_cast<int64_t>(rows.size());
     schedule::parallelFor((n + kRowsPerItem - 1) / kRowsPerItem, 0, [&](int64_t chunk) {
       for (int64_t i = chunk * kRowsPerItem; i < std::min(n, (chunk + 1) * kRowsPerItem); ++i) {
         const Segment& s = rows[static_cast<size_t>(i)];
-        for (int x = s.x0; x < s.x1; ++x)
-          mergePixel(film_.at(x, s.y),
-                     staged[filmIndex(x, s.y, region.x0, region.y0, region.width())]);
+        for (int x = s.x0; x < s.x1; ++x) {
+          const size_t at = filmIndex(x, s.y, region.x0, region.y0, region.width());
+          mergePixel(film_.at(x, s.y), staged[at]);
+          if (stagedPasses) mergePasses(film_.passAt(x, s.y), stagedPasses[at]);
+        }
       }
     });
   }
@@ -195,6 +198,21 @@ int GpuRenderer::threads() const {
   return options_.schedule == GpuSchedule::Streams ? options_.streams : 1;
 }
 
+std::optional<std::string> GpuRenderer::refuses(const RenderJob& job,
+                                                const FilmRegion& film) const {
+  const uint64_t memory = runtime_->info().memoryBytes;
+  if (memory == 0) return std::nullopt;  // not known (the emulation)
+  const SceneAssets assets = sceneAssets(*job.scene);
+  const uint64_t pixels = static_cast<uint64_t>(jobRegion(job).area());
+  const uint64_t need =
+      pixels * (sizeof(FilmPixel) + (film.hasPasses() ? sizeof(PassPixel) : 0)) +
+      (assets.environment ? assets.environment->values.size() * sizeof(float) : 0);
+  if (need <= memory) return std::nullopt;
+  return "this render needs " + std::to_string(need >> 20) + " MiB of device memory, and " +
+         runtime_->info().name + " has " + std::to_string(memory >> 20) +
+         " MiB; render a smaller image or region, or on the CPU";
+}
+
 RenderStats GpuRenderer::render(const RenderJob& job, FilmRegion& film,
                                 const RenderControl& control) {
   return submit(job, film, control)->wait();
@@ -202,13 +220,8 @@ RenderStats GpuRenderer::render(const RenderJob& job, FilmRegion& film,
 
 std::unique_ptr<PendingRender> GpuRenderer::submit(const RenderJob& job, FilmRegion& film,
                                                    const RenderControl& control) {
-  validateJob(job, film);
-  if (film.hasPasses())
-    throw std::invalid_argument(
-        "GPU renderer: render passes are kept by the CPU renderers only (yet)");
-  if (job.scene->env.mapTexels)
-    throw std::invalid_argument(
-        "GPU renderer: environment maps are rendered by the CPU renderers only (yet)");
+  checkJob(*this, job, film);
+  const SceneAssets assets = sceneAssets(*job.scene);
   int buffer = -1;
   for (int i = 0; i < DeviceRuntime::kBuffers && buffer < 0; ++i) {
     const int b = (nextBuffer_ + i) % DeviceRuntime::kBuffers;
@@ -269,7 +282,7 @@ std::unique_ptr<PendingRender> GpuRenderer::submit(const RenderJob& job, FilmReg
   DeviceRuntime& rt = *runtime_;
   const int streams =
       options_.schedule == GpuSchedule::Streams ? std::max(1, std::min(options_.streams, n)) : 1;
-  rt.beginJob(buffer, *job.scene, region, items, n, streams);
+  rt.beginJob(buffer, *job.scene, assets, film.hasPasses(), region, items, n, streams);
   busy_[buffer] = true;
   auto pending = std::make_unique<Pending>(*this, buffer, film, control, tasks, region,
                                            std::move(stats), start, true);

@@ -51,6 +51,8 @@ class GpuRenderer final : public Renderer {
   const DeviceInfo& device() const { return runtime_->info(); }
   const GpuOptions& options() const { return options_; }
 
+  // The device's memory: the job's film (and pass film) and assets must fit.
+  std::optional<std::string> refuses(const RenderJob& job, const FilmRegion& film) const override;
   RenderStats render(const RenderJob& job, FilmRegion& film,
                      const RenderControl& control = {}) override;
   int maxInFlight() const override { return DeviceRuntime::kBuffers; }

@@ -23,6 +23,10 @@ struct Slot {
   std::unique_ptr<CompiledScene> scene = std::make_unique<CompiledScene>();
   schedule::Rect region{0, 0, 0, 0};
   std::vector<FilmPixel> film, staging;
+  std::vector<PassPixel> passFilm, passStaging;  // empty: the job keeps no passes
+  // The slot's "device" copy of the environment map's texels, and whose they are.
+  std::vector<float> mapTexels;
+  uint64_t mapId = 0;
   std::vector<WorkItem> items;
   std::vector<TaskTiming> tasks;
   std::mutex tasksMutex;  // tasks, from the launch threads
@@ -65,8 +69,9 @@ class HostRuntime final : public DeviceRuntime {
 
   const DeviceInfo& info() const override { return info_; }
 
-  void beginJob(int buffer, const CompiledScene& scene, const schedule::Rect& region,
-                const std::vector<WorkItem>& items, int tasks, int streams) override {
+  void beginJob(int buffer, const CompiledScene& scene, const SceneAssets& assets, bool passes,
+                const schedule::Rect& region, const std::vector<WorkItem>& items, int tasks,
+                int streams) override {
     Slot& s = slot(buffer);
     {
       std::lock_guard lock(mutex_);
@@ -80,10 +85,18 @@ class HostRuntime final : public DeviceRuntime {
     // The uploads: what the caller passed is copied before the call returns, as CUDA's copies
     // from pageable memory are.
     *s.scene = scene;
+    // The map goes to the slot's memory once, and the scene reads it there, as on a device.
+    if (assets.environment && s.mapId != assets.environment->id) {
+      s.mapTexels = assets.environment->values;
+      s.mapId = assets.environment->id;
+    }
+    bindAssets(*s.scene, assets.environment ? s.mapTexels.data() : nullptr);
     s.region = region;
     const size_t pixels = static_cast<size_t>(region.area());
     s.film.assign(pixels, emptyFilmPixel());
     s.staging.assign(pixels, emptyFilmPixel());
+    s.passFilm.assign(passes ? pixels : 0, emptyPassPixel());
+    s.passStaging.assign(passes ? pixels : 0, emptyPassPixel());
     s.items = items;
     s.tasks.assign(static_cast<size_t>(tasks), TaskTiming{});
     s.itemsDone = 0;
@@ -149,6 +162,9 @@ class HostRuntime final : public DeviceRuntime {
         const size_t i = filmIndex(rect.x0, y, s.region.x0, s.region.y0, pitch);
         std::copy_n(s.film.begin() + static_cast<ptrdiff_t>(i), rect.width(),
                     s.staging.begin() + static_cast<ptrdiff_t>(i));
+        if (!s.passFilm.empty())
+          std::copy_n(s.passFilm.begin() + static_cast<ptrdiff_t>(i), rect.width(),
+                      s.passStaging.begin() + static_cast<ptrdiff_t>(i));
       }
     });
   }
@@ -179,6 +195,10 @@ class HostRuntime final : public DeviceRuntime {
   }
 
   const FilmPixel* staging(int buffer) const override { return slots_[buffer].staging.data(); }
+  const PassPixel* passStaging(int buffer) const override {
+    const Slot& s = slots_[buffer];
+    return s.passStaging.empty() ? nullptr : s.passStaging.data();
+  }
 
   void cancelJob(int buffer) override { slot(buffer).cancel = true; }
 
@@ -196,9 +216,11 @@ class HostRuntime final : public DeviceRuntime {
     RayCounters c{};
     const float starts[2] = {itemConeStart(*s.scene, it, 0, c.primaryEvals),
                              itemConeStart(*s.scene, it, 1, c.primaryEvals)};
+    const ItemFilm out{s.film.data(), s.passFilm.empty() ? nullptr : s.passFilm.data(), s.region.x0,
+                       s.region.y0, s.region.width()};
     for (int lane = 0; lane < kItemLanes; ++lane)
-      renderItemLane(*s.scene, it, lane, starts[itemConeOf(lane)], samples.begin, samples.end,
-                     s.film.data(), s.region.x0, s.region.y0, s.region.width(), c);
+      renderItemLane(*s.scene, it, lane, starts[itemConeOf(lane)], samples.begin, samples.end, out,
+                     c);
     if (options_.itemDelaySeconds > 0.0)
       std::this_thread::sleep_for(std::chrono::duration<double>(options_.itemDelaySeconds));
     s.itemsDone.fetch_add(1, std::memory_order_relaxed);

@@ -52,16 +52,30 @@ RM_HD inline size_t filmIndex(int x, int y, int rx0, int ry0, int pitch) {
   return static_cast<size_t>(y - ry0) * static_cast<size_t>(pitch) + static_cast<size_t>(x - rx0);
 }
 
+// Where a lane writes: the film of the job's region (and its pass film, or null), row pitch.
+struct ItemFilm {
+  FilmPixel* film;
+  PassPixel* passes;
+  int rx0, ry0, pitch;
+};
+
 // One lane's work once the cone starts are known: its pixel's samples [begin, end), written (not
-// added) to its place in `film`.
+// added) to its place in the film (and the pass film, where there is one).
 RM_HD inline void renderItemLane(const CompiledScene& scene, const WorkItem& it, int lane,
-                                 float start, int begin, int end, FilmPixel* film, int rx0, int ry0,
-                                 int pitch, RayCounters& counters) {
+                                 float start, int begin, int end, const ItemFilm& out,
+                                 RayCounters& counters) {
   int x, y;
   if (!itemPixel(it, lane, x, y)) return;
+  const size_t at = filmIndex(x, y, out.rx0, out.ry0, out.pitch);
   FilmPixel px = emptyFilmPixel();
-  renderPixelFrom(scene, x, y, begin, end, start, px, counters);
-  film[filmIndex(x, y, rx0, ry0, pitch)] = px;
+  if (out.passes) {
+    PassPixel pp = emptyPassPixel();
+    renderPixelFrom(scene, x, y, begin, end, start, px, counters, &pp);
+    out.passes[at] = pp;
+  } else {
+    renderPixelFrom(scene, x, y, begin, end, start, px, counters);
+  }
+  out.film[at] = px;
 }
 
 }  // namespace rm::gpu

@@ -37,15 +37,15 @@ HybridRenderer::HybridRenderer(std::unique_ptr<Renderer> cpu, std::unique_ptr<Re
     throw std::invalid_argument("hybrid renderer: needs a CPU and a GPU renderer");
 }
 
+std::optional<std::string> HybridRenderer::refuses(const RenderJob& job,
+                                                   const FilmRegion& film) const {
+  if (std::optional<std::string> why = cpu_->refuses(job, film)) return why;
+  return gpu_->refuses(job, film);
+}
+
 RenderStats HybridRenderer::render(const RenderJob& job, FilmRegion& film,
                                    const RenderControl& control) {
-  validateJob(job, film);
-  if (film.hasPasses())
-    throw std::invalid_argument(
-        "hybrid renderer: render passes are kept by the CPU renderers only (yet)");
-  if (job.scene->env.mapTexels)
-    throw std::invalid_argument(
-        "hybrid renderer: environment maps are rendered by the CPU renderers only (yet)");
+  checkJob(*this, job, film);
   RenderStats stats;
   stats.backend = name();
   stats.threads = threads();

@@ -19,6 +19,8 @@ class HybridRenderer final : public Renderer {
   const char* name() const override { return "hybrid"; }
   // The CPU's threads and the GPU (the last worker in task records).
   int threads() const override { return cpu_->threads() + 1; }
+  // Both sides' limits.
+  std::optional<std::string> refuses(const RenderJob& job, const FilmRegion& film) const override;
   RenderStats render(const RenderJob& job, FilmRegion& film,
                      const RenderControl& control = {}) override;
 

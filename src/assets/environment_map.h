@@ -1,8 +1,8 @@
 // Environment maps for image-based lighting: equirectangular images of the light arriving from
 // every direction, read from OpenEXR (.exr) or Radiance (.hdr) files. A file is read once per
 // process (scenes compiled for every frame of an animation, or by Python, share it; a file changed
-// on disk is read again). Every map is kept for the life of the process: a compiled scene points
-// at its texels (render/environment.h), and may outlive the scene it was compiled from.
+// on disk is read again). The texels go to the asset store (texture_store.h), where a compiled
+// scene finds them by their content id, on any rank and any device.
 #pragma once
 
 #include <memory>
@@ -10,13 +10,16 @@
 #include <string>
 #include <vector>
 
-namespace rm::io {
+#include "assets/texture_store.h"
+
+namespace rm::assets {
 
 struct EnvironmentMap {
   int width = 0, height = 0;
-  // Linear RGB, interleaved; rows from the zenith (top) to the nadir, columns by azimuth
-  // (render/environment.h, mapDirection, gives the layout).
-  std::vector<float> rgb;
+  // Linear RGB, interleaved (3 channels); rows from the zenith (top) to the nadir, columns by
+  // azimuth (render/environment.h, mapDirection, gives the layout). Kept in the asset store.
+  std::shared_ptr<const Texels> texels;
+  const float* rgb() const { return texels->values.data(); }
   // The map's irradiance / pi as 9 spherical-harmonic coefficients per channel (projectIrradiance).
   float irradiance[9][3] = {};
 };
@@ -36,4 +39,4 @@ std::shared_ptr<const EnvironmentMap> makeEnvironmentMap(int width, int height,
 // The largest map accepted (a 2:1 image; the texel lookup indexes rows and columns in floats).
 inline constexpr int kMaxEnvironmentWidth = 8192;
 
-}  // namespace rm::io
+}  // namespace rm::assets

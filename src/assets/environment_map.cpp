@@ -1,4 +1,4 @@
-#include "io/environment_map.h"
+#include "assets/environment_map.h"
 
 #include <ImfArray.h>
 #include <ImfRgbaFile.h>
@@ -11,11 +11,16 @@
 #include <map>
 #include <mutex>
 
-#include "io/file_names.h"
 #include "render/environment.h"
 
-namespace rm::io {
+namespace rm::assets {
 namespace {
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
 
 std::vector<float> readExrRgb(const std::string& path, int& w, int& h) {
   try {
@@ -84,14 +89,8 @@ std::shared_ptr<const EnvironmentMap> makeEnvironmentMap(int width, int height,
   auto map = std::make_shared<EnvironmentMap>();
   map->width = width;
   map->height = height;
-  map->rgb = std::move(rgb);
-  projectIrradiance(map->rgb.data(), width, height, map->irradiance);
-  // Compiled scenes point at the texels and may outlive every Scene that holds the map: maps are
-  // kept for the life of the process.
-  static std::mutex mutex;
-  static std::vector<std::shared_ptr<const EnvironmentMap>> kept;
-  std::lock_guard<std::mutex> lock(mutex);
-  kept.push_back(map);
+  map->texels = keepTexels(width, height, 3, std::move(rgb));
+  projectIrradiance(map->rgb(), width, height, map->irradiance);
   return map;
 }
 
@@ -126,4 +125,4 @@ std::shared_ptr<const EnvironmentMap> loadEnvironmentMap(const std::string& path
   }
 }
 
-}  // namespace rm::io
+}  // namespace rm::assets
