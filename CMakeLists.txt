@@ -232,6 +232,7 @@ target_link_libraries(raymarch_io PUBLIC raymarch_engine PRIVATE PNG::PNG OpenEX
 
 add_executable(raymarch
   src/cli/contact_sheet.cpp
+  src/cli/frame_selection.cpp
   src/cli/info_command.cpp
   src/cli/main.cpp
   src/cli/outputs.cpp
@@ -254,7 +255,7 @@ install(TARGETS raymarch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples FILES_MATCHING PATTERN "*.yaml"
-        PATTERN "*.hdr")
+        PATTERN "*.hdr" PATTERN "*.sbatch")
 
 # The Python module: one more driver of the engine (src/python/module.cpp), installed into the
 # wheel's raymarch/ beside the pure-Python package (python/raymarch/).

@@ -190,6 +190,65 @@ TEST(FrameSpecs, RejectBadRangesWithClearMessages) {
   EXPECT_NE(message("", 10).find("expected frames"), std::string::npos);
 }
 
+TEST(FrameChunks, ChunkIOfKIsFramesIKToIKPlusKClippedToTheAnimation) {
+  EXPECT_TRUE(isChunkSpec("chunk:8"));
+  EXPECT_TRUE(isChunkSpec("chunk:"));
+  EXPECT_FALSE(isChunkSpec("all"));
+  EXPECT_FALSE(isChunkSpec("0-9,chunk:2"));
+  EXPECT_EQ(parseChunkSize("chunk:8"), 8);
+  EXPECT_EQ(parseChunkSize("chunk:1"), 1);
+  EXPECT_EQ(chunkFrames(0, 4, 10), (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(chunkFrames(1, 4, 10), (std::vector<int>{4, 5, 6, 7}));
+  EXPECT_EQ(chunkFrames(2, 4, 10), (std::vector<int>{8, 9}));    // the last chunk is short
+  EXPECT_TRUE(chunkFrames(3, 4, 10).empty());                    // past the end: nothing
+  EXPECT_TRUE(chunkFrames(1000000000, 1000000000, 96).empty());  // no overflow
+  EXPECT_EQ(chunkFrames(0, 1000, 3), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(chunkCount(4, 10), 3);
+  EXPECT_EQ(chunkCount(5, 10), 2);
+  EXPECT_EQ(chunkCount(8, 96), 12);
+  EXPECT_EQ(chunkCount(1000, 3), 1);
+  EXPECT_EQ(chunkCount(2147483647, 2147483647), 1);
+  // Every frame is in exactly one chunk, in order.
+  std::vector<int> all;
+  for (int i = 0; i < chunkCount(7, 50); ++i)
+    for (int f : chunkFrames(i, 7, 50)) all.push_back(f);
+  EXPECT_EQ(all, parseFrameSpec("all", 50));
+}
+
+TEST(FrameChunks, IndicesComeFromTheOptionOrTheSlurmArrayTaskAndBadOnesAreNamed) {
+  auto message = [](auto f) {
+    try {
+      f();
+    } catch (const FrameSpecError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(parseChunkIndex("0"), 0);
+  EXPECT_EQ(parseChunkIndex("17"), 17);
+  for (const char* bad : {"", "-1", "+1", "1.5", "abc", " 3", "3 ", "99999999999"})
+    EXPECT_FALSE(parseChunkIndex(bad).has_value()) << bad;
+  EXPECT_EQ(chunkIndexFromOption("3"), 3);
+  EXPECT_EQ(chunkIndexFromSlurm("chunk:8", "5"), 5);
+  for (const char* bad : {"chunk:abc", "chunk:", "chunk:0", "chunk:-2", "chunk:1.5", "chunk:+3"})
+    EXPECT_EQ(message([&] { parseChunkSize(bad); }),
+              std::string("--frames ") + bad +
+                  ": expected chunk:K, K the number of frames of a chunk (a whole number from 1), "
+                  "e.g. chunk:10");
+  EXPECT_EQ(message([] { chunkIndexFromOption("x"); }),
+            "--chunk x: expected a chunk number, a whole number from 0 (chunk 0 is the first "
+            "frames)");
+  EXPECT_EQ(message([] { chunkIndexFromSlurm("chunk:8", nullptr); }),
+            "--frames chunk:8: SLURM_ARRAY_TASK_ID is not set; it names the chunk in a task of a "
+            "Slurm job array (sbatch --array=0-N); elsewhere give the chunk with --chunk I");
+  EXPECT_EQ(message([] { chunkIndexFromSlurm("chunk:8", "abc"); }),
+            "--frames chunk:8: SLURM_ARRAY_TASK_ID is 'abc', not a chunk number (a whole number "
+            "from 0)");
+  EXPECT_EQ(message([] { chunkIndexFromSlurm("chunk:8", ""); }),
+            "--frames chunk:8: SLURM_ARRAY_TASK_ID is '', not a chunk number (a whole number "
+            "from 0)");
+}
+
 TEST(FramePatterns, FormatFrameNumbersAndRejectOtherConversions) {
   EXPECT_EQ(framePath("frames/bulb_%04d.png", 7), "frames/bulb_0007.png");
   EXPECT_EQ(framePath("f%d.png", 123), "f123.png");

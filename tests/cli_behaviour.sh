@@ -417,6 +417,116 @@ assert (w,h)==(4*48+5*4,4*48+5*4),(w,h)" || fail "contact sheet size"
     no_temporaries .
   fi
   ;;
+progress_plain)
+  # --progress plain: "Progress: N%" lines, N growing, the last 100; on stdout, or on stderr when
+  # stdout carries the image (-o -) or the statistics (--stats-json -).
+  plain() {  # plain FILE [at least]: FILE's lines are Progress: N%, N increasing, ending at 100
+    python3 - "$1" "${2:-1}" <<'EOF2' || fail "--progress plain lines: $(cat "$1")"
+import re, sys
+lines = open(sys.argv[1]).read().splitlines()
+ns = [int(re.fullmatch(r"Progress: ([0-9]+)%", l).group(1)) for l in lines]
+assert len(ns) >= int(sys.argv[2]) and ns[-1] == 100, ns
+assert all(a < b for a, b in zip(ns, ns[1:])), ns
+EOF2
+  }
+  # A still: one thread reports after each of its 169 tiles, so there are many lines.
+  "$R" render "$SCENE" --width 208 --height 208 --spp 1 --threads 1 -o p.png --progress plain \
+    >out.txt 2>err.txt || fail "render --progress plain: $(cat err.txt)"
+  plain out.txt 10
+  grep -q "^wrote p.png$" err.txt || fail "the other messages left stderr: $(cat err.txt)"
+  grep -q Progress err.txt && fail "progress lines on stderr: $(cat err.txt)"
+  # The image on stdout: the lines go to stderr, the PNG is intact.
+  "$R" render "$SCENE" "${TINY[@]}" -o - --progress plain >img.png 2>err.txt || fail "-o -: $(cat err.txt)"
+  [ "$(head -c 8 img.png | od -An -tx1 | tr -d ' ')" = 89504e470d0a1a0a ] || fail "-o - with --progress plain: stdout is not a PNG"
+  plain err.txt
+  "$R" render "$SCENE" "${TINY[@]}" -o s.png --progress plain --stats-json - >stats.json 2>err.txt ||
+    fail "--stats-json -: $(cat err.txt)"
+  python3 -c "import json; json.load(open('stats.json'))" || fail "--stats-json - with --progress plain is not JSON"
+  plain err.txt
+  # A sequence: the percentage of the whole sequence; rounds of a path-traced still.
+  "$R" render "$SRC/examples/mandelbulb_orbit.yaml" --frames 0-3 --width 32 --spp 1 --threads 1 \
+    -o f_%d.png --progress plain >seq.txt 2>err.txt || fail "sequence: $(cat err.txt)"
+  plain seq.txt 4
+  [ "$(grep -c '^wrote f_' err.txt)" = 4 ] || fail "sequence messages: $(cat err.txt)"
+  "$R" render "$SRC/examples/path_traced.yaml" --width 40 --height 30 --spp 8 --threads 1 \
+    -o pt.png --progress plain >pt.txt 2>err.txt || fail "path traced: $(cat err.txt)"
+  plain pt.txt 4
+  # The program never reads standard input (but for the scene '-'): with one that stays open and
+  # silent, renders finish.
+  exec 3< <(sleep 30)
+  sleeper=$!
+  timeout 20 "$R" render "$SCENE" "${TINY[@]}" -o quiet.png --progress plain <&3 >/dev/null ||
+    fail "a still with an open, silent standard input did not finish"
+  timeout 20 "$R" render "$SRC/examples/mandelbulb_orbit.yaml" --frames 0-1 "${TINY[@]}" \
+    -o g_%d.png --progress plain <&3 >/dev/null || fail "a sequence with an open, silent standard input did not finish"
+  kill $sleeper 2>/dev/null
+  exec 3<&-
+  expect 2 "progress" "$R" render "$SCENE" "${TINY[@]}" -o x.png --progress percent
+  ;;
+slurm_array)
+  # examples/slurm/render-array.sbatch run as Slurm runs an array task (bash, with
+  # SLURM_ARRAY_TASK_ID and SLURM_CPUS_PER_TASK set) at a tiny size: each task writes exactly its
+  # chunk's frames. docs/cluster.md shows the same script.
+  unset SLURM_ARRAY_TASK_ID SLURM_ARRAY_TASK_MIN
+  SB=$SRC/examples/slurm/render-array.sbatch
+  O=$SRC/examples/mandelbulb_orbit.yaml
+  K=$(grep -o -- '--frames chunk:[0-9]*' "$SB" | cut -d: -f2)
+  LAST=$(sed -n 's/^#SBATCH --array=0-\([0-9]*\)$/\1/p' "$SB")
+  F=$(sed -n 's/^  frames: \([0-9]*\)$/\1/p' "$O")
+  [ -n "$K" ] && [ -n "$LAST" ] && [ -n "$F" ] ||
+    fail "cannot read chunk:K and --array=0-N from the script, or the scene's frames ($K, $LAST, $F)"
+  # The array covers the animation, and its last task has frames to render.
+  [ $((LAST * K)) -lt "$F" ] && [ $(((LAST + 1) * K)) -ge "$F" ] ||
+    fail "--array=0-$LAST with chunk:$K does not fit the animation's $F frames"
+  while IFS= read -r line; do
+    [ -z "$line" ] || grep -qxF -- "$line" "$SRC/docs/cluster.md" ||
+      fail "docs/cluster.md lacks this line of the script: $line"
+  done <"$SB"
+  task() {  # task ID [VAR=VALUE ...]: the script as array task ID, its output in task-ID.log
+    local id=$1
+    shift
+    env SLURM_ARRAY_TASK_ID="$id" SLURM_CPUS_PER_TASK=1 RAYMARCH="$R" SCENE="$O" "$@" \
+      bash "$SB" --width 16 --spp 1 >"task-$id.log" 2>&1
+  }
+  names() { for f in "$@"; do printf 'orbit_%04d.png\n' "$f"; done; }
+  task 1 || fail "task 1: $(cat task-1.log)"
+  [ "$(ls frames)" = "$(names $(seq "$K" $((2 * K - 1))))" ] || fail "task 1 wrote: $(ls frames)"
+  grep -q "^raymarch: --frames chunk:$K: chunk 1 of chunks 0-$LAST (SLURM_ARRAY_TASK_ID 1): frames $K-$((2 * K - 1))$" task-1.log ||
+    fail "task 1 does not say its chunk: $(cat task-1.log)"
+  [ "$(grep '^Progress: ' task-1.log | tail -1)" = "Progress: 100%" ] || fail "task 1's progress: $(cat task-1.log)"
+  task "$LAST" || fail "task $LAST: $(cat task-$LAST.log)"
+  [ "$(ls frames)" = "$(names $(seq "$K" $((2 * K - 1))) $(seq $((LAST * K)) $((F - 1))))" ] ||
+    fail "after tasks 1 and $LAST: $(ls frames)"
+  # A task past the end renders nothing, says so, and succeeds.
+  task $((LAST + 1)) || fail "task $((LAST + 1)): $(cat task-$((LAST + 1)).log)"
+  grep -q "past its end; nothing to render" task-$((LAST + 1)).log || fail "task past the end: $(cat task-$((LAST + 1)).log)"
+  [ "$(ls frames | wc -l)" = $((K + F - LAST * K)) ] || fail "the task past the end wrote: $(ls frames)"
+  # Task 1 again: its frames are there, nothing is rendered.
+  task 1 || fail "task 1 again: $(cat task-1.log)"
+  grep -q "$K of $K frames are already rendered and are skipped" task-1.log || fail "task 1 again: $(cat task-1.log)"
+  # Task IDs are chunk numbers: an array that starts at 1 leaves chunk 0 out, and says so.
+  task 2 SLURM_ARRAY_TASK_MIN=1 || fail "task 2: $(cat task-2.log)"
+  grep -q "no task of it renders chunk 0 (frames 0-$((K - 1)))" task-2.log || fail "SLURM_ARRAY_TASK_MIN=1: $(cat task-2.log)"
+  [ -e "frames/$(names $((2 * K)))" ] && [ ! -e "frames/$(names 0)" ] || fail "task 2 wrote: $(ls frames)"
+  # --chunk I instead of the environment (which it overrides).
+  A=(render "$O" --frames chunk:4 --width 16 --spp 1 --threads 1 -q)
+  mkdir c && expect 0 "" env SLURM_ARRAY_TASK_ID=9 "$R" "${A[@]}" --chunk 2 -o c/f_%02d.png
+  [ "$(ls c | tr '\n' ' ')" = "f_08.png f_09.png f_10.png f_11.png " ] || fail "--chunk 2 of chunk:4 wrote: $(ls c)"
+  expect 0 "chunk 24 \(--chunk 24\): the animation's $F frames make 24 chunks \(0-23\), so this chunk is past its end; nothing to render" \
+    "$R" render "$O" --frames chunk:4 --chunk 24 -o c/f_%02d.png
+  # Mistakes name the option or the variable.
+  expect 2 "^raymarch: --frames chunk:4: SLURM_ARRAY_TASK_ID is not set" "$R" "${A[@]}" -o c/f_%02d.png
+  expect 2 "^raymarch: --frames chunk:4: SLURM_ARRAY_TASK_ID is 'x1', not a chunk number" \
+    env SLURM_ARRAY_TASK_ID=x1 "$R" "${A[@]}" -o c/f_%02d.png
+  expect 2 "^raymarch: --frames chunk:abc: expected chunk:K, K the number of frames of a chunk" \
+    "$R" render "$O" --frames chunk:abc --chunk 0 -o c/f_%02d.png
+  expect 2 "^raymarch: --chunk -1: expected a chunk number" "$R" "${A[@]}" --chunk=-1 -o c/f_%02d.png
+  expect 2 "^raymarch: --chunk 1 is for --frames chunk:K" "$R" render "$O" --frames 0-3 --chunk 1 -o c/f_%02d.png
+  expect 2 "^raymarch: --chunk is for frame sequences" "$R" render "$O" --chunk 1 -o c/f.png
+  expect 2 "^raymarch: -o c/f.png: --frames chunk:4 needs a file name pattern with the frame number" \
+    "$R" "${A[@]}" --chunk 0 -o c/f.png
+  [ "$(ls c | wc -l)" = 4 ] || fail "a refused chunk wrote files: $(ls c)"
+  ;;
 *)
   fail "no such case"
   ;;

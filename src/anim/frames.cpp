@@ -1,7 +1,9 @@
 #include "anim/frames.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cstdint>
 #include <set>
 
 namespace rm::anim {
@@ -79,6 +81,63 @@ std::vector<int> parseFrameSpec(const std::string& spec, int count) {
     if (comma == spec.size()) break;
     start = comma + 1;
   }
+  return out;
+}
+
+bool isChunkSpec(const std::string& spec) { return spec.rfind("chunk:", 0) == 0; }
+
+int parseChunkSize(const std::string& spec) {
+  const std::string text = spec.substr(spec.find(':') + 1);
+  int k = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), k);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || text[0] == '+' ||
+      text[0] == '-' || k < 1)
+    throw FrameSpecError("--frames " + spec +
+                         ": expected chunk:K, K the number of frames of a chunk (a whole number "
+                         "from 1), e.g. chunk:10");
+  return k;
+}
+
+std::optional<int> parseChunkIndex(const std::string& text) {
+  int i = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), i);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || text[0] == '+' ||
+      text[0] == '-')
+    return std::nullopt;
+  return i;
+}
+
+int chunkIndexFromOption(const std::string& text) {
+  const std::optional<int> i = parseChunkIndex(text);
+  if (!i)
+    throw FrameSpecError("--chunk " + text +
+                         ": expected a chunk number, a whole number from 0 (chunk 0 is the "
+                         "first frames)");
+  return *i;
+}
+
+int chunkIndexFromSlurm(const std::string& spec, const char* taskId) {
+  if (!taskId)
+    throw FrameSpecError("--frames " + spec +
+                         ": SLURM_ARRAY_TASK_ID is not set; it names the chunk in a task of a "
+                         "Slurm job array (sbatch --array=0-N); elsewhere give the chunk with "
+                         "--chunk I");
+  const std::optional<int> i = parseChunkIndex(taskId);
+  if (!i)
+    throw FrameSpecError("--frames " + spec + ": SLURM_ARRAY_TASK_ID is '" + taskId +
+                         "', not a chunk number (a whole number from 0)");
+  return *i;
+}
+
+int chunkCount(int size, int count) {
+  return count <= 0 ? 0 : static_cast<int>((static_cast<int64_t>(count) + size - 1) / size);
+}
+
+std::vector<int> chunkFrames(int index, int size, int count) {
+  const int64_t first = static_cast<int64_t>(index) * size;
+  const int64_t end = std::min<int64_t>(first + size, count);
+  std::vector<int> out;
+  for (int64_t f = first; f < end; ++f) out.push_back(static_cast<int>(f));
   return out;
 }
 

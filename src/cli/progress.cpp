@@ -2,12 +2,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace rm::cli {
 
-Progress::Progress(ProgressMode mode, int64_t pixels, int64_t samples)
+Progress::Progress(ProgressMode mode, int64_t pixels, int64_t samples, bool stdoutTaken)
     : mode_(mode),
+      plainOut_(stdoutTaken ? stderr : stdout),
       pixels_(pixels),
       samples_(samples),
       start_(std::chrono::steady_clock::now()),
@@ -17,19 +19,34 @@ Progress::Progress(ProgressMode mode, int64_t pixels, int64_t samples)
 
 void Progress::update(double fraction) {
   if (mode_ == ProgressMode::None) return;
+  std::lock_guard<std::mutex> lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
-  if (drawn_ && now - last_ < std::chrono::milliseconds(100) && fraction < 1.0) return;
+  if (mode_ != ProgressMode::Plain && drawn_ && now - last_ < std::chrono::milliseconds(100) &&
+      fraction < 1.0)
+    return;
   last_ = now;
   draw(fraction);
 }
 
 void Progress::setFrame(int frame, int index, int count) {
+  std::lock_guard<std::mutex> lock(mutex_);
   frame_ = frame;
   index_ = index;
   count_ = count;
 }
 
 void Progress::draw(double fraction) {
+  if (mode_ == ProgressMode::Plain) {
+    // Whole percentages, rounded down: 100 only when the render is done.
+    const int percent = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * 100.0);
+    if (percent <= percent_) return;
+    percent_ = percent;
+    lastFraction_ = fraction;
+    std::fprintf(plainOut_, "Progress: %d%%\n", percent);
+    std::fflush(plainOut_);
+    drawn_ = true;
+    return;
+  }
   if (fraction == lastFraction_) return;
   lastFraction_ = fraction;
   const double elapsed =
@@ -67,6 +84,7 @@ void Progress::draw(double fraction) {
 
 void Progress::finish() {
   if (mode_ == ProgressMode::None) return;
+  std::lock_guard<std::mutex> lock(mutex_);
   if (lastFraction_ < 1.0) draw(1.0);
   if (mode_ == ProgressMode::Bar && drawn_) std::fputc('\n', stderr);
 }

@@ -22,6 +22,7 @@
 #include "backends/backends.h"
 #include "cli/contact_sheet.h"
 #include "cli/exit_codes.h"
+#include "cli/frame_selection.h"
 #include "cli/outputs.h"
 #include "cli/progress.h"
 #include "cli/resources.h"
@@ -115,7 +116,7 @@ struct RenderArgs {
   int gpuStreams = 8, device = 0;
   std::string progress = "auto";
   std::string maxMemory;
-  std::string frames, video, contactSheet;
+  std::string frames, chunk, video, contactSheet;
   std::string distribute = "auto";
   bool overwrite = false, resume = false, noCheckpoint = false;
   int contactEvery = 0;
@@ -223,8 +224,13 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
   cmd->add_option("--frames", a.frames,
                   "Render the scene's animation: frames 0-99, 0-99:5 (every 5th), 1,5,10-20 or "
                   "all; -o then takes a pattern such as frames/bulb_%04d.png. Frames whose file "
-                  "exists are skipped, so an interrupted sequence resumes (see --overwrite)")
+                  "exists are skipped, so an interrupted sequence resumes (see --overwrite). "
+                  "chunk:K: one chunk of K frames, for a Slurm job array (see --chunk)")
       ->type_name("SPEC");
+  cmd->add_option("--chunk", a.chunk,
+                  "With --frames chunk:K: render chunk I, frames I*K to I*K+K-1 (default: I is "
+                  "the Slurm array task's SLURM_ARRAY_TASK_ID)")
+      ->type_name("I");
   cmd->add_flag("--resume", a.resume,
                 "Under mpirun: finish an interrupted still from its checkpoint (OUTPUT.ckpt, "
                 "written as tasks finish), rendering only the tasks it lacks");
@@ -341,9 +347,11 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
                   "Write each task's rectangle, estimate, time, start, end and worker (CSV)");
   cmd->add_option("--timeline", a.timeline, "Write a timeline of the workers' tasks (PNG)");
   cmd->add_option("--progress", a.progress,
-                  "Progress on stderr: bar, json (one JSON line per update: fraction, elapsed, "
-                  "eta, pixels_per_second, samples), none, or auto (a bar on a terminal)")
-      ->check(CLI::IsMember({"auto", "bar", "json", "none"}))
+                  "Progress: bar, json (one JSON line per update: fraction, elapsed, eta, "
+                  "pixels_per_second, samples), none, or auto (a bar on a terminal), on stderr; "
+                  "or plain, 'Progress: N%' lines for render farms, on stdout (on stderr when the "
+                  "image or statistics go there)")
+      ->check(CLI::IsMember({"auto", "bar", "json", "plain", "none"}))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", a.quiet, "No progress bar or messages (errors are still printed)");
   cmd->add_flag("--stats", a.stats,
@@ -414,7 +422,7 @@ static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& s
 // Throws UsageError for options that need --frames, and for --frames' own mistakes.
 static void checkSequenceOptions(const CLI::App& app, bool sequence) {
   if (sequence) return;
-  for (const char* o : {"--video", "--overwrite", "--contact-sheet", "--contact-every"})
+  for (const char* o : {"--video", "--overwrite", "--contact-sheet", "--contact-every", "--chunk"})
     if (app.count(o) > 0)
       throw UsageError(std::string(o) + " is for frame sequences; give --frames too");
 }
@@ -562,7 +570,7 @@ int RenderCommand::runLocal() {
   }
   const ProgressMode mode = progressMode(a);
   const int64_t pixels = static_cast<int64_t>(s.width) * s.height;
-  Progress progress(mode, pixels, pixels * s.spp);
+  Progress progress(mode, pixels, pixels * s.spp, a.output == "-" || a.statsJson == "-");
   installSignalHandlers();
   RenderControl control;
   control.progress = [&progress](double f) { progress.update(f); };
@@ -665,10 +673,11 @@ static int nonFiniteStatus(const RenderArgs& a, uint64_t nonFinite) {
 }
 
 static ProgressMode progressMode(const RenderArgs& a) {
-  ProgressMode mode = a.progress == "bar"    ? ProgressMode::Bar
-                      : a.progress == "json" ? ProgressMode::Json
-                      : a.progress == "none" ? ProgressMode::None
-                                             : ProgressMode::Auto;
+  ProgressMode mode = a.progress == "bar"     ? ProgressMode::Bar
+                      : a.progress == "json"  ? ProgressMode::Json
+                      : a.progress == "plain" ? ProgressMode::Plain
+                      : a.progress == "none"  ? ProgressMode::None
+                                              : ProgressMode::Auto;
   if (a.quiet && a.progress == "auto") mode = ProgressMode::None;
   return mode;
 }
@@ -892,12 +901,9 @@ int RenderCommand::runSequence() {
         "--frames: " +
         (a.scene.empty() ? std::string("the built-in default scene") : "'" + a.scene + "'") +
         " has no animation section (see docs/scene-format.md, \"animation\")");
-  std::vector<int> frames;
-  try {
-    frames = anim::parseFrameSpec(a.frames, base.animation->frames);
-  } catch (const anim::FrameSpecError& e) {
-    throw UsageError(e.what());
-  }
+  std::vector<int> frames =
+      framesToRender(a.frames, a.chunk, base.animation->frames, a.output, a.quiet);
+  if (frames.empty()) return kExitOk;  // a chunk past the end (said)
   // A contact sheet of every Nth frame at preview quality: --preview, several frames, and an
   // output without a frame number.
   const bool sheetOnly = a.preview && frames.size() > 1 && !anim::hasFramePattern(a.output);
@@ -1009,7 +1015,7 @@ int RenderCommand::runSequence() {
   const ProgressMode mode = progressMode(a);
   const int64_t pixels = static_cast<int64_t>(first->settings.width) * first->settings.height;
   const int64_t n = static_cast<int64_t>(todo.size());
-  Progress progress(mode, pixels * n, pixels * first->settings.spp * n);
+  Progress progress(mode, pixels * n, pixels * first->settings.spp * n, a.statsJson == "-");
   installSignalHandlers();
   const std::atomic<bool>* cancel = &interruptFlag();
   std::mutex scenesMutex;
