@@ -260,6 +260,78 @@ TEST(ClusterRender, EveryStrategyAndRankCountGivesTheSingleProcessImage) {
   }
 }
 
+// An environment map's texels travel to each rank with its first job, and the passes come back
+// with every task: the single-process film, passes included, on 2 and 3 ranks.
+TEST(ClusterRender, MapsAndPassesGiveTheSingleProcessFilm) {
+  for (const char* name : {"studio", "materials"}) {
+    SCOPED_TRACE(name);
+    const auto scene = small(name, 40, 32, 2);
+    scene->settings.passes = 1;
+    const RenderJob job = wholeImageJob(scene);
+    FilmRegion want = filmFor(job);
+    ASSERT_TRUE(want.hasPasses());
+    makeRenderer(Backend::Cpu, 2)->render(job, want);
+    for (int ranks : {2, 3}) {
+      FilmRegion got = filmFor(job);
+      renderLocally(job, got, ranks);
+      EXPECT_EQ(rm::test::differingPixels(got, want), 0) << ranks << " ranks";
+    }
+  }
+}
+
+TEST(ClusterProtocol, AJobBringsTheTexelsItNeedsAndNamesThoseItLacks) {
+  JobMessage j;
+  j.job = 3;
+  j.scene = small("studio", 16, 8, 1);
+  ASSERT_NE(j.scene->env.mapAsset, 0u);
+  // The texels come along: the decoded scene reads this process's copy of them.
+  j.texels = {assets::findTexels(j.scene->env.mapAsset)};
+  const std::vector<uint8_t> with = encodeJob(j);
+  const JobMessage back = decodeJob(with);
+  EXPECT_EQ(back.scene->env.mapTexels, j.texels[0]->values.data());
+  // A scene naming an asset that neither came nor is kept here is refused, naming it.
+  auto unknown = std::make_shared<CompiledScene>(*j.scene);
+  unknown->env.mapAsset ^= 0x5a5a5a5a5a5a5a5aull;
+  j.scene = unknown;
+  j.texels.clear();
+  try {
+    decodeJob(encodeJob(j));
+    ADD_FAILURE() << "a job whose map did not come was accepted";
+  } catch (const ClusterError& e) {
+    EXPECT_NE(std::string(e.what()).find("not loaded in this process"), std::string::npos)
+        << e.what();
+  }
+  // Texels whose content is not their id (damaged on the way) are refused.
+  std::vector<uint8_t> damaged = with;
+  damaged[damaged.size() - 5] ^= 0x40;
+  EXPECT_THROW(decodeJob(damaged), ClusterError);
+  damaged = with;
+  damaged.resize(damaged.size() - 4);
+  EXPECT_THROW(decodeJob(damaged), ClusterError);
+}
+
+TEST(ClusterProtocol, PassFilmsTravelBitForBit) {
+  const auto scene = small("materials", 24, 16, 2);
+  scene->settings.passes = 1;
+  const RenderJob job = wholeImageJob(scene);
+  ResultMessage r;
+  r.film = filmFor(job);
+  makeRenderer(Backend::Cpu, 1)->render(job, r.film);
+  const std::vector<uint8_t> bytes = encodeResult(r);
+  const ResultMessage back = decodeResult(bytes, 24, 16);
+  ASSERT_TRUE(back.film.hasPasses());
+  EXPECT_EQ(rm::test::differingPixels(back.film, r.film), 0);
+  FilmRegion merged = filmFor(job);
+  mergeResult(bytes, merged);
+  EXPECT_EQ(rm::test::differingPixels(merged, r.film), 0);
+  // A result with passes for a film without them (and the reverse) is refused.
+  FilmRegion plain(24, 16);
+  EXPECT_THROW(mergeResult(bytes, plain), ClusterError);
+  std::vector<uint8_t> cut = bytes;
+  cut.resize(cut.size() - 1);
+  EXPECT_THROW(decodeResult(cut, 24, 16), ClusterError);
+}
+
 // The same workers serve job after job (a sequence's frames through the engine's sequence driver,
 // sample ranges): every frame is the single-process one.
 TEST(ClusterRender, ASequenceOnTheClusterRendererGivesTheSingleProcessFrames) {

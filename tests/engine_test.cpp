@@ -11,7 +11,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include "assets/texture_store.h"
 #include "backends/backends.h"
+#include "cluster/cluster_render.h"
+#include "cluster/transport.h"
 #include "engine/field.h"
 #include "engine/sequence.h"
 #include "engine/tasks.h"
@@ -65,6 +68,66 @@ TEST(RenderJob, ValidationNamesWhatIsWrong) {
   // A renderer refuses a film that does not hold the job's region.
   rm::FilmRegion wrong(32, 24, {0, 0, 8, 8});
   EXPECT_THROW(rm::makeRenderer(rm::Backend::Cpu, 1)->render(job, wrong), std::invalid_argument);
+}
+
+// A renderer that cannot render films with passes, as a backend with a limit says so.
+class NoPassesRenderer final : public rm::Renderer {
+ public:
+  const char* name() const override { return "no-passes"; }
+  int threads() const override { return 1; }
+  std::optional<std::string> refuses(const rm::RenderJob&,
+                                     const rm::FilmRegion& film) const override {
+    if (film.hasPasses()) return std::string("passes are not kept here; render without them");
+    return std::nullopt;
+  }
+  rm::RenderStats render(const rm::RenderJob& job, rm::FilmRegion& film,
+                         const rm::RenderControl& = {}) override {
+    rm::checkJob(*this, job, film);
+    ++rendered;
+    return {};
+  }
+  int rendered = 0;
+};
+
+TEST(Renderer, ALimitIsStatedByTheRendererAndStopsTheJobBeforeAnyWork) {
+  NoPassesRenderer r;
+  const auto scene = smallScene(8, 8, 1);
+  scene->settings.passes = 1;
+  const rm::RenderJob job = rm::wholeImageJob(scene);
+  rm::FilmRegion film = rm::filmFor(job);
+  try {
+    r.render(job, film);
+    ADD_FAILURE() << "the job was rendered";
+  } catch (const rm::UnsupportedJob& e) {
+    EXPECT_EQ(std::string(e.what()), "no-passes: passes are not kept here; render without them");
+  }
+  EXPECT_EQ(r.rendered, 0);
+  rm::FilmRegion plain(8, 8);
+  EXPECT_NO_THROW(r.render(job, plain));
+  EXPECT_EQ(r.rendered, 1);
+  // A cluster renderer answers with its local renderer's limits (and the protocol's).
+  std::vector<std::unique_ptr<rm::cluster::Transport>> t = rm::cluster::localCluster(1);
+  rm::cluster::ClusterRenderer cluster(*t[0], std::make_unique<NoPassesRenderer>());
+  ASSERT_TRUE(cluster.refuses(job, film).has_value());
+  EXPECT_FALSE(cluster.refuses(job, plain).has_value());
+  EXPECT_THROW(cluster.render(job, film), rm::UnsupportedJob);
+  // The built-in backends keep passes.
+  for (rm::Backend b : {rm::Backend::Cpu, rm::Backend::CpuScalar})
+    EXPECT_FALSE(rm::makeRenderer(b, 1)->refuses(job, film).has_value());
+}
+
+TEST(Assets, TexelsAreKeptOncePerContentAndFoundByTheirId) {
+  const auto a = rm::assets::keepTexels(2, 1, 3, {1, 2, 3, 4, 5, 6});
+  const auto b = rm::assets::keepTexels(2, 1, 3, {1, 2, 3, 4, 5, 6});
+  const auto c = rm::assets::keepTexels(2, 1, 3, {1, 2, 3, 4, 5, 7});
+  const auto d = rm::assets::keepTexels(1, 2, 3, {1, 2, 3, 4, 5, 6});  // another shape
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a->id, c->id);
+  EXPECT_NE(a->id, d->id);
+  EXPECT_NE(a->id, 0u);
+  EXPECT_EQ(rm::assets::findTexels(c->id), c);
+  EXPECT_EQ(rm::assets::findTexels(a->id ^ c->id ^ d->id ^ 1), nullptr);
+  EXPECT_THROW(rm::assets::keepTexels(2, 2, 3, {1, 2, 3}), std::invalid_argument);
 }
 
 TEST(RenderJob, PlanTasksCoversTheRegionOrKeepsTheJobsTasks) {
