@@ -73,6 +73,17 @@ struct MarchState {
   static void zipGlow(A& a, B& b, Fn&& fn) {
     fn(a.closest, b.closest), fn(a.glow, b.glow);
   }
+  // What the stages after a march read of it (where and how it stopped; its ray is the path's,
+  // PathRay in sample.h), for code that keeps finished states (the packet tracer's LaneStore); and
+  // what only glow reads.
+  template <class A, class B, class Fn>
+  static void zip(A& a, B& b, Fn&& fn) {
+    fn(a.t, b.t), fn(a.eps, b.eps), fn(a.steps, b.steps), fn(a.hit, b.hit);
+  }
+  template <class A, class B, class Fn>
+  static void zipOptional(A& a, B& b, Fn&& fn) {
+    zipGlow(a, b, fn);
+  }
 };
 
 constexpr float kOverRelaxation = 1.5f;
@@ -238,6 +249,23 @@ struct ShadowState {
   static void zipGlow(A&, B&, Fn&&) {}
 };
 
+// A shadow ray: from a surface point toward a light (shadowRayOf, shade.h), in the lanes `lit`.
+template <class F>
+struct ShadowRay {
+  Vec3<F> origin, dir;
+  F start, end;
+  MaskOf<F> lit;
+
+  // As MarchState's zip lists.
+  template <class A, class B, class Fn>
+  static void zip(A& a, B& b, Fn&& fn) {
+    fn(a.origin, b.origin), fn(a.dir, b.dir), fn(a.start, b.start), fn(a.end, b.end);
+    fn(a.lit, b.lit);
+  }
+  template <class A, class B, class Fn>
+  static void zipOptional(A&, B&, Fn&&) {}
+};
+
 // The visible fraction of the light's disc for a closest approach r.
 template <class F>
 RM_HD inline F discVisible(const F& vis) {
@@ -266,6 +294,12 @@ RM_HD inline void shadowBegin(const CompiledScene& scene, const Light& light, Sh
   st.stepLen = F(0.0f);
   st.omega = F(initialOmega(scene));
   st.active = active;
+}
+
+template <class F>
+RM_HD inline void shadowBegin(const CompiledScene& scene, const Light& light, ShadowState<F>& st,
+                              const ShadowRay<F>& ray) {
+  shadowBegin(scene, light, st, ray.origin, ray.dir, ray.start, ray.end, ray.lit);
 }
 
 template <class F>
@@ -335,6 +369,13 @@ RM_HD inline F shadowRay(const CompiledScene& scene, const Vec3<F>& p, const Vec
   shadowBegin(scene, light, st, p, l, tStart, tMax, active);
   while (any(st.active)) shadowStep(scene, light, pixelAngle, st, evals);
   return shadowVisibility(st);
+}
+
+template <class F>
+RM_HD inline F shadowRay(const CompiledScene& scene, const ShadowRay<F>& ray, const Light& light,
+                         float pixelAngle, uint64_t& evals) {
+  return shadowRay(scene, ray.origin, ray.dir, ray.start, ray.end, light, ray.lit, pixelAngle,
+                   evals);
 }
 
 // Ambient occlusion by probing the field along the normal (Inigo Quilez's five-tap estimate).

@@ -1,19 +1,24 @@
 // The per-sample pipeline, written once as stages for every lane type:
 //   1. primaryRay      the camera ray of one sample of one pixel: samplePosition (the pixel's
-//                      random stream), then cameraRay (camera.h);
+//                      random stream), then cameraRay (camera.h); primaryPath makes it the first
+//                      ray of the sample's path (PathRay);
 //   2. blockStart      the cone pre-pass: where the primary rays of a 4x4 pixel block may start;
-//   3. beginPrimary    the primary ray's march state, then marchStep until it stops (march.h);
-//   4. surfaceAt       normal, material and ambient occlusion at a hit (shade.h);
-//   5. lightSample     each light's contribution, its shadow ray (shadowBegin, shadowStep,
-//                      shadowVisibility; march.h) and addLight (shade.h);
-//   6. segmentColor    the ray's colour: the shaded surface or the sky, through the fog, with
-//                      the glow it picked up; hits that reflect send a reflected ray from
-//                      bounceOrigin, which runs stages 3-6 again (up to render.bounces);
+//   3. beginSegment    a path ray's march state, then marchStep until it stops (march.h);
+//   4. shadeSurface    normal, material and ambient occlusion at a hit, and at the last bounce the
+//                      sky in its reflection (surfaceAt, skyReflection; shade.h);
+//   5. shadeLights     each light in order: its contribution (lightSample), the visibility its
+//                      shadow ray finds (shadowRayOf; shadowBegin, shadowStep, shadowVisibility in
+//                      march.h), added by addLight (shade.h);
+//   6. primaryResult   the primary segment's colour (segmentColor: the shaded surface or the sky,
+//                      through the fog, with the glow it picked up), auxiliary values and passes;
+//      nextBounce      which hits reflect, with what weight, from where, in which direction;
+//      bounceColor,    a reflected segment's colour, weighted and limited, into the sample's
+//      addBounce       colour and reflection pass; stages 3-6 again, up to render.bounces;
 //   7. addSample       the sample into its film pixel (film_pixel.h).
-// traceSample() runs stages 3-6 for one sample; renderPixel() (pixel.h) runs them all for one
-// pixel, as a CUDA thread and the CPU scalar renderer do; the CPU packet tracer schedules the same
-// stages over lane groups whose finished lanes are refilled. No renderer has stages of its own,
-// so all of them compute the same image.
+// traceSample() composes stages 3-6 for one sample on one lane type; renderPixel() (pixel.h) runs
+// them all for one pixel, as a CUDA thread and the CPU scalar renderer do; the CPU packet tracer
+// schedules the same stage functions over lane groups whose finished lanes are refilled. No
+// renderer has arithmetic of its own, so all of them compute the same image and passes.
 #pragma once
 
 #include "core/random.h"
@@ -140,12 +145,6 @@ RM_HD inline void beginPrimary(const CompiledScene& scene, MarchState<F>& st, co
   marchBegin(scene, st, ro, rd, start >= F(0.0f), max(start, F(0.0f)));
 }
 
-// Where a primary ray stopped (stage 4's point).
-template <class F>
-RM_HD inline Vec3<F> hitPoint(const Vec3<F>& ro, const Vec3<F>& rd, F t) {
-  return fma(rd, t, ro);
-}
-
 // With render.passes: a sample's colour split into the light passes a compositor adds back up
 // (beauty = diffuse + specular + ambient + reflection + emission + background + fog, up to
 // rounding), with the light shadows took away and the primary hit's values.
@@ -162,6 +161,15 @@ struct SamplePasses {
   F ao;                       // the ambient occlusion factor (1: open, and on the sky)
   F material;                 // the material's index (0: the default one; -1: the sky)
   F trap;                     // the fractal's orbit trap at the hit (0: the sky, or no trap)
+
+  // The members, for code that keeps samples by lane (as MarchState's zip lists).
+  template <class A, class B, class Fn>
+  static void zip(A& a, B& b, Fn&& fn) {
+    fn(a.diffuse, b.diffuse), fn(a.specular, b.specular), fn(a.ambient, b.ambient);
+    fn(a.reflection, b.reflection), fn(a.emission, b.emission), fn(a.background, b.background);
+    fn(a.fog, b.fog), fn(a.shadow, b.shadow), fn(a.position, b.position), fn(a.ao, b.ao);
+    fn(a.material, b.material), fn(a.trap, b.trap);
+  }
 };
 
 // What a finished sample contributes to its pixel.
@@ -174,6 +182,17 @@ struct SampleResult {
   F iterations;
   MaskOf<F> hit;
   SamplePasses<F> passes;  // set with render.passes only
+
+  // The members, for code that keeps samples by lane: those set always, and the passes.
+  template <class A, class B, class Fn>
+  static void zip(A& a, B& b, Fn&& fn) {
+    fn(a.color, b.color), fn(a.normal, b.normal), fn(a.depth, b.depth), fn(a.steps, b.steps);
+    fn(a.iterations, b.iterations), fn(a.hit, b.hit);
+  }
+  template <class A, class B, class Fn>
+  static void zipOptional(A& a, B& b, Fn&& fn) {
+    SamplePasses<F>::zip(a.passes, b.passes, fn);
+  }
 };
 
 // What the segment [t0, t] of a ray brings besides its surface or sky: the fraction of that the
@@ -249,10 +268,15 @@ RM_HD inline void primaryPasses(const CompiledScene& scene, const Vec3<F>& ro, c
 }
 
 // The random numbers of a sample's reflection at bounce b (0: off the primary ray's hit), for
-// glossy reflections: keyed by (seed, pixel, sample) like samplePosition's.
+// glossy reflections: keyed by (seed, pixel, sample) like samplePosition's. Where nothing reflects
+// nothing reads them: the centre of the square.
 RM_HD inline void bounceJitter(const CompiledScene& scene, int px, int py, int si, int bounce,
                                float& u, float& v) {
   const RenderSettings& s = scene.settings;
+  if (!scene.reflective) {
+    u = v = 0.5f;
+    return;
+  }
   const uint32_t pixelIndex =
       static_cast<uint32_t>(py) * static_cast<uint32_t>(s.width) + static_cast<uint32_t>(px);
   if (s.sampler == Sampler::Sobol) {
@@ -288,64 +312,137 @@ RM_HD inline Vec3<F> bounceOrigin(const Vec3<F>& reflectOrigin, const Vec3<F>& r
   return reflectOrigin - reflectDir * travelled;
 }
 
-// Stages 3-6 for one sample per lane whose primary ray is (ro, rd), with its reflections up to
-// render.bounces; jitter(bounce, u, v) gives the lanes' bounceJitter.
-template <class F, class Jitter>
-RM_HD inline SampleResult<F> traceSample(const CompiledScene& scene, const Vec3<F>& ro,
-                                         const Vec3<F>& rd, F start, float pixelAngle,
-                                         Jitter&& jitter, RayCounters& counters) {
-  const int bounces = scene.settings.bounces;
-  const MaskOf<F> all = F(0.0f) == F(0.0f);
-  counters.primaryRays += static_cast<uint64_t>(countActive(all));
-  MarchState<F> m;
-  beginPrimary(scene, m, ro, rd, start);
-  while (any(m.active)) marchStep(scene, pixelAngle, m, counters.primaryEvals);
+// One ray of a sample's path: the primary ray, or the reflection of the ray before it off its hit.
+template <class F>
+struct PathRay {
+  Vec3<F> origin, dir;
+  F start;         // where its march starts (negative: known to miss, or not followed)
+  F t0;            // where its segment starts (the fog between its two ends)
+  Vec3<F> weight;  // of its segment's colour in the sample's
+  MaskOf<F> go;    // the lanes that follow it
+
+  // The members, for code that keeps rays by lane (as MarchState's zip lists).
+  template <class A, class B, class Fn>
+  static void zip(A& a, B& b, Fn&& fn) {
+    fn(a.origin, b.origin), fn(a.dir, b.dir), fn(a.start, b.start), fn(a.t0, b.t0);
+    fn(a.weight, b.weight), fn(a.go, b.go);
+  }
+  template <class A, class B, class Fn>
+  static void zipOptional(A&, B&, Fn&&) {}
+};
+
+// The primary ray (ro, rd) of stage 1; start: its block's pre-pass distance (stage 2).
+template <class F>
+RM_HD inline PathRay<F> primaryPath(const Vec3<F>& ro, const Vec3<F>& rd, F start) {
+  PathRay<F> r;
+  r.origin = ro, r.dir = rd;
+  r.start = start, r.t0 = F(0.0f);
+  r.weight = Vec3<F>(F(1.0f));
+  r.go = F(0.0f) == F(0.0f);
+  return r;
+}
+
+// Stage 3's march state for a ray of the path.
+template <class F>
+RM_HD inline void beginSegment(const CompiledScene& scene, MarchState<F>& m, const PathRay<F>& r) {
+  beginPrimary(scene, m, r.origin, r.dir, r.start);
+}
+
+// Whether a path goes on to bounce b (1: the primary hit's reflection).
+RM_HD inline bool followsBounce(const CompiledScene& scene, int bounce) {
+  return scene.reflective && bounce <= scene.settings.bounces;
+}
+
+// The next bounce of a path whose ray `ray` stopped as m says, at the surface sp: the lanes that
+// hit a surface whose reflection still weighs enough reflect, with the weights on the way, from
+// bounceOrigin; the others are not followed.
+template <class F>
+RM_HD inline PathRay<F> nextBounce(const PathRay<F>& ray, const MarchState<F>& m,
+                                   const SurfacePoint<F>& sp) {
+  PathRay<F> r;
+  r.weight = select(m.hit, ray.weight * sp.reflectWeight, Vec3<F>(F(0.0f)));
+  r.go = maxComponent(r.weight) > F(kMinReflection);
+  r.dir = sp.reflectDir;
+  r.origin = bounceOrigin(sp.reflectOrigin, sp.reflectDir, m.t);
+  r.t0 = m.t + sp.reflectStart;
+  r.start = select(r.go, r.t0, F(-1.0f));
+  return r;
+}
+
+// Stage 6 for the primary ray: what the sample has once its primary segment is shaded (sp, read
+// in the hit lanes of its march m): the segment's colour (segmentColor), the auxiliary values and,
+// with render.passes, the colour's split.
+template <class F>
+RM_HD inline SampleResult<F> primaryResult(const CompiledScene& scene, const PathRay<F>& ray,
+                                           const MarchState<F>& m, const SurfacePoint<F>& sp) {
   SampleResult<F> out;
   out.hit = m.hit;
   out.steps = m.steps;
   out.depth = select(m.hit, m.t, F(INFINITY));
-  out.normal = Vec3<F>(F(0.0f));
-  out.iterations = F(0.0f);
-  const bool passes = scene.settings.passes != 0;
-  SurfacePoint<F> sp = emptySurfacePoint<F>();
-  Vec3<F> surface(F(0.0f));
-  if (any(m.hit)) {
-    F u(0.5f), v(0.5f);
-    if (scene.reflective) jitter(0, u, v);
-    sp = shadeHit(scene, hitPoint(ro, rd, m.t), rd, m.eps, m.hit, u, v, 0, pixelAngle, counters);
-    out.normal = select(m.hit, sp.normal, Vec3<F>(F(0.0f)));
-    out.iterations = select(m.hit, sp.iterations, F(0.0f));
-    surface = sp.color;
-  }
-  out.color = segmentColor(scene, ro, rd, F(0.0f), m.hit, m.t, m.glow, m.closest, surface);
-  if (passes) primaryPasses(scene, ro, rd, m.hit, m.t, m.glow, m.closest, sp, out.passes);
-  if (bounces == 0 || !scene.reflective || none(m.hit)) return out;
-  // Reflections: each bounce's colour, weighted by the reflections on the way, through the fog
-  // between its two surfaces.
-  Vec3<F> weight = select(m.hit, sp.reflectWeight, Vec3<F>(F(0.0f)));
-  F travelled = m.t;
-  for (int b = 1; b <= bounces; ++b) {
-    const MaskOf<F> go = maxComponent(weight) > F(kMinReflection);
-    if (none(go)) break;
-    const Vec3<F> bo = bounceOrigin(sp.reflectOrigin, sp.reflectDir, travelled), bd = sp.reflectDir;
-    const F t0 = travelled + sp.reflectStart;
-    counters.bounceRays += static_cast<uint64_t>(countActive(go));
-    beginPrimary(scene, m, bo, bd, select(go, t0, F(-1.0f)));
-    while (any(m.active)) marchStep(scene, pixelAngle, m, counters.bounceEvals);
-    surface = Vec3<F>(F(0.0f));
-    if (any(m.hit)) {
-      F u, v;
-      jitter(b, u, v);
-      sp = shadeHit(scene, hitPoint(bo, bd, m.t), bd, m.eps, m.hit, u, v, b, pixelAngle, counters);
-      surface = sp.color;
-    }
-    const Vec3<F> c = segmentColor(scene, bo, bd, t0, m.hit, m.t, m.glow, m.closest, surface);
-    const Vec3<F> reflected = clampIndirect(scene.settings, weight * c);
-    out.color = select(go, out.color + reflected, out.color);
-    if (passes)
-      out.passes.reflection = select(go, out.passes.reflection + reflected, out.passes.reflection);
-    weight = select(go & m.hit, weight * sp.reflectWeight, Vec3<F>(F(0.0f)));
-    travelled = m.t;
+  out.normal = select(m.hit, sp.normal, Vec3<F>(F(0.0f)));
+  out.iterations = select(m.hit, sp.iterations, F(0.0f));
+  out.color =
+      segmentColor(scene, ray.origin, ray.dir, ray.t0, m.hit, m.t, m.glow, m.closest, sp.color);
+  if (scene.settings.passes)
+    primaryPasses(scene, ray.origin, ray.dir, m.hit, m.t, m.glow, m.closest, sp, out.passes);
+  return out;
+}
+
+// Stage 6 for a reflected ray: its segment's colour as the sample receives it, weighted and
+// limited (clampIndirect) ...
+template <class F>
+RM_HD inline Vec3<F> bounceColor(const CompiledScene& scene, const PathRay<F>& ray,
+                                 const MarchState<F>& m, const SurfacePoint<F>& sp) {
+  const Vec3<F> c =
+      segmentColor(scene, ray.origin, ray.dir, ray.t0, m.hit, m.t, m.glow, m.closest, sp.color);
+  return clampIndirect(scene.settings, ray.weight * c);
+}
+
+// ... and added to the sample's colour and its reflection pass, in the lanes that follow the ray.
+template <class F>
+RM_HD inline void addBounce(const CompiledScene& scene, SampleResult<F>& out, MaskOf<F> go,
+                            const Vec3<F>& reflected) {
+  out.color = select(go, out.color + reflected, out.color);
+  if (scene.settings.passes)
+    out.passes.reflection = select(go, out.passes.reflection + reflected, out.passes.reflection);
+}
+
+// Stages 3-5 for one ray of the path on one lane type: its march (m) and its shaded surface (sp;
+// emptySurfacePoint where no lane hit).
+template <class F, class Jitter>
+RM_HD inline void traceSegment(const CompiledScene& scene, const PathRay<F>& ray, int bounce,
+                               float pixelAngle, Jitter& jitter, RayCounters& counters,
+                               uint64_t& evals, MarchState<F>& m, SurfacePoint<F>& sp) {
+  beginSegment(scene, m, ray);
+  while (any(m.active)) marchStep(scene, pixelAngle, m, evals);
+  sp = emptySurfacePoint<F>();
+  if (none(m.hit)) return;
+  F u, v;
+  jitter(bounce, u, v);
+  sp = shadeHit(scene, hitPoint(ray.origin, ray.dir, m.t), ray.dir, m.eps, m.hit, u, v, bounce,
+                pixelAngle, counters);
+}
+
+// Stages 3-6 for one sample per lane whose primary ray is (ro, rd), with its reflections up to
+// render.bounces; jitter(bounce, u, v) gives the lanes' bounceJitter. The packet tracer schedules
+// the same stages (beginSegment, shadeSurface, shadeLights, primaryResult, nextBounce,
+// bounceColor, addBounce) over its lane groups.
+template <class F, class Jitter>
+RM_HD inline SampleResult<F> traceSample(const CompiledScene& scene, const Vec3<F>& ro,
+                                         const Vec3<F>& rd, F start, float pixelAngle,
+                                         Jitter&& jitter, RayCounters& counters) {
+  PathRay<F> ray = primaryPath(ro, rd, start);
+  counters.primaryRays += static_cast<uint64_t>(countActive(ray.go));
+  MarchState<F> m;
+  SurfacePoint<F> sp;
+  traceSegment(scene, ray, 0, pixelAngle, jitter, counters, counters.primaryEvals, m, sp);
+  SampleResult<F> out = primaryResult(scene, ray, m, sp);
+  for (int b = 1; followsBounce(scene, b); ++b) {
+    ray = nextBounce(ray, m, sp);
+    if (none(ray.go)) break;
+    counters.bounceRays += static_cast<uint64_t>(countActive(ray.go));
+    traceSegment(scene, ray, b, pixelAngle, jitter, counters, counters.bounceEvals, m, sp);
+    addBounce(scene, out, ray.go, bounceColor(scene, ray, m, sp));
   }
   return out;
 }

@@ -25,8 +25,15 @@ struct LaneMaterial {
   F specular, shininess;  // phong
   F metallic, roughness;  // pbr
   F reflection;           // phong
-  MaskOf<F> pbr;          // lanes whose material is physically based
-  bool anyPbr;
+  MaskOf<F> pbr;          // lanes whose material is physically based (any(pbr): some lane is)
+
+  // The members, for code that keeps states by lane (as MarchState's zip lists).
+  template <class A, class B, class Fn>
+  static void zip(A& a, B& b, Fn&& fn) {
+    fn(a.color, b.color), fn(a.specular, b.specular), fn(a.shininess, b.shininess);
+    fn(a.metallic, b.metallic), fn(a.roughness, b.roughness), fn(a.reflection, b.reflection);
+    fn(a.pbr, b.pbr);
+  }
 };
 
 template <class F>
@@ -39,7 +46,6 @@ RM_HD inline LaneMaterial<F> materialAt(const Program& prog, F index, const Surf
   out.roughness = F(1.0f);
   out.reflection = F(0.0f);
   out.pbr = F(0.0f) != F(0.0f);
-  out.anyPbr = false;
   for (int m = 0; m < prog.numMaterials; ++m) {
     const MaskOf<F> is = index == F(static_cast<float>(m));
     if (none(is)) continue;
@@ -56,10 +62,7 @@ RM_HD inline LaneMaterial<F> materialAt(const Program& prog, F index, const Surf
     out.metallic = select(is, F(mt.metallic), out.metallic);
     out.roughness = select(is, F(mt.roughness), out.roughness);
     out.reflection = select(is, F(mt.reflection), out.reflection);
-    if (mt.model == ShadingModel::Pbr) {
-      out.pbr = out.pbr | is;
-      out.anyPbr = true;
-    }
+    if (mt.model == ShadingModel::Pbr) out.pbr = out.pbr | is;
   }
   return out;
 }
@@ -111,6 +114,23 @@ struct SurfacePoint {
   // the last bounce's sky reflection, the lights' diffuse and specular parts, and the light the
   // shadows took away (not part of `color`).
   Vec3<F> ambientLight, skyLight, diffuse, specular, shadow;
+
+  // The members, for code that keeps surface points by lane (the packet tracer): those kept
+  // always, and the passes' (kept only with render.passes).
+  template <class A, class B, class Fn>
+  static void zip(A& a, B& b, Fn&& fn) {
+    fn(a.normal, b.normal), fn(a.origin, b.origin), fn(a.rayStart, b.rayStart);
+    LaneMaterial<F>::zip(a.material, b.material, fn);
+    fn(a.color, b.color), fn(a.iterations, b.iterations), fn(a.ao, b.ao);
+    fn(a.reflectWeight, b.reflectWeight), fn(a.reflectDir, b.reflectDir);
+    fn(a.reflectOrigin, b.reflectOrigin), fn(a.reflectStart, b.reflectStart);
+    fn(a.skyDir, b.skyDir), fn(a.materialIndex, b.materialIndex), fn(a.trap, b.trap);
+  }
+  template <class A, class B, class Fn>
+  static void zipOptional(A& a, B& b, Fn&& fn) {
+    fn(a.ambientLight, b.ambientLight), fn(a.skyLight, b.skyLight), fn(a.diffuse, b.diffuse);
+    fn(a.specular, b.specular), fn(a.shadow, b.shadow);
+  }
 };
 
 // A surface point of no surface (lanes that hit nothing read it through selects).
@@ -127,8 +147,13 @@ RM_HD inline SurfacePoint<F> emptySurfacePoint() {
   sp.material.specular = sp.material.metallic = sp.material.reflection = F(0.0f);
   sp.material.shininess = sp.material.roughness = F(1.0f);
   sp.material.pbr = F(0.0f) != F(0.0f);
-  sp.material.anyPbr = false;
   return sp;
+}
+
+// Where a ray (ro, rd) stopped, t along it: stage 4's point.
+template <class F>
+RM_HD inline Vec3<F> hitPoint(const Vec3<F>& ro, const Vec3<F>& rd, F t) {
+  return fma(rd, t, ro);
 }
 
 // The mirror direction of rd about the unit normal n.
@@ -208,7 +233,7 @@ RM_HD inline SurfacePoint<F> surfaceAt(const CompiledScene& scene, const Vec3<F>
   sp.color = m.color * ambient * (F(1.0f) - m.reflection);
   sp.reflectWeight = Vec3<F>(m.reflection);
   F alpha(0.0f);
-  if (m.anyPbr) {
+  if (any(m.pbr)) {
     // Pbr: the diffuse part sees the ambient light; the specular lobe, whatever its reflection
     // finds (the scene or the sky), weighted by the lobe's integrated Fresnel reflectance.
     const F nv = max(-dot(sp.normal, rd), F(1e-4f));
@@ -225,7 +250,7 @@ RM_HD inline SurfacePoint<F> surfaceAt(const CompiledScene& scene, const Vec3<F>
   // normal as the surface gets rougher.
   const Vec3<F> mirror = mirrorDirection(rd, sp.normal);
   sp.skyDir = mirror;
-  if (m.anyPbr) {
+  if (any(m.pbr)) {
     const F r = select(m.pbr, m.roughness, F(0.0f));
     const F f = (F(1.0f) - r) * (sqrt(F(1.0f) - r) + r);
     sp.skyDir = select(m.pbr, normalize(mix(sp.normal, mirror, f)), mirror);
@@ -265,15 +290,57 @@ RM_HD inline SurfacePoint<F> surfaceAt(const CompiledScene& scene, const Vec3<F>
 
 constexpr float kReflectedHighlightAlpha = 0.3f;
 
+// Where a light is seen from a surface point: the direction and length of its shadow ray, how its
+// light falls off on the way, and the lanes facing it.
+template <class F>
+struct LightRay {
+  Vec3<F> dir;  // unit, toward the light
+  F tMax;       // shadow ray length
+  F falloff;
+  MaskOf<F> lit;  // lanes facing the light
+};
+
+template <class F>
+RM_HD inline LightRay<F> lightRay(const Light& light, const SurfacePoint<F>& sp, float maxDistance,
+                                  MaskOf<F> hit) {
+  LightRay<F> r;
+  if (light.type == LightType::Directional) {
+    r.dir = Vec3<F>::from(light.vector);
+    r.tMax = F(maxDistance);
+    r.falloff = F(1.0f);
+  } else {
+    const Vec3<F> toLight = Vec3<F>::from(light.vector) - sp.origin;
+    const F dist2 = max(dot(toLight, toLight), F(1e-12f));
+    const F dist = sqrt(dist2);
+    r.dir = toLight / dist;
+    r.tMax = dist;
+    r.falloff = F(1.0f) / dist2;
+  }
+  r.lit = hit & (dot(sp.normal, r.dir) > F(0.0f));
+  return r;
+}
+
+// Whether a light's samples wait for a shadow ray (else it reaches every lane facing it).
+RM_HD inline bool castsShadows(const Light& light) { return light.shadows != ShadowMode::None; }
+
+// The shadow ray that decides a light's sample at a surface point.
+template <class F>
+RM_HD inline ShadowRay<F> shadowRayOf(const SurfacePoint<F>& sp, const LightRay<F>& r) {
+  ShadowRay<F> s;
+  s.origin = sp.origin;
+  s.dir = r.dir;
+  s.start = sp.rayStart;
+  s.end = r.tMax;
+  s.lit = r.lit;
+  return s;
+}
+
 // One light's unshadowed contribution at a surface point, and the shadow ray that decides it;
 // bounce: 0 at the primary ray's hit, b at the b-th reflection's.
 template <class F>
-struct LightSample {
-  Vec3<F> dir;  // unit, toward the light
-  F tMax;       // shadow ray length
+struct LightSample : LightRay<F> {
   Vec3<F> contribution;
   Vec3<F> diffuse;  // the diffuse part of the contribution (the rest is specular)
-  MaskOf<F> lit;    // lanes facing the light
 };
 
 template <class F>
@@ -281,28 +348,16 @@ RM_HD inline LightSample<F> lightSample(const Light& light, const SurfacePoint<F
                                         const Vec3<F>& rd, float maxDistance, MaskOf<F> hit,
                                         int bounce) {
   LightSample<F> ls;
-  F falloff;
-  if (light.type == LightType::Directional) {
-    ls.dir = Vec3<F>::from(light.vector);
-    ls.tMax = F(maxDistance);
-    falloff = F(1.0f);
-  } else {
-    const Vec3<F> toLight = Vec3<F>::from(light.vector) - sp.origin;
-    const F dist2 = max(dot(toLight, toLight), F(1e-12f));
-    const F dist = sqrt(dist2);
-    ls.dir = toLight / dist;
-    ls.tMax = dist;
-    falloff = F(1.0f) / dist2;
-  }
+  static_cast<LightRay<F>&>(ls) = lightRay(light, sp, maxDistance, hit);
+  const F falloff = ls.falloff;
   const LaneMaterial<F>& m = sp.material;
   const F ndl = dot(sp.normal, ls.dir);
-  ls.lit = hit & (ndl > F(0.0f));
   const Vec3<F> h = normalize(ls.dir - rd);
   const F nh = max(dot(sp.normal, h), F(0.0f));
   const F spec = m.specular * pow(nh, m.shininess);
   Vec3<F> reflected = (m.color * ndl + Vec3<F>(spec)) * (F(1.0f) - m.reflection);
   Vec3<F> diffusePart = m.color * ndl * (F(1.0f) - m.reflection);
-  if (m.anyPbr) {
+  if (any(m.pbr)) {
     // Cook-Torrance: D the GGX distribution, Smith-Schlick visibility (k = (r + 1)^2 / 8, Karis
     // 2013), Schlick's Fresnel; the diffuse part keeps what the Fresnel term does not reflect.
     // Scaled by pi like the Lambert term above (radiance is given as irradiance / pi).
@@ -350,39 +405,43 @@ template <class F>
 RM_HD inline Vec3<F> skyReflection(const CompiledScene& scene, const SurfacePoint<F>& sp) {
   const Environment& e = scene.env;
   Vec3<F> sky = skyColor(e, sp.skyDir);
-  if (e.mapTexels && sp.material.anyPbr && scene.settings.integrator == Integrator::Direct) {
+  if (e.mapTexels && any(sp.material.pbr) && scene.settings.integrator == Integrator::Direct) {
     const F r = select(sp.material.pbr, sp.material.roughness, F(0.0f));
     sky = mix(sky, mapIrradiance(e, sp.skyDir), r * r);
   }
   return sp.reflectWeight * sky * sp.ao;
 }
 
-// Colour of the hit lanes at p, seen along rd: the surface (at the last bounce with the sky in its
-// reflection), then each light in order with its shadow ray. (The packet tracer runs the same
-// stages over compacted hits and shadow rays.)
+// Stage 4 at p, seen along rd, in the hit lanes, with the sums the lights add to begun: the ambient
+// light, and at the last bounce the sky in the surface's reflection (skyReflection).
 template <class F>
-RM_HD inline SurfacePoint<F> shadeHit(const CompiledScene& scene, const Vec3<F>& p,
-                                      const Vec3<F>& rd, F eps, MaskOf<F> hit, F u, F v, int bounce,
-                                      float pixelAngle, RayCounters& counters) {
+RM_HD inline SurfacePoint<F> shadeSurface(const CompiledScene& scene, const Vec3<F>& p,
+                                          const Vec3<F>& rd, F eps, MaskOf<F> hit, F u, F v,
+                                          int bounce, RayCounters& counters) {
   SurfacePoint<F> sp = surfaceAt(scene, p, rd, eps, hit, u, v, counters);
-  const bool passes = scene.settings.passes != 0;
   const Vec3<F> zero(F(0.0f));
   sp.ambientLight = sp.color;
   sp.skyLight = sp.diffuse = sp.specular = sp.shadow = zero;
   if (scene.reflective && bounce == scene.settings.bounces) {
-    if (passes) sp.skyLight = skyReflection(scene, sp);
-    sp.color = sp.color + skyReflection(scene, sp);
+    sp.skyLight = skyReflection(scene, sp);
+    sp.color = sp.color + sp.skyLight;
   }
+  return sp;
+}
+
+// Stage 5: the lights of a surface (shadeSurface's, seen along rd, in the hit lanes) in order,
+// added into its colour and, with render.passes, its split by light. A light that casts shadows
+// reaches a lane as far as shadow(li, shadowRayOf(...)) says, the visibility its shadow ray found:
+// shadeHit marches it on the spot, the packet tracer has queued it beforehand.
+template <class F, class Shadow>
+RM_HD inline void shadeLights(const CompiledScene& scene, SurfacePoint<F>& sp, const Vec3<F>& rd,
+                              MaskOf<F> hit, int bounce, Shadow&& shadow) {
+  const bool passes = scene.settings.passes != 0;
   for (int li = 0; li < scene.numLights; ++li) {
     const Light& light = scene.lights[li];
     const LightSample<F> ls = lightSample(light, sp, rd, scene.settings.maxDistance, hit, bounce);
     if (none(ls.lit)) continue;
-    F vis(1.0f);
-    if (light.shadows != ShadowMode::None) {
-      counters.shadowRays += static_cast<uint64_t>(countActive(ls.lit));
-      vis = shadowRay(scene, sp.origin, ls.dir, sp.rayStart, ls.tMax, light, ls.lit, pixelAngle,
-                      counters.shadowEvals);
-    }
+    const F vis = castsShadows(light) ? F(shadow(li, shadowRayOf(sp, ls))) : F(1.0f);
     sp.color = addLight(sp.color, ls.lit, ls.contribution, vis);
     if (passes) {
       sp.diffuse = addLight(sp.diffuse, ls.lit, ls.diffuse, vis);
@@ -390,6 +449,19 @@ RM_HD inline SurfacePoint<F> shadeHit(const CompiledScene& scene, const Vec3<F>&
       sp.shadow = addLight(sp.shadow, ls.lit, ls.contribution, F(1.0f) - vis);
     }
   }
+}
+
+// Stages 4 and 5 on one lane type: the colour of the hit lanes at p, seen along rd, each light's
+// shadow ray marched as it comes.
+template <class F>
+RM_HD inline SurfacePoint<F> shadeHit(const CompiledScene& scene, const Vec3<F>& p,
+                                      const Vec3<F>& rd, F eps, MaskOf<F> hit, F u, F v, int bounce,
+                                      float pixelAngle, RayCounters& counters) {
+  SurfacePoint<F> sp = shadeSurface(scene, p, rd, eps, hit, u, v, bounce, counters);
+  shadeLights(scene, sp, rd, hit, bounce, [&](int li, const ShadowRay<F>& ray) {
+    counters.shadowRays += static_cast<uint64_t>(countActive(ray.lit));
+    return shadowRay(scene, ray, scene.lights[li], pixelAngle, counters.shadowEvals);
+  });
   return sp;
 }
 
