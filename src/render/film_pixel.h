@@ -112,23 +112,30 @@ RM_HD inline void lightPasses(const SamplePasses<float>& s, Vec3f (&out)[kLightP
 // Whether the float with these bits is finite: its exponent is not all ones (as isFinite).
 RM_HD inline bool finiteBits(uint32_t b) { return (b & 0x7f800000u) != 0x7f800000u; }
 
+RM_HD inline void addTo(double (&sum)[3], const Vec3f& v) {
+  sum[0] += static_cast<double>(v.x), sum[1] += static_cast<double>(v.y);
+  sum[2] += static_cast<double>(v.z);
+}
+
 // Stage 7 for the passes of sample number `sample` (after addSample, whose colour test they
 // follow: a sample whose colour is not finite adds nothing but its count).
 RM_HD inline void addPasses(PassPixel& px, int sample, const SampleResult<float>& s) {
   const bool finite = finite3(s.color);
   Vec3f light[kLightPasses];
   lightPasses(s.passes, light);
-  // A pass that is not finite adds zeros. Tested by the bits and masked without a branch, so that
-  // the compiler makes the eight passes' sums vector code (the packet tracer adds a sample in a few
-  // dozen instructions besides its rendering).
-  uint32_t bits[kLightPasses][3];
-  for (int k = 0; k < kLightPasses; ++k) {
-    const uint32_t b[3] = {floatBits(light[k].x), floatBits(light[k].y), floatBits(light[k].z)};
-    const bool keep = finite & finiteBits(b[0]) & finiteBits(b[1]) & finiteBits(b[2]);
-    for (int c = 0; c < 3; ++c) bits[k][c] = b[c] & (keep ? 0xffffffffu : 0u);
-  }
+  // A pass that is not finite adds zeros. Usually every pass is finite: then the sums are one
+  // loop of vector code (the packet tracer adds a sample in a few dozen instructions besides its
+  // rendering), tested by the bits without a branch per pass.
+  bool all = finite;
   for (int k = 0; k < kLightPasses; ++k)
-    for (int c = 0; c < 3; ++c) px.light[k][c] += static_cast<double>(bitsFloat(bits[k][c]));
+    all = all & finiteBits(floatBits(light[k].x)) & finiteBits(floatBits(light[k].y)) &
+          finiteBits(floatBits(light[k].z));
+  if (all) {
+    for (int k = 0; k < kLightPasses; ++k) addTo(px.light[k], light[k]);
+  } else {
+    for (int k = 0; k < kLightPasses; ++k)
+      addTo(px.light[k], finite && finite3(light[k]) ? light[k] : Vec3f(0.0f));
+  }
   px.ao += isFinite(s.passes.ao) ? static_cast<double>(s.passes.ao) : 1.0;
   if (sample < px.firstSample) {
     px.firstSample = sample;
