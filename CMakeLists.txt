@@ -148,6 +148,7 @@ add_library(raymarch_scene STATIC
   src/scene/white_balance.cpp
   src/scene/compiler.cpp
   src/scene/overrides.cpp
+  src/scene/presets.cpp
   ${CMAKE_BINARY_DIR}/generated/default_scene.cpp
 )
 target_link_libraries(raymarch_scene PUBLIC raymarch_kernel raymarch_anim raymarch_assets
@@ -166,6 +167,7 @@ add_library(raymarch_engine STATIC
   src/engine/sequence.cpp
   src/engine/field.cpp
   src/engine/assets.cpp
+  src/engine/still.cpp
 )
 target_link_libraries(raymarch_engine PUBLIC raymarch_kernel raymarch_schedule raymarch_assets)
 set_source_files_properties(src/engine/field.cpp PROPERTIES
@@ -232,9 +234,11 @@ add_library(raymarch_io STATIC
   src/io/atomic_file.cpp
   src/io/image_io.cpp
   src/io/image_output.cpp
+  src/io/render_report.cpp
   src/io/video.cpp
 )
 target_link_libraries(raymarch_io PUBLIC raymarch_engine PRIVATE PNG::PNG OpenEXR::OpenEXR)
+target_compile_definitions(raymarch_io PRIVATE RAYMARCH_VERSION="${PROJECT_VERSION}")
 
 add_executable(raymarch
   src/cli/contact_sheet.cpp

@@ -34,11 +34,14 @@
 #include "cluster/mpi_session.h"
 #include "engine/job.h"
 #include "engine/sequence.h"
+#include "engine/still.h"
 #include "engine/tasks.h"
 #include "io/image_io.h"
 #include "io/image_output.h"
+#include "io/render_report.h"
 #include "io/video.h"
 #include "scene/overrides.h"
+#include "scene/presets.h"
 #include "scene/scene.h"
 
 namespace rm::cli {
@@ -71,26 +74,6 @@ std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.9g", v);
   return buf;
-}
-
-// Row-major 4x4 matrices in OpenEXR's row-vector convention (p' = p M): camera space has x right,
-// y up and z along the viewing direction; NDC has x, y in [-1, 1] across the image.
-void cameraMatrices(const CompiledScene& s, float* worldToCamera, float* worldToNDC) {
-  const Camera& c = s.camera;
-  const Vec3f r = c.right, u = c.up, f = c.forward, p = c.position;
-  const float m[16] = {r.x, u.x, f.x, 0, r.y,        u.y,        f.y,        0,
-                       r.z, u.z, f.z, 0, -dot(p, r), -dot(p, u), -dot(p, f), 1};
-  const float aspect = static_cast<float>(s.settings.width) / static_cast<float>(s.settings.height);
-  const float sx = 1.0f / (c.tanHalfFov * aspect), sy = 1.0f / c.tanHalfFov;
-  // Projection: x' = sx x, y' = sy y, w' = z (so x'/w' = sx x / z); z' = 1, a constant depth.
-  const float proj[16] = {sx, 0, 0, 0, 0, sy, 0, 0, 0, 0, 0, 1, 0, 0, 1, 0};
-  for (int i = 0; i < 16; ++i) worldToCamera[i] = m[i];
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) {
-      float v = 0;
-      for (int k = 0; k < 4; ++k) v += m[4 * i + k] * proj[4 * k + j];
-      worldToNDC[4 * i + j] = v;
-    }
 }
 
 int interruptedStatus() { return 128 + interruptSignal(); }
@@ -126,30 +109,23 @@ struct RenderArgs {
   mutable std::optional<std::string> sceneText;
 };
 
-// The scene with the command line's changes (and a frame's, before them).
-Scene readScene(const RenderArgs& a, const std::vector<SceneEdit>& frameEdits = {});
-
-// The scene with the command line's changes, in the order in which they apply (a later one wins):
-// the preview preset, then --set and its shorthands, then the size from --width/--height (the
-// other side from the aspect ratio) and --scale, then --alpha's transparent sky. Every value goes
-// through the scene's parser, so the rules and messages are the file's.
-Scene readScene(const RenderArgs& a, const std::vector<SceneEdit>& frameEdits) {
-  std::vector<SceneEdit> user = frameEdits;
-  for (const std::string& s : a.set) user.push_back(parseSet(s));
-  bool sppGiven = false;
+// The scene with the command line's changes (and a frame's, before them), through the engine's
+// presets (scene/presets.h): --set and its shorthands, --width/--height, --scale, --preview,
+// --alpha. The file (or standard input) is read once: every frame of a sequence parses the same
+// text, even if the file changes while the sequence renders.
+Scene readScene(const RenderArgs& a, const std::vector<SceneEdit>& frameEdits = {}) {
+  ScenePresets p;
+  for (const std::string& s : a.set) p.user.push_back(parseSet(s));
   for (size_t i = 0; i < std::size(kShorthands); ++i)
-    if (!a.shorthand[i].empty()) {
-      user.push_back({kShorthands[i].key, a.shorthand[i],
-                      std::string(kShorthands[i].option) + " " + a.shorthand[i]});
-      sppGiven = sppGiven || std::string(kShorthands[i].key) == "render.spp";
-    }
-  if (a.passes) user.push_back({"render.passes", "true", "--passes"});
-  std::vector<SceneEdit> size;
-  if (!a.width.empty()) size.push_back({"render.width", a.width, "--width " + a.width});
-  if (!a.height.empty()) size.push_back({"render.height", a.height, "--height " + a.height});
-  // Standard input can be read only once, and the scene is read more than once below.
-  // The file (or standard input) is read once: every frame of a sequence parses the same text,
-  // even if the file changes while the sequence renders.
+    if (!a.shorthand[i].empty())
+      p.user.push_back({kShorthands[i].key, a.shorthand[i],
+                        std::string(kShorthands[i].option) + " " + a.shorthand[i]});
+  if (a.passes) p.user.push_back({"render.passes", "true", "--passes"});
+  if (!a.width.empty()) p.width = a.width;
+  if (!a.height.empty()) p.height = a.height;
+  p.scale = a.scale;
+  p.preview = a.preview;
+  p.alpha = a.alpha;
   if (!a.scene.empty() && !a.sceneText) {
     std::ostringstream ss;
     if (a.scene == "-") {
@@ -161,48 +137,11 @@ Scene readScene(const RenderArgs& a, const std::vector<SceneEdit>& frameEdits) {
     }
     a.sceneText = ss.str();
   }
-  auto read = [&](const std::vector<SceneEdit>& e) {
-    if (a.scene.empty()) return defaultScene(e);
-    return parseScene(*a.sceneText, a.scene == "-" ? "<stdin>" : a.scene, e);
-  };
-  auto concat = [](std::initializer_list<const std::vector<SceneEdit>*> lists) {
-    std::vector<SceneEdit> out;
-    for (const auto* l : lists) out.insert(out.end(), l->begin(), l->end());
-    return out;
-  };
-  const Scene given = read(concat({&user, &size}));  // validates every value given
-  if (!a.preview && a.scale <= 0.0 && a.width.empty() == a.height.empty() && !a.alpha) return given;
-
-  std::vector<SceneEdit> preview;
-  if (a.preview) {
-    if (!sppGiven) preview.push_back({"render.spp", "1", "--preview"});
-    preview.push_back({"render.epsilon", number(read(user).settings.epsilon * 4.0), "--preview"});
-  }
-  if (a.width.empty() != a.height.empty() || a.scale > 0.0) {
-    const Scene original = read(user);
-    const double w0 = original.settings.width, h0 = original.settings.height;
-    double w = given.settings.width, h = given.settings.height;
-    std::string why;
-    if (!a.width.empty() && a.height.empty()) {
-      h = std::max(1.0, std::round(w * h0 / w0));
-      why = "--width " + a.width + " (the height keeps the scene's aspect ratio)";
-    } else if (a.width.empty() && !a.height.empty()) {
-      w = std::max(1.0, std::round(h * w0 / h0));
-      why = "--height " + a.height + " (the width keeps the scene's aspect ratio)";
-    }
-    if (a.scale > 0.0) {
-      w = std::max(1.0, std::round(w * a.scale));
-      h = std::max(1.0, std::round(h * a.scale));
-      why = "--scale " + number(a.scale);
-    }
-    size.push_back({"render.width", number(w), why});
-    size.push_back({"render.height", number(h), why});
-  }
-  std::vector<SceneEdit> alpha;
-  if (a.alpha)
-    for (const char* key : {"environment.zenith", "environment.horizon", "environment.ground"})
-      alpha.push_back({key, "[0, 0, 0]", "--alpha"});
-  return read(concat({&preview, &user, &size, &alpha}));
+  SceneSource source;
+  source.builtin = a.scene.empty();
+  if (!source.builtin)
+    source.text = *a.sceneText, source.file = a.scene == "-" ? "<stdin>" : a.scene;
+  return rm::readScene(source, p, frameEdits);
 }
 
 RenderCommand::RenderCommand() : args_(std::make_unique<RenderArgs>()) {}
@@ -306,7 +245,7 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
   featureNames.push_back(kDisableSimd);
   cmd->add_option("--disable", a.disable,
                   "Switch optimisations off, to measure them: comma-separated, from " +
-                      featureList(kFeatureAll) +
+                      io::featureList(kFeatureAll) +
                       "; simd: render one pixel at a time (the cpu-scalar backend)")
       ->delimiter(',')
       ->check(CLI::IsMember(featureNames));
@@ -384,13 +323,17 @@ struct RendererChoice {
 
 // Under mpirun (rank 0): the local renderer wrapped to render every job across the ranks. The
 // ranks send the film's auxiliary fields only for outputs that write them (EXR).
+// cluster: set to the cluster renderer when there is one.
 static std::unique_ptr<Renderer> clusterOr(std::unique_ptr<Renderer> local,
-                                           const std::string& output) {
+                                           const std::string& output,
+                                           cluster::ClusterRenderer** cluster = nullptr) {
   cluster::MpiSession* mpi = cluster::currentMpiSession();
   if (!mpi || mpi->size() < 2) return local;
   cluster::ClusterOptions o;
   o.auxiliary = io::imageFormatOf(output).value_or(io::ImageFormat::Png) == io::ImageFormat::Exr;
-  return std::make_unique<cluster::ClusterRenderer>(mpi->transport(), std::move(local), o);
+  auto r = std::make_unique<cluster::ClusterRenderer>(mpi->transport(), std::move(local), o);
+  if (cluster) *cluster = r.get();
+  return r;
 }
 
 // The backend --backend names, or the scalar one for --disable simd; the other --disable names
@@ -411,11 +354,7 @@ static cluster::FrameHandler frameHandler(const RenderArgs& a, Renderer& local,
 static ProgressMode progressMode(const RenderArgs& a);
 static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend);
 static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films);
-static void checkPasses(const RenderArgs& a, const RenderSettings& s, const std::string& image,
-                        bool environmentMap);
-static RenderStats renderProgressively(Renderer& renderer, const RenderJob& job, FilmRegion& film,
-                                       const RenderControl& control, int& samplesDone,
-                                       const std::function<void(int)>& roundDone);
+static void checkPasses(const RenderArgs& a, const RenderSettings& s, const std::string& image);
 static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& scene,
                                      const RenderStats& stats, int frame);
 
@@ -459,6 +398,56 @@ int RenderCommand::serveCluster() {
                            frameHandler(a, *renderer, choice.decompose)))
     throw cluster::ClusterError("rank 0 sent nothing for an hour");
   return kExitOk;
+}
+
+// A still's checkpoint on a cluster: with --resume, the tasks an interrupted run finished go
+// into `still` to be merged; then a checkpoint for the job's tasks, which records each task
+// finished now.
+static void startCheckpoint(const RenderArgs& a, const RenderJob& job, bool auxiliary, int threads,
+                            StillOptions& still, std::optional<cluster::CheckpointWriter>& out) {
+  const RenderSettings& s = job.scene->settings;
+  const std::string file = cluster::checkpointPath(a.output);
+  const uint64_t hash = cluster::jobHash(job, auxiliary);
+  std::optional<cluster::LoadedCheckpoint> loaded;
+  if (a.resume) {
+    std::string why;
+    loaded = cluster::loadCheckpoint(file, hash, s.width, s.height, &why);
+    if (!loaded && !a.quiet)
+      std::fprintf(stderr, "raymarch: nothing to resume (%s); rendering all of it\n", why.c_str());
+  }
+  still.tasks = loaded ? loaded->tasks : planTasks(job, threads);
+  if (loaded) {
+    still.finished = std::move(loaded->done);
+    if (!a.quiet)
+      std::fprintf(stderr, "raymarch: resuming: %zu of %zu tasks are in '%s'%s\n",
+                   still.finished.size(), still.tasks.size(), file.c_str(),
+                   loaded->ignoredBytes ? " (a torn last record was dropped)" : "");
+  }
+  out.emplace(file, hash, still.tasks, loaded.has_value(), loaded ? loaded->validBytes : 0);
+}
+
+// An interrupted still: the image of the rounds finished when there are some, else nothing.
+static int interrupted(const RenderArgs& a, const CompiledScene& scene, const FilmRegion& film,
+                       const StillResult& result, bool progressive,
+                       const std::string& checkpointFile) {
+  const int spp = scene.settings.spp;
+  if (progressive && result.samplesDone > 0) {
+    io::ImageOptions image = imageOptions(a, scene, result.stats, -1);
+    image.cancel = nullptr;  // the image of the finished rounds is written whatever comes now
+    io::writeImage(a.output, film, image);
+    std::fprintf(stderr,
+                 "raymarch: interrupted after %d of %d samples per pixel (some pixels have more); "
+                 "the image so far was written to %s\n",
+                 result.samplesDone, spp,
+                 a.output == "-" ? "standard output" : ("'" + a.output + "'").c_str());
+    return interruptedStatus();
+  }
+  std::fprintf(stderr, "raymarch: interrupted; nothing was written%s\n",
+               checkpointFile.empty() ? ""
+                                      : ("; the finished tasks are in '" + checkpointFile +
+                                         "' (the same command with --resume renders the rest)")
+                                            .c_str());
+  return interruptedStatus();
 }
 
 int RenderCommand::runLocal() {
@@ -505,17 +494,17 @@ int RenderCommand::runLocal() {
 
   // 3. The renderer (a missing GPU is reported before anything else is spent).
   const RendererChoice choice = chooseRenderer(a, backend);
+  cluster::ClusterRenderer* clusterRenderer = nullptr;
   const std::unique_ptr<Renderer> renderer =
-      clusterOr(makeRenderer(choice.backend, choice.options), a.output);
+      clusterOr(makeRenderer(choice.backend, choice.options), a.output, &clusterRenderer);
 
-  checkPasses(a, s, a.output, compiled->env.mapAsset != 0);
+  checkPasses(a, s, a.output);
 
   // 4. Memory: the film and what writing needs (and the GPU's host copy), against what there is.
   if (!enoughMemory(a, s, choice.onGpu ? 2 : 1)) return kExitResources;
 
   // 5. The render (across the ranks under mpirun).
-  cluster::MpiSession* mpi = cluster::currentMpiSession();
-  const bool onCluster = mpi && mpi->size() > 1;
+  const bool onCluster = clusterRenderer != nullptr;
   schedule::DecomposeOptions decompose = choice.decompose;
   if (onCluster && a.decompose == "auto") {
     // Tasks for ranks: larger than a thread's tiles, most expensive first.
@@ -524,50 +513,17 @@ int RenderCommand::runLocal() {
   }
   RenderJob job = wholeImageJob(compiled, decompose);
   FilmRegion film = filmFor(job);
-  std::vector<cluster::RankStats> rankStats;
   // On a cluster, each finished task goes to a checkpoint beside the output; --resume merges
   // what an interrupted run finished and renders only the rest.
+  StillOptions still;
+  still.progressive = progressiveByDefault(*compiled) && !onCluster;
   std::optional<cluster::CheckpointWriter> checkpoint;
-  bool nothingLeft = false;
   const std::string checkpointFile = cluster::checkpointPath(a.output);
-  if (onCluster && a.output != "-" && !a.noCheckpoint) {
-    const uint64_t hash = cluster::jobHash(
-        job, static_cast<cluster::ClusterRenderer&>(*renderer).options().auxiliary);
-    std::optional<cluster::LoadedCheckpoint> loaded;
-    if (a.resume) {
-      std::string why;
-      loaded = cluster::loadCheckpoint(checkpointFile, hash, s.width, s.height, &why);
-      if (!loaded && !a.quiet)
-        std::fprintf(stderr, "raymarch: nothing to resume (%s); rendering all of it\n",
-                     why.c_str());
-    }
-    std::vector<schedule::Task> all = loaded ? loaded->tasks : planTasks(job, renderer->threads());
-    std::vector<bool> done(all.size(), false);
-    if (loaded) {
-      for (const auto& [task, taskFilm] : loaded->done) {
-        film.merge(taskFilm);
-        done[static_cast<size_t>(task)] = true;
-      }
-      if (!a.quiet)
-        std::fprintf(stderr, "raymarch: resuming: %zu of %zu tasks are in '%s'%s\n",
-                     loaded->done.size(), all.size(), checkpointFile.c_str(),
-                     loaded->ignoredBytes ? " (a torn last record was dropped)" : "");
-    }
-    std::vector<int> original;  // index in `all` of each task left
-    job.tasks.clear();
-    for (size_t i = 0; i < all.size(); ++i)
-      if (!done[i]) {
-        original.push_back(static_cast<int>(i));
-        job.tasks.push_back(all[i]);
-      }
-    nothingLeft = job.tasks.empty();
-    checkpoint.emplace(checkpointFile, hash, all, loaded.has_value(),
-                       loaded ? loaded->validBytes : 0);
-    static_cast<cluster::ClusterRenderer&>(*renderer).options().taskDone =
-        [&checkpoint, original](int task, const std::vector<uint8_t>& result) {
-          checkpoint->recordEncoded(original[static_cast<size_t>(task)], result);
-        };
-  }
+  if (onCluster && a.output != "-" && !a.noCheckpoint)
+    startCheckpoint(a, job, clusterRenderer->options().auxiliary, renderer->threads(), still,
+                    checkpoint);
+  if (checkpoint)
+    still.taskDone = [&checkpoint](int task, const FilmRegion& f) { checkpoint->record(task, f); };
   const ProgressMode mode = progressMode(a);
   const int64_t pixels = static_cast<int64_t>(s.width) * s.height;
   Progress progress(mode, pixels, pixels * s.spp, a.output == "-" || a.statsJson == "-");
@@ -575,21 +531,13 @@ int RenderCommand::runLocal() {
   RenderControl control;
   control.progress = [&progress](double f) { progress.update(f); };
   control.cancel = &interruptFlag();
-  RenderStats stats;
-  // The path-traced mode renders in rounds of samples (1, 1, 2, 4, ... per pixel) that add up in
-  // the film, so that an interrupted render still writes the image of the rounds done.
-  const bool progressive = s.integrator == Integrator::Path && !onCluster && s.spp > 1;
-  int samplesDone = 0;
+  still.roundDone = [&](int done) {
+    if (mode == ProgressMode::None && !a.quiet)
+      std::fprintf(stderr, "raymarch: %d of %d samples per pixel\n", done, s.spp);
+  };
+  StillResult result;
   try {
-    if (nothingLeft) {
-    } else if (progressive) {
-      stats = renderProgressively(*renderer, job, film, control, samplesDone, [&](int done) {
-        if (mode == ProgressMode::None && !a.quiet)
-          std::fprintf(stderr, "raymarch: %d of %d samples per pixel\n", done, s.spp);
-      });
-    } else {
-      stats = renderer->render(job, film, control);
-    }
+    result = renderStill(*renderer, job, film, still, control);
   } catch (const cluster::ClusterError& e) {
     if (checkpoint)
       throw cluster::ClusterError(std::string(e.what()) + "; the finished tasks are in '" +
@@ -597,27 +545,13 @@ int RenderCommand::runLocal() {
                                   "': the same command with --resume renders the rest");
     throw;
   }
-  if (onCluster) rankStats = static_cast<cluster::ClusterRenderer&>(*renderer).lastRanks();
-  if (interruptFlag() && progressive && samplesDone > 0) {
-    if (mode == ProgressMode::Bar) std::fputc('\n', stderr);
-    io::ImageOptions image = imageOptions(a, *compiled, stats, -1);
-    image.cancel = nullptr;  // the image of the finished rounds is written whatever comes now
-    io::writeImage(a.output, film, image);
-    std::fprintf(stderr,
-                 "raymarch: interrupted after %d of %d samples per pixel (some pixels have more); "
-                 "the image so far was written to %s\n",
-                 samplesDone, s.spp,
-                 a.output == "-" ? "standard output" : ("'" + a.output + "'").c_str());
-    return interruptedStatus();
-  }
+  const RenderStats& stats = result.stats;
+  std::vector<cluster::RankStats> rankStats;
+  if (clusterRenderer) rankStats = clusterRenderer->lastRanks();
   if (interruptFlag()) {
     if (mode == ProgressMode::Bar) std::fputc('\n', stderr);
-    std::fprintf(stderr, "raymarch: interrupted; nothing was written%s\n",
-                 checkpoint ? ("; the finished tasks are in '" + checkpointFile +
-                               "' (the same command with --resume renders the rest)")
-                                  .c_str()
-                            : "");
-    return interruptedStatus();
+    return interrupted(a, *compiled, film, result, still.progressive,
+                       checkpoint ? checkpointFile : "");
   }
   progress.finish();
 
@@ -682,43 +616,6 @@ static ProgressMode progressMode(const RenderArgs& a) {
   return mode;
 }
 
-// Renders job's samples in rounds [0, 1), [1, 2), [2, 4), [4, 8), ... (each a whole-image job)
-// added into film; samplesDone: the samples per pixel of the rounds finished. A cancelled round
-// still adds the tasks it finished. roundDone(samples) follows each finished round.
-static RenderStats renderProgressively(Renderer& renderer, const RenderJob& job, FilmRegion& film,
-                                       const RenderControl& control, int& samplesDone,
-                                       const std::function<void(int)>& roundDone) {
-  const SampleRange all = jobSamples(job);
-  const int total = all.end - all.begin;
-  RenderStats stats;
-  samplesDone = 0;
-  while (samplesDone < total) {
-    const int count = std::max(1, std::min(samplesDone, total - samplesDone));
-    RenderJob round = job;
-    round.samples = {all.begin + samplesDone, all.begin + samplesDone + count};
-    FilmRegion part = filmFor(round);
-    RenderControl c;
-    c.cancel = control.cancel;
-    const int before = samplesDone;
-    if (control.progress)
-      c.progress = [&](double f) { control.progress((before + f * count) / total); };
-    const RenderStats r = renderer.render(round, part, c);
-    film.merge(part);
-    const double seconds = stats.seconds + r.seconds;
-    const double decompose = stats.decomposeSeconds + r.decomposeSeconds;
-    RayCounters counters = stats.counters;
-    counters.add(r.counters);
-    stats = r;
-    stats.seconds = seconds;
-    stats.decomposeSeconds = decompose;
-    stats.counters = counters;
-    if (r.cancelled) break;
-    samplesDone += count;
-    if (samplesDone < total) roundDone(samplesDone);
-  }
-  return stats;
-}
-
 static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend) {
   RendererChoice c;
   c.options.threads = a.threads;
@@ -745,13 +642,8 @@ static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend) {
   return c;
 }
 
-// Passes (render.passes) are written to EXR; the sky of a scene with a map is the map.
-static void checkPasses(const RenderArgs& a, const RenderSettings& s, const std::string& image,
-                        bool environmentMap) {
-  if (environmentMap && a.alpha)
-    throw UsageError(
-        "--alpha: the sky of a scene with an environment map (environment.map) is the "
-        "map, which --alpha cannot leave out (yet); render without --alpha");
+// Passes (render.passes) are written to EXR.
+static void checkPasses(const RenderArgs& a, const RenderSettings& s, const std::string& image) {
   if (!s.passes) return;
   if (!a.quiet && io::imageFormatOf(image).value_or(io::ImageFormat::Png) != io::ImageFormat::Exr)
     std::fprintf(stderr,
@@ -790,48 +682,11 @@ static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films
 
 static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& scene,
                                      const RenderStats& stats, int frame) {
-  const RenderSettings& s = scene.settings;
-  io::ImageOptions image;
-  image.display = displayOf(s);
+  io::ImageOptions image = io::renderImageOptions(
+      scene, stats, a.scene.empty() ? "<built-in default scene>" : a.scene, frame);
   image.bitDepth = a.bitDepth;
   image.alpha = a.alpha;
   image.cancel = &interruptFlag();
-  image.metadata = {
-      {"software", "raymarch " RAYMARCH_VERSION},
-      {"raymarch.scene", a.scene.empty() ? "<built-in default scene>" : a.scene},
-      {"raymarch.settings",
-       std::to_string(s.width) + "x" + std::to_string(s.height) + ", spp " + std::to_string(s.spp) +
-           ", seed " + std::to_string(s.seed) + ", exposure " + number(s.exposure) +
-           (s.gamma == 0.0f ? std::string(", transfer sRGB") : ", gamma " + number(s.gamma)) +
-           ", tone map " + (s.toneMap == ToneMap::Aces ? "aces" : "none") + ", sampler " +
-           (s.sampler == Sampler::Sobol ? "sobol" : "random") + ", filter " +
-           (s.filter == PixelFilter::Gaussian         ? "gaussian"
-            : s.filter == PixelFilter::BlackmanHarris ? "blackman_harris"
-                                                      : "box") +
-           " " + number(s.filterRadius) + ", epsilon " + number(s.epsilon) +
-           (s.epsilonMode == EpsilonMode::Pixel ? " (pixel footprints)" : " (scene units)") +
-           ", max_steps " + std::to_string(s.maxSteps) + ", backend " + stats.backend +
-           ", features " + featureList(scene.program.features)},
-      {"raymarch.camera",
-       "position [" + number(scene.camera.position.x) + ", " + number(scene.camera.position.y) +
-           ", " + number(scene.camera.position.z) + "], vertical fov " +
-           number(2.0 * std::atan(scene.camera.tanHalfFov) * 180.0 / 3.14159265358979) +
-           " degrees, aperture " + number(scene.camera.aperture) + ", focus distance " +
-           number(scene.camera.focusDistance)},
-      {"raymarch.channels",
-       std::string(
-           "A: fraction of samples that hit; Z: distance to the first sample's hit "
-           "(+inf: sky); N: world-space normal; steps: mean primary steps; iterations: fractal "
-           "iterations") +
-           (s.passes ? "; diffuse, specular, ambient, reflection, emission, background, fog: light "
-                       "passes that add up to R, G, B; shadow: direct light the shadows took "
-                       "away; AO: occlusion factor; materialID: the first sample's material (1.. "
-                       "in scene order, 0 default, -1 sky); trap: its orbit trap; P: its world "
-                       "position"
-                     : "")}};
-  if (frame >= 0) image.metadata.push_back({"raymarch.frame", std::to_string(frame)});
-  image.hasCamera = true;
-  cameraMatrices(scene, image.worldToCamera, image.worldToNDC);
   return image;
 }
 
@@ -986,8 +841,7 @@ int RenderCommand::runSequence() {
       clusterOr(makeRenderer(choice.backend, choice.options), a.output);
   const std::shared_ptr<const CompiledScene> first = animator.compiledAt(frames.front());
   checkPasses(a, first->settings,
-              sheetOnly ? std::string("the contact sheet") : pathOf(frames.front()),
-              first->env.mapAsset != 0);
+              sheetOnly ? std::string("the contact sheet") : pathOf(frames.front()));
   if (!enoughMemory(a, first->settings,
                     (choice.onGpu ? 2 : 1) * std::max(1, renderer->maxInFlight())))
     return kExitResources;

@@ -10,10 +10,7 @@
 
 namespace rm::cli {
 
-// "bounds,polynomial,..." of the Feature bits, or "none".
-std::string featureList(uint32_t features);
-
-// ranks: a cluster render's per-rank figures (empty: a single process).
+// io::statsJson, with a cluster render's per-rank figures (ranks; empty: a single process).
 std::string statsJson(const RenderStats& stats, const CompiledScene& scene,
                       const std::vector<cluster::RankStats>& ranks = {});
 void printRankStats(const std::vector<cluster::RankStats>& ranks);

@@ -284,7 +284,8 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
         throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) +
                            " sent a result for a task it was not given");
       mergeResult(m->data, film);
-      if (o.taskDone) o.taskDone(res.id, m->data);
+      if (control.taskDone)
+        control.taskDone(res.id, decodeResult(m->data, film.imageWidth(), film.imageHeight()).film);
       TaskRecord& rec = stats.tasks[static_cast<size_t>(res.id)];
       rec.worker = r;
       rec.start = firstSent[static_cast<size_t>(r)] + res.start;

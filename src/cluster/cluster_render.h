@@ -28,9 +28,6 @@ struct ClusterOptions {
   // as its mean colour and coverage, <= 16 bytes at any sample count, and the PNG is the same;
   // the film then no longer adds up with other samples of its pixels (no job here does that).
   bool auxiliary = true;
-  // Called on rank 0 with each finished task's index (in the job's task list) and its result as
-  // it came (the bytes of a ResultMessage, as decodeResult reads them).
-  std::function<void(int task, const std::vector<uint8_t>& result)> taskDone;
 };
 
 struct RankStats {

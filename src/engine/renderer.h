@@ -22,6 +22,9 @@ struct RenderControl {
   std::function<void(double)> progress;
   // When it becomes true the renderer takes no more tasks and returns (stats.cancelled).
   const std::atomic<bool>* cancel = nullptr;
+  // Called with each finished task (its index in the job's task list) and its film, by renderers
+  // that render tasks apart (the cluster's ranks); a checkpoint records them.
+  std::function<void(int task, const FilmRegion& film)> taskDone;
 };
 
 // A render started by Renderer::submit(): wait() finishes it (the film is complete when it
