@@ -45,7 +45,7 @@ class Image(np.ndarray):
         img.steps, img.iterations = a["steps"], a["iterations"]
         known = {"rgba", "depth", "normal", "steps", "iterations"}
         img.passes = {k: v for k, v in a.items() if k not in known} or None
-        img.stats = result.stats()
+        img.stats = json.loads(result.stats_json())
         img.frame = result.frame if result.frame >= 0 else None
         return img
 
@@ -128,7 +128,7 @@ def _progress_callback(progress, label):
 
 
 def render(scene, width=None, height=None, spp=None, backend="auto", threads=0, progress=False,
-           frame=None):
+           frame=None, progressive=None):
     """Renders a scene (a Scene, a Node, or a scene file's path) and returns an Image: a
     float32 numpy array (H, W, 4) with depth, normal, steps and iterations as attributes.
 
@@ -136,12 +136,20 @@ def render(scene, width=None, height=None, spp=None, backend="auto", threads=0, 
     backend: "auto" (the GPU if there is one, else the CPU), "cpu", "cpu-scalar", "cuda",
     "hybrid". threads: CPU threads, 0 for all. progress: True for a bar on stderr, or a
     function called with the fraction done. frame: a frame of the scene's animation.
+    progressive: render the samples in rounds of 1, 1, 2, 4, ... per pixel, as the command line
+    does (None: for path-traced scenes); the image is the same either way.
+
+    Values go through the scene reader's checks: spp=100000 is refused as --spp 100000 is.
 
     The GIL is released while the engine renders; Ctrl-C stops the render and raises
     KeyboardInterrupt.
     """
     s = _as_scene(scene)
     req = _request(width, height, spp, backend, threads)
+    if progressive is not None:
+        if not isinstance(progressive, bool):
+            raise TypeError(f"progressive is True, False or None, not {progressive!r}")
+        req.progressive = progressive
     cb = _progress_callback(progress, "render" if frame is None else f"frame {frame}")
     result = s._compiled().render(req, -1 if frame is None else int(frame), cb)
     return Image._from_result(result)

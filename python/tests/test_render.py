@@ -169,3 +169,28 @@ def test_bad_render_arguments_raise():
         rm.render(s, width=8).save("/no/such/dir/x.png")
     with pytest.raises(OSError, match="expected"):
         rm.render(s, width=8).save("image.jpeg")
+
+
+def test_values_go_through_the_scene_readers_bounds(cli):
+    # spp=100000 is refused as the command line's --spp 100000 is: the same rule, the same words.
+    with pytest.raises(rm.SceneError) as e:
+        rm.render(rm.Scene(rm.sphere(1)), spp=100000)
+    mine = str(e.value)
+    assert mine.startswith("spp=100000: error: render.spp:"), mine
+    out = subprocess.run([cli, "render", "--spp", "100000", "-o", os.devnull], capture_output=True,
+                         text=True)
+    assert out.returncode != 0
+    assert mine.split(": error: ", 1)[1] in out.stderr, (mine, out.stderr)
+    with pytest.raises(rm.SceneError, match="width=2147483647: error: render.width"):
+        rm.render(rm.Scene(rm.sphere(1)), width=0x7fffffff)
+
+
+def test_progressive_rounds_give_the_image_of_one_pass():
+    path = str(ROOT / "examples" / "path_traced.yaml")
+    rounds = rm.render(path, width=24, height=16, spp=5, progressive=True)
+    whole = rm.render(path, width=24, height=16, spp=5, progressive=False)
+    assert np.array_equal(np.asarray(rounds), np.asarray(whole))
+    assert rounds.stats["primary_rays"] == whole.stats["primary_rays"] == 24 * 16 * 5
+    assert set(["de_evaluations", "features", "lane_utilization"]) <= set(rounds.stats)
+    with pytest.raises(TypeError):
+        rm.render(path, width=8, height=8, progressive="yes")

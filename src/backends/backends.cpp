@@ -63,6 +63,24 @@ Backend resolveBackend(Backend backend) {
   return unavailableReason(Backend::Cuda).empty() ? Backend::Cuda : Backend::Cpu;
 }
 
+schedule::DecomposeOptions defaultDecomposition(Backend backend, const RendererOptions& options) {
+  if (backend == Backend::Cuda || backend == Backend::CudaEmulated)
+    return gpu::defaultDecomposition(options.gpu.schedule);
+  schedule::DecomposeOptions d;
+  if (backend == Backend::Hybrid) d.strategy = schedule::Strategy::Guided;
+  return d;
+}
+
+bool rendersOnDevice(Backend backend) {
+  return backend == Backend::Cuda || backend == Backend::CudaEmulated || backend == Backend::Hybrid;
+}
+
+RendererOptions defaultOptions(Backend backend) {
+  RendererOptions o;
+  if (backend == Backend::Hybrid) o.gpu.schedule = gpu::GpuSchedule::Persistent;
+  return o;
+}
+
 std::unique_ptr<Renderer> makeRenderer(Backend backend, const RendererOptions& options) {
   backend = resolveBackend(backend);
   const std::string why = unavailableReason(backend);

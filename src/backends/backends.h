@@ -58,6 +58,14 @@ struct CpuInfo {
 };
 CpuInfo cpuInfo();
 
+// What a backend renders best with, unless the user says otherwise: its decomposition of the
+// image (the GPU's by its launch strategy; the hybrid queue's, largest tasks first; the CPU's
+// sampled-cost split), and whether it keeps a film on a device (a second, host copy of it).
+schedule::DecomposeOptions defaultDecomposition(Backend backend, const RendererOptions& options);
+bool rendersOnDevice(Backend backend);
+// The options a backend starts from (the hybrid queue takes batches: resident warps suit them).
+RendererOptions defaultOptions(Backend backend);
+
 // Throws BackendUnavailable (with unavailableReason()) when the backend cannot run here.
 std::unique_ptr<Renderer> makeRenderer(Backend backend, const RendererOptions& options);
 std::unique_ptr<Renderer> makeRenderer(Backend backend, int threads = 0);

@@ -616,26 +616,20 @@ static ProgressMode progressMode(const RenderArgs& a) {
   return mode;
 }
 
+// The backend's own defaults (backends.h), then what the options say.
 static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend) {
   RendererChoice c;
+  c.backend = resolveBackend(backend);
+  c.options = defaultOptions(c.backend);
   c.options.threads = a.threads;
-  c.options.gpu.schedule = *gpu::parseGpuSchedule(a.gpuSchedule);
+  if (a.app->count("--gpu-schedule") > 0)
+    c.options.gpu.schedule = *gpu::parseGpuSchedule(a.gpuSchedule);
   c.options.gpu.streams = a.gpuStreams;
   c.options.device = a.device;
-  c.backend = resolveBackend(backend);
-  // Hybrid batches are task lists: resident warps suit them best.
-  if (c.backend == Backend::Hybrid && a.app->count("--gpu-schedule") == 0)
-    c.options.gpu.schedule = gpu::GpuSchedule::Persistent;
-  c.onGpu = c.backend == Backend::Cuda || c.backend == Backend::CudaEmulated ||
-            c.backend == Backend::Hybrid;
+  c.onGpu = rendersOnDevice(c.backend);
   schedule::DecomposeOptions& d = c.decompose;
-  if (a.decompose != "auto") {
-    d.strategy = *schedule::parseStrategy(a.decompose);
-  } else if (c.backend == Backend::Cuda || c.backend == Backend::CudaEmulated) {
-    d = gpu::defaultDecomposition(c.options.gpu.schedule);
-  } else if (c.backend == Backend::Hybrid) {
-    d.strategy = schedule::Strategy::Guided;
-  }
+  d = defaultDecomposition(c.backend, c.options);
+  if (a.decompose != "auto") d.strategy = *schedule::parseStrategy(a.decompose);
   d.tileSize = a.tile;
   d.splitWays = a.split;
   d.uniformGrid = a.grid;

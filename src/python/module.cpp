@@ -32,7 +32,10 @@
 #include "engine/job.h"
 #include "io/atomic_file.h"
 #include "io/image_output.h"
+#include "io/render_report.h"
+#include "engine/still.h"
 #include "scene/overrides.h"
+#include "scene/presets.h"
 #include "scene/scene.h"
 #include "sdf/shape_table.h"
 
@@ -223,42 +226,26 @@ struct RenderResult {
   }
 
   void save(const std::string& path, int bitDepth, bool alpha) const {
-    rm::io::ImageOptions o = options(bitDepth, alpha);
-    o.metadata = {{"software", "raymarch (Python) " RAYMARCH_VERSION},
-                  {"raymarch.scene", source},
-                  {"raymarch.settings",
-                   std::to_string(film.width()) + "x" + std::to_string(film.height()) + ", spp " +
-                       std::to_string(scene->settings.spp) + ", backend " + stats.backend}};
-    if (frame >= 0) o.metadata.push_back({"raymarch.frame", std::to_string(frame)});
+    rm::io::ImageOptions o =
+        rm::io::renderImageOptions(*scene, stats, source, frame, "raymarch (Python)");
+    const rm::io::ImageOptions given = options(bitDepth, alpha);
+    o.bitDepth = given.bitDepth;
+    o.alpha = given.alpha;
     rm::io::checkImagePath(path);
     nb::gil_scoped_release release;
     rm::io::writeImage(path, film, o);
   }
 
-  nb::dict statsDict() const {
-    const rm::RayCounters& c = stats.counters;
-    nb::dict d;
-    d["render_seconds"] = stats.seconds;
-    d["backend"] = stats.backend;
-    d["threads"] = stats.threads;
-    d["width"] = film.width();
-    d["height"] = film.height();
-    d["spp"] = scene->settings.spp;
-    d["primary_rays"] = c.primaryRays;
-    d["shadow_rays"] = c.shadowRays;
-    d["reflection_rays"] = c.bounceRays;
-    d["de_evaluations"] = c.evaluations();
-    d["non_finite_samples"] = c.nonFinite;
-    d["device"] = stats.device;
-    return d;
-  }
+  // The statistics as the command line's --stats-json writes them (json.loads in Python).
+  std::string statsJson() const { return rm::io::statsJson(stats, *scene); }
 };
 
 // Renders job on `renderer` on a thread of its own while this thread, the GIL released, waits:
 // every 50 ms it takes the GIL to report progress and to let Python see Ctrl-C (a pending
 // KeyboardInterrupt cancels the render and is raised).
 rm::RenderStats renderReleasingGil(rm::Renderer& renderer, const rm::RenderJob& job,
-                                   rm::FilmRegion& film, const nb::object& progress) {
+                                   rm::FilmRegion& film, const rm::StillOptions& still,
+                                   const nb::object& progress) {
   std::atomic<bool> cancel{false};
   std::atomic<double> fraction{0.0};
   std::mutex m;
@@ -271,7 +258,7 @@ rm::RenderStats renderReleasingGil(rm::Renderer& renderer, const rm::RenderJob& 
       rm::RenderControl control;
       control.cancel = &cancel;
       control.progress = [&](double f) { fraction.store(f); };
-      stats = renderer.render(job, film, control);
+      stats = rm::renderStill(renderer, job, film, still, control).stats;
     } catch (...) {
       failure = std::current_exception();
     }
@@ -314,6 +301,7 @@ rm::RenderStats renderReleasingGil(rm::Renderer& renderer, const rm::RenderJob& 
 
 struct RenderRequest {
   std::optional<int> width, height, spp;
+  std::optional<bool> progressive;  // rounds of samples; none: the engine's default
   std::string backend = "auto";
   int threads = 0;
 };
@@ -370,7 +358,9 @@ class SceneHandle {
       job.time = frame / scene_.animation->fps;
     }
     out.film = rm::filmFor(job);
-    out.stats = renderReleasingGil(*renderer, job, out.film, progress);
+    rm::StillOptions still;
+    still.progressive = r.progressive.value_or(rm::progressiveByDefault(*out.scene));
+    out.stats = renderReleasingGil(*renderer, job, out.film, still, progress);
     return out;
   }
 
@@ -392,40 +382,30 @@ class SceneHandle {
   }
 
  private:
-  rm::SceneOverrides overrides(const RenderRequest& r) const {
-    rm::SceneOverrides o;
-    o.width = r.width;
-    o.height = r.height;
-    o.spp = r.spp;
-    // Like the CLI: one of width and height keeps the aspect ratio.
-    if (r.width && !r.height)
-      o.height = std::max(
-          1, static_cast<int>(std::lround(static_cast<double>(*r.width) * scene_.settings.height /
-                                          scene_.settings.width)));
-    if (r.height && !r.width)
-      o.width = std::max(
-          1, static_cast<int>(std::lround(static_cast<double>(*r.height) * scene_.settings.width /
-                                          scene_.settings.height)));
-    return o;
+  // The request as the command line's presets: through the parser, with its bounds and
+  // messages (the origin names the keyword argument).
+  rm::ScenePresets presets(const RenderRequest& r) const {
+    rm::ScenePresets p;
+    if (r.spp)
+      p.user.push_back({"render.spp", std::to_string(*r.spp), "spp=" + std::to_string(*r.spp)});
+    if (r.width) p.width = std::to_string(*r.width);
+    if (r.height) p.height = std::to_string(*r.height);
+    p.widthOrigin = "width=";
+    p.heightOrigin = "height=";
+    return p;
   }
 
   std::shared_ptr<const rm::CompiledScene> compiledFor(int frame, const RenderRequest& r) {
-    const rm::SceneOverrides o = overrides(r);
-    if (frame < 0) {
-      rm::Scene s = scene_;
-      rm::applyOverrides(s, o);
-      return rm::compileScene(s);
-    }
+    const rm::SceneSource source{text_, file_, false};
+    const rm::ScenePresets p = presets(r);
+    if (frame < 0) return rm::compileScene(rm::readScene(source, p));
     if (!scene_.animation) throw nb::value_error("the scene has no animation section");
     if (frame >= scene_.animation->frames)
       throw nb::index_error(("frame " + std::to_string(frame) + " of a " +
                              std::to_string(scene_.animation->frames) + "-frame animation")
                                 .c_str());
-    const std::string text = text_, file = file_;
-    rm::anim::Animator animator(scene_, [text, file, o](const std::vector<rm::SceneEdit>& edits) {
-      rm::Scene s = rm::parseScene(text, file, edits);
-      rm::applyOverrides(s, o);
-      return s;
+    rm::anim::Animator animator(scene_, [source, p](const std::vector<rm::SceneEdit>& edits) {
+      return rm::readScene(source, p, edits);
     });
     return animator.compiledAt(frame);
   }
@@ -480,6 +460,7 @@ NB_MODULE(_core, m) {
       .def_rw("width", &RenderRequest::width)
       .def_rw("height", &RenderRequest::height)
       .def_rw("spp", &RenderRequest::spp)
+      .def_rw("progressive", &RenderRequest::progressive)
       .def_rw("backend", &RenderRequest::backend)
       .def_rw("threads", &RenderRequest::threads);
 
@@ -490,7 +471,7 @@ NB_MODULE(_core, m) {
       .def("arrays", &RenderResult::arrays)
       .def("png_samples", &RenderResult::pngSamples, "bit_depth"_a = 8, "alpha"_a = false)
       .def("save", &RenderResult::save, "path"_a, "bit_depth"_a = 8, "alpha"_a = false)
-      .def("stats", &RenderResult::statsDict);
+      .def("stats_json", &RenderResult::statsJson);
 
   nb::class_<SceneHandle>(m, "SceneHandle")
       .def(nb::init<std::string, std::string>(), "text"_a, "file"_a = "<string>")

@@ -30,15 +30,15 @@ std::vector<SceneEdit> derivedSize(const ScenePresets& p, const Scene& original,
   std::string why;
   if (p.width && !p.height) {
     h = std::max(1.0, std::round(w * h0 / w0));
-    why = p.widthOrigin + " " + *p.width + " (the height keeps the scene's aspect ratio)";
+    why = p.widthOrigin + *p.width + " (the height keeps the scene's aspect ratio)";
   } else if (!p.width && p.height) {
     w = std::max(1.0, std::round(h * w0 / h0));
-    why = p.heightOrigin + " " + *p.height + " (the width keeps the scene's aspect ratio)";
+    why = p.heightOrigin + *p.height + " (the width keeps the scene's aspect ratio)";
   }
   if (p.scale > 0.0) {
     w = std::max(1.0, std::round(w * p.scale));
     h = std::max(1.0, std::round(h * p.scale));
-    why = p.scaleOrigin + " " + sceneNumber(p.scale);
+    why = p.scaleOrigin + sceneNumber(p.scale);
   }
   return {{"render.width", sceneNumber(w), why}, {"render.height", sceneNumber(h), why}};
 }
@@ -53,8 +53,8 @@ Scene readScene(const SceneSource& source, const ScenePresets& p,
   };
   const std::vector<SceneEdit> user = concat({&frameEdits, &p.user});
   std::vector<SceneEdit> size;
-  if (p.width) size.push_back({"render.width", *p.width, p.widthOrigin + " " + *p.width});
-  if (p.height) size.push_back({"render.height", *p.height, p.heightOrigin + " " + *p.height});
+  if (p.width) size.push_back({"render.width", *p.width, p.widthOrigin + *p.width});
+  if (p.height) size.push_back({"render.height", *p.height, p.heightOrigin + *p.height});
   const Scene given = read(concat({&user, &size}));  // validates every value given
   const bool resized = p.width.has_value() != p.height.has_value() || p.scale > 0.0;
   if (!p.preview && !resized && !p.alpha) return given;

@@ -24,12 +24,13 @@ struct ScenePresets {
   std::vector<SceneEdit> user;
   // render.width / render.height given alone keep the scene's aspect ratio; both: as given.
   std::optional<std::string> width, height;
-  std::string widthOrigin = "--width", heightOrigin = "--height";
+  // Origins of the size and scale edits: the value follows ("--width 640", "width=640").
+  std::string widthOrigin = "--width ", heightOrigin = "--height ", scaleOrigin = "--scale ";
   double scale = 0.0;    // > 0: both sides times this, after the size
   bool preview = false;  // a quick look: 1 sample (unless render.spp was given), a 4x coarser
                          // surface threshold
   bool alpha = false;    // a transparent sky
-  std::string previewOrigin = "--preview", scaleOrigin = "--scale", alphaOrigin = "--alpha";
+  std::string previewOrigin = "--preview", alphaOrigin = "--alpha";
 };
 
 // The scene with the presets applied: frameEdits (an animation frame's) first, then the user's
