@@ -139,7 +139,12 @@ target_link_libraries(raymarch_envmap PUBLIC raymarch_kernel PRIVATE OpenEXR::Op
 
 # Scene files: YAML parsing, overrides, compilation into the flat program.
 add_library(raymarch_scene STATIC
+  src/scene/yaml_reader.cpp
+  src/scene/scene_edits.cpp
   src/scene/parser.cpp
+  src/scene/parser_nodes.cpp
+  src/scene/parser_fractal.cpp
+  src/scene/parser_animation.cpp
   src/scene/fractal_library.cpp
   src/scene/white_balance.cpp
   src/scene/compiler.cpp

@@ -1,8 +1,8 @@
 // The named fractal formulas: iteration programs (src/sdf/fractals/iteration_program.h) written
 // once in scene-file YAML, so that `fractal: {formula: apollonian}` needs no steps. Keys given
-// beside `formula` replace the formula's own (the parser merges them: src/scene/parser.cpp).
-// To add a formula, add an entry to the table in fractal_library.cpp (a test renders every one)
-// and a row to docs/scene-format.md, "Named formulas".
+// beside `formula` replace the formula's own (the parser merges them:
+// src/scene/parser_fractal.cpp). To add a formula, add an entry to the table in fractal_library.cpp
+// (a test renders every one) and a row to docs/scene-format.md, "Named formulas".
 #pragma once
 
 #include <string>

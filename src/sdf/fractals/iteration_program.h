@@ -3,9 +3,9 @@
 // translation, a Mandelbulb power, a quaternion square, adding the point (Mandelbrot type) or a
 // constant (Julia type)), in the manner of Mandelbulber's hybrid mode and Fragmentarium's KIFS
 // scripts. The scene compiler turns the list into plain floats in the shape's parameter block
-// (the parser encodes it: src/scene/parser.cpp, `fractal`), and this one estimator interprets it
-// on every backend; the steps are the same for every lane, so the interpretation costs a
-// predictable branch per step, not divergence.
+// (the parser encodes it: src/scene/parser_fractal.cpp, `fractal`), and this one estimator
+// interprets it on every backend; the steps are the same for every lane, so the interpretation
+// costs a predictable branch per step, not divergence.
 //
 // Each iteration applies, in order, every step whose iteration range holds it (`iterations:
 // [first, last]`, counted from 1; `every: n`, every n-th of them; `repeat: k`, k times in a row).

@@ -1,0 +1,335 @@
+// The `fractal` shape's iteration programs: a named formula merged under the scene's keys, and
+// the steps encoded (and fused with the constant added after them) as
+// src/sdf/fractals/iteration_program.h reads them.
+#include <algorithm>
+#include <cmath>
+
+#include "scene/fractal_library.h"
+#include "scene/parser_internal.h"
+
+namespace rm::parsing {
+
+// A `fractal` with `formula: NAME`: the named formula's keys (src/scene/fractal_library.cpp),
+// with those given beside `formula` in their place (`bound` and `box_bound` replace each
+// other). Errors about the formula's own keys name it.
+YAML::Node SceneParser::withFormula(const ShapeEntry& shape, const YAML::Node& n,
+                                    const std::string& path) {
+  if (!n.IsMap()) return n;
+  MapReader check(r_, n, path);  // rejects a key given twice
+  auto name = check.get("formula");
+  if (!name) return n;
+  r_.plain(*name, path + ".formula");
+  const std::string id = name->IsScalar() ? name->Scalar() : std::string();
+  const FractalFormula* f = findFractalFormula(id);
+  if (f == nullptr) {
+    std::string list;
+    for (const auto& e : fractalFormulas())
+      list += (list.empty() ? "" : ", ") + std::string(e.name);
+    r_.fail(*name, path + ".formula: expected a formula name, one of: " + list + "; got " +
+                       Reader::show(*name));
+  }
+  YAML::Node merged = YAML::Load(f->yaml);
+  r_.noteEdited(merged, "the built-in formula '" + id + "'");
+  std::vector<std::string> known = {"formula", "estimate", "steps"};
+  for (int i = 0; i < shape.paramCount; ++i) known.emplace_back(shape.params[i].name);
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string key = r_.key(it->first, path);
+    if (key == "formula") continue;
+    if (std::find(known.begin(), known.end(), key) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      r_.fail(it->first, "unknown key '" + key + "' in " + path + "; expected one of: " + list);
+    }
+    if (key == "bound" || key == "box_bound") {
+      merged.remove("bound");
+      merged.remove("box_bound");
+    }
+    merged[key] = it->second;
+  }
+  return merged;
+}
+
+// An iteration program (`fractal`): its estimate and its steps, encoded as
+// src/sdf/fractals/iteration_program.h reads them. Without `steps`, the Mandelbox's.
+std::vector<float> SceneParser::iterationProgram(MapReader& m, const std::string& path) {
+  using namespace iter;
+  std::vector<float> out(kProgramFloats, 0.0f);
+  out[0] = kLinear;
+  if (auto v = m.get("estimate")) {
+    static const std::vector<std::string> kEstimates = {"linear", "log",      "box",
+                                                        "sphere", "kleinian", "plane"};
+    const std::string e = r_.word(*v, path + ".estimate", kEstimates);
+    for (size_t i = 0; i < kEstimates.size(); ++i)
+      if (e == kEstimates[i]) out[0] = static_cast<float>(i);
+  }
+  auto list = m.get("steps");
+  YAML::Node steps;
+  if (list) {
+    r_.plain(*list, path + ".steps");
+    if (!list->IsSequence() || list->size() == 0)
+      r_.fail(*list, path +
+                         ".steps: expected a list of steps such as [{box_fold: {}}, "
+                         "{sphere_fold: {}}, {scale: {factor: 2}}, {add_c: {}}], got " +
+                         Reader::show(*list));
+    if (list->size() > static_cast<size_t>(kMaxSteps))
+      r_.fail(*list, path + ".steps: at most " + std::to_string(kMaxSteps) + " steps, got " +
+                         std::to_string(list->size()));
+    steps = *list;
+  } else {
+    steps = YAML::Load("[{box_fold: {}}, {sphere_fold: {}}, {scale: {factor: 2}}, {add_c: {}}]");
+  }
+  int count = 0;
+  for (size_t k = 0; k < steps.size(); ++k) {
+    float* st = out.data() + kProgramHead + count * kStepFloats;
+    programStep(steps[k], path + ".steps[" + std::to_string(k) + "]", st);
+    // A step and the constant added after it, over the same iterations, are one fused step:
+    // the power map and + k p (Mandelbulb), the quaternion square and + c (Julia set).
+    float* prev = st - kStepFloats;
+    const bool sameRange = count > 0 && prev[1] == 1.0f && st[1] == 1.0f && prev[2] == st[2] &&
+                           prev[3] == st[3] && prev[4] == st[4];
+    if (sameRange && st[0] == float(kAddC) && prev[0] == float(kMandelbulb)) {
+      prev[0] = float(kMandelbulbAddC);
+      prev[kStepParams + 1] = st[kStepParams];
+      std::fill(st, st + kStepFloats, 0.0f);
+      continue;
+    }
+    if (sameRange && st[0] == float(kJuliaC) && prev[0] == float(kQuaternionSquare)) {
+      prev[0] = float(kQuaternionJuliaC);
+      std::copy(st + kStepParams, st + kStepParams + 4, prev + kStepParams);
+      std::fill(st, st + kStepFloats, 0.0f);
+      continue;
+    }
+    // A scale about the origin directly followed by add_c, over the same iterations, is one
+    // fused step (z = s z + k p): the Mandelbox's form, a step fewer an iteration.
+    if (count > 0 && st[0] == float(kAddC) && prev[0] == float(kScale) && prev[1] == 1.0f &&
+        st[1] == 1.0f && prev[2] == st[2] && prev[3] == st[3] && prev[4] == st[4] &&
+        prev[kStepParams + 1] == 0.0f && prev[kStepParams + 2] == 0.0f &&
+        prev[kStepParams + 3] == 0.0f) {
+      prev[0] = float(kScaleAddC);
+      prev[kStepParams + 1] = st[kStepParams];
+      std::fill(st, st + kStepFloats, 0.0f);
+      // And a sphere fold just before it: the Mandelbox's whole iteration after the box fold.
+      float* before = prev - kStepFloats;
+      if (count > 1 && before[0] == float(kSphereFold) && before[1] == 1.0f &&
+          before[2] == prev[2] && before[3] == prev[3] && before[4] == prev[4]) {
+        before[0] = float(kSphereScaleAddC);
+        before[kStepParams + 3] = prev[kStepParams];
+        before[kStepParams + 4] = prev[kStepParams + 1];
+        std::fill(prev, prev + kStepFloats, 0.0f);
+        --count;
+      }
+      continue;
+    }
+    ++count;
+  }
+  out[1] = static_cast<float>(count);
+  return out;
+}
+
+// One step of an iteration program into st: its kind, the iterations it runs on, its parameters.
+void SceneParser::programStep(const YAML::Node& n, const std::string& what, float* st) {
+  std::string kind;
+  YAML::Node value;
+  const int op = stepHead(n, what, st, kind, value);
+  const std::string at = what + "." + kind;
+  MapReader p(r_, value, at);
+  if (!foldStep(op, p, value, at, st + iter::kStepParams))
+    transformStep(op, p, value, at, st + iter::kStepParams);
+  p.finish();
+}
+
+// A step's kind (its one key of the kinds' table) and the keys beside it (repeat, iterations,
+// every) into st[0..4]; returns the kind's code, with its name and value in kind and value.
+int SceneParser::stepHead(const YAML::Node& n, const std::string& what, float* st,
+                          std::string& kind, YAML::Node& value) {
+  using namespace iter;
+  static const std::vector<std::pair<std::string, int>> kKinds = {
+      {"box_fold", kBoxFold},
+      {"sphere_fold", kSphereFold},
+      {"abs_fold", kAbsFold},
+      {"plane_fold", kPlaneFold},
+      {"rotate", kRotate},
+      {"scale", kScale},
+      {"translate", kTranslate},
+      {"menger_fold", kMengerFold},
+      {"sierpinski_fold", kSierpinskiFold},
+      {"octahedral_fold", kOctahedralFold},
+      {"mandelbulb", kMandelbulb},
+      {"add_c", kAddC},
+      {"julia_c", kJuliaC},
+      {"quaternion_square", kQuaternionSquare},
+      {"invert", kInvert},
+      {"mod_fold", kModFold}};
+  if (!n.IsMap())
+    r_.fail(n, what + ": expected a step (a map such as {box_fold: {limit: 1}}), got " +
+                   Reader::show(n));
+  MapReader m(r_, n, what);
+  int op = kNone;
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string key = r_.key(it->first, what);
+    for (const auto& k : kKinds)
+      if (key == k.first) {
+        if (!kind.empty())
+          r_.fail(it->first, what + ": a step has one kind, but both '" + kind + "' and '" + key +
+                                 "' are given");
+        kind = key, op = k.second, value = it->second;
+      }
+  }
+  if (kind.empty()) {
+    std::string list;
+    for (const auto& k : kKinds) list += (list.empty() ? "" : ", ") + k.first;
+    r_.fail(n, what + ": expected a step kind, one of: " + list);
+  }
+  m.get(kind);
+  st[0] = static_cast<float>(op);
+  st[1] = 1.0f;
+  st[2] = 1.0f;
+  st[3] = 1000.0f;
+  st[4] = 1.0f;
+  if (auto v = m.get("repeat")) st[1] = static_cast<float>(r_.integer(*v, what + ".repeat", 1, 16));
+  if (auto v = m.get("iterations")) {
+    const auto r = r_.vector(*v, what + ".iterations", 2, 1.0f, 1000.0f);
+    if (r[0] != std::floor(r[0]) || r[1] != std::floor(r[1]) || r[1] < r[0])
+      r_.fail(*v,
+              what + ".iterations: expected [first, last], whole numbers from 1, first <= last");
+    st[2] = r[0], st[3] = r[1];
+  }
+  if (auto v = m.get("every")) st[4] = static_cast<float>(r_.integer(*v, what + ".every", 1, 1000));
+  m.finish();
+  return op;
+}
+
+float SceneParser::stepNumber(MapReader& p, const std::string& at, const char* key, float def,
+                              float lo, float hi, bool excl) {
+  auto v = p.get(key);
+  return v ? r_.number(*v, at + "." + key, lo, hi, excl) : def;
+}
+
+Vec3f SceneParser::stepVector(MapReader& p, const std::string& at, const char* key, Vec3f def) {
+  auto v = p.get(key);
+  return v ? r_.vec3(*v, at + "." + key) : def;
+}
+
+// The parameters of the fold steps (box, sphere, abs, plane, mod folds and inversions) into q;
+// false for another kind of step.
+bool SceneParser::foldStep(int op, MapReader& p, const YAML::Node& value, const std::string& at,
+                           float* q) {
+  using namespace iter;
+  switch (op) {
+    case kBoxFold: {  // one limit, or one per axis
+      auto v = p.get("limit");
+      if (v && v->IsSequence()) {
+        const auto l = r_.vector(*v, at + ".limit", 3, 0.0f, kNoMax, true);
+        q[0] = l[0], q[1] = l[1], q[2] = l[2];
+      } else {
+        q[0] = q[1] = q[2] = v ? r_.number(*v, at + ".limit", 0.0f, kNoMax, true) : 1.0f;
+      }
+      return true;
+    }
+    case kInvert: {
+      const float r = stepNumber(p, at, "radius", 1.0f, 0.0f, 1e3f, true);
+      q[0] = r * r;
+      return true;
+    }
+    case kModFold: {  // one period, or one per axis (0: that axis left alone)
+      auto v = p.get("period");
+      if (v && v->IsSequence()) {
+        const auto l = r_.vector(*v, at + ".period", 3, 0.0f, kNoMax);
+        q[0] = l[0], q[1] = l[1], q[2] = l[2];
+      } else {
+        q[0] = q[1] = q[2] = v ? r_.number(*v, at + ".period", 0.0f, kNoMax, true) : 2.0f;
+      }
+      for (int i = 0; i < 3; ++i) q[3 + i] = q[i] > 0.0f ? 1.0f / q[i] : 0.0f;
+      return true;
+    }
+    case kSphereFold: {
+      const float mn = stepNumber(p, at, "min_radius", 0.5f, 0.0f, kNoMax, true);
+      const float fx = stepNumber(p, at, "fixed_radius", 1.0f, 0.0f, kNoMax, true);
+      if (fx / mn > 1e3f) r_.fail(value, at + ": fixed_radius / min_radius at most 1000");
+      q[0] = mn * mn, q[1] = fx * fx, q[2] = (fx * fx) / (mn * mn);
+      return true;
+    }
+    case kAbsFold: {
+      q[0] = q[1] = q[2] = 1.0f;
+      if (auto v = p.get("axes")) {
+        q[0] = q[1] = q[2] = 0.0f;
+        const std::array<float, 3> a = mirror(*v, at + ".axes");
+        q[0] = a[0], q[1] = a[1], q[2] = a[2];
+      }
+      return true;
+    }
+    case kPlaneFold: {
+      auto v = p.get("normal");
+      const Vec3f nn = v ? r_.direction(*v, at + ".normal") : Vec3f(1.0f, 0.0f, 0.0f);
+      q[0] = nn.x, q[1] = nn.y, q[2] = nn.z;
+      q[3] = stepNumber(p, at, "offset", 0.0f);
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+// The parameters of the other steps into q.
+void SceneParser::transformStep(int op, MapReader& p, const YAML::Node& value,
+                                const std::string& at, float* q) {
+  using namespace iter;
+  switch (op) {
+    case kRotate: {
+      // The rotate modifier's forms: [x, y, z] degrees or {axis, angle}.
+      auto v = p.get("angles");
+      auto axis = p.get("axis");
+      auto angle = p.get("angle");
+      std::array<float, 9> r{1, 0, 0, 0, 1, 0, 0, 0, 1};
+      if (v && (axis || angle)) r_.fail(value, at + ": give angles, or axis and angle");
+      if (v) r = rotation(*v, at + ".angles");
+      if (axis || angle) {
+        YAML::Node aa;
+        if (axis) aa["axis"] = *axis;
+        if (angle) aa["angle"] = *angle;
+        if (!axis || !angle) r_.fail(value, at + ": expected 'axis' and 'angle' (degrees)");
+        r = rotation(aa, at);
+      }
+      for (int i = 0; i < 9; ++i) q[i] = r[static_cast<size_t>(i)];
+      break;
+    }
+    case kScale: {
+      const float f = stepNumber(p, at, "factor", 2.0f, -100.0f, 100.0f);
+      if (f == 0.0f) r_.fail(value, at + ".factor: expected a non-zero number");
+      const Vec3f c = stepVector(p, at, "center", Vec3f(0.0f));
+      q[0] = f, q[1] = (f - 1.0f) * c.x, q[2] = (f - 1.0f) * c.y, q[3] = (f - 1.0f) * c.z;
+      break;
+    }
+    case kTranslate: {
+      const Vec3f t = stepVector(p, at, "offset", Vec3f(0.0f));
+      q[0] = t.x, q[1] = t.y, q[2] = t.z;
+      break;
+    }
+    case kMengerFold: {
+      const float f = stepNumber(p, at, "scale", 3.0f, 1.0f, 100.0f, true);
+      const Vec3f o = stepVector(p, at, "offset", Vec3f(1.0f));
+      q[0] = f, q[1] = (f - 1.0f) * o.x, q[2] = (f - 1.0f) * o.y, q[3] = (f - 1.0f) * o.z;
+      q[4] = -0.5f * q[3];
+      break;
+    }
+    case kMandelbulb:
+      q[0] = stepNumber(p, at, "power", 8.0f, 2.0f, 64.0f);
+      break;
+    case kAddC:
+      q[0] = stepNumber(p, at, "scale", 1.0f, -100.0f, 100.0f);
+      break;
+    case kJuliaC: {
+      auto v = p.get("c");
+      if (!v) r_.fail(value, at + ": expected c, the constant: [x, y, z] or [x, y, z, w]");
+      r_.plain(*v, at + ".c");
+      const int count = v->IsSequence() && v->size() == 4 ? 4 : 3;
+      const auto c = r_.vector(*v, at + ".c", count);
+      for (int i = 0; i < count; ++i) q[i] = c[static_cast<size_t>(i)];
+      break;
+    }
+    default:  // sierpinski_fold, octahedral_fold, quaternion_square: no parameters
+      break;
+  }
+}
+
+}  // namespace rm::parsing

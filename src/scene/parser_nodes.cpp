@@ -1,0 +1,195 @@
+// Scene nodes: shapes (their parameters read from the shape table), combinations, and the
+// transforms of a node (translate, rotate, scale, mirror, repeat).
+#include <algorithm>
+#include <cmath>
+
+#include "scene/parser_internal.h"
+
+namespace rm::parsing {
+
+SceneNode SceneParser::combinationOf(const YAML::Node& list, const std::string& what, Op op) {
+  SceneNode c;
+  c.kind = SceneNode::Kind::Combination;
+  c.op = op;
+  c.line = list.Mark().line + 1;
+  c.column = list.Mark().column + 1;
+  r_.plain(list, what);
+  if (!list.IsSequence() || list.size() == 0)
+    r_.fail(list, what + ": expected a non-empty list of nodes, got " + Reader::show(list));
+  for (size_t i = 0; i < list.size(); ++i)
+    c.children.push_back(node(list[i], what + "[" + std::to_string(i) + "]"));
+  return c;
+}
+
+SceneNode SceneParser::node(const YAML::Node& n, const std::string& what) {
+  if (++nodes_ > kMaxSceneNodes)
+    r_.fail(n, shortPath(what) + ": the scene has more than " + std::to_string(kMaxSceneNodes) +
+                   " nodes (counting every use of a YAML alias; a scene's program holds at most " +
+                   std::to_string(Program::kMaxInstrs) + " instructions)");
+  if (depth_ >= kMaxSceneDepth)
+    r_.fail(n, shortPath(what) + ": nodes are nested more than " + std::to_string(kMaxSceneDepth) +
+                   " deep (or a YAML alias refers to itself)");
+  struct Nest {
+    int& d;
+    explicit Nest(int& depth) : d(++depth) {}
+    ~Nest() { --d; }
+  } nest(depth_);
+  if (!n.IsMap())
+    r_.fail(n, what + ": expected a node (a map such as {sphere: {radius: 1}}), got " +
+                   Reader::show(n));
+  static const std::vector<std::pair<std::string, Op>> kCombinations = {
+      {"union", Op::Union}, {"intersection", Op::Intersection}, {"subtraction", Op::Subtraction}};
+  MapReader m(r_, n, what);  // rejects a key given twice
+  std::string kind;
+  YAML::Node kindValue;
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string key = r_.key(it->first, what);
+    bool isKind = findShape(key.c_str()) != nullptr;
+    for (const auto& c : kCombinations) isKind = isKind || key == c.first;
+    if (!isKind) continue;
+    if (!kind.empty())
+      r_.fail(it->first,
+              what + ": a node has one kind, but both '" + kind + "' and '" + key + "' are given");
+    kind = key;
+    kindValue = it->second;
+  }
+  if (kind.empty()) {
+    std::string list;
+    for (const auto& e : kShapeTable) list += std::string(list.empty() ? "" : ", ") + e.name;
+    for (const auto& c : kCombinations) list += ", " + c.first;
+    r_.fail(n, what + ": expected a node kind, one of: " + list);
+  }
+  m.get(kind);
+  SceneNode out;
+  out.line = n.Mark().line + 1;
+  out.column = n.Mark().column + 1;
+  const std::string path = what + "." + kind;
+  if (const ShapeEntry* shape = findShape(kind.c_str())) {
+    out.kind = SceneNode::Kind::Shape;
+    out.op = shape->op;
+    const YAML::Node value =
+        shape->op == Op::IterationProgram ? withFormula(*shape, kindValue, path) : kindValue;
+    MapReader p(r_, value, path);
+    for (int i = 0; i < shape->paramCount; ++i) param(p, shape->params[i], path, out.params);
+    if (shape->op == Op::IterationProgram) out.extra = iterationProgram(p, path);
+    p.finish();
+    const std::string problem = shape->check(out.params.data());
+    if (!problem.empty()) r_.fail(kindValue, path + ": " + problem);
+  } else {
+    Op op = Op::Union;
+    for (const auto& c : kCombinations)
+      if (c.first == kind) op = c.second;
+    const SceneNode c = combinationOf(kindValue, path, op);
+    out.kind = c.kind;
+    out.op = c.op;
+    out.children = c.children;
+    if (auto v = m.get("blend")) out.blend = r_.number(*v, what + ".blend", 0.0f);
+  }
+  if (auto v = m.get("translate")) out.translate = r_.vec3(*v, what + ".translate");
+  if (auto v = m.get("rotate")) out.rotate = rotation(*v, what + ".rotate");
+  if (auto v = m.get("scale")) out.scale = r_.number(*v, what + ".scale", 0.0f, kNoMax, true);
+  if (auto v = m.get("mirror")) out.mirror = mirror(*v, what + ".mirror");
+  if (auto v = m.get("repeat")) out.repeat = repeat(*v, what + ".repeat");
+  if (auto v = m.get("material")) out.material = materialRef(*v, what + ".material", *scene_);
+  m.finish();
+  return out;
+}
+
+void SceneParser::param(MapReader& m, const ParamSpec& spec, const std::string& path,
+                        std::vector<float>& out) {
+  const std::string what = path + "." + spec.name;
+  const bool excl = (spec.flags & kExclusiveMin) != 0;
+  const int count = paramFloatCount(spec.type);
+  auto v = m.get(spec.name);
+  if (!v) {
+    for (int i = 0; i < count; ++i) out.push_back(spec.def[i]);
+    return;
+  }
+  if (spec.type == ParamType::Float) {
+    out.push_back(r_.number(*v, what, spec.minValue, spec.maxValue, excl));
+  } else if (spec.type == ParamType::Int) {
+    out.push_back(static_cast<float>(
+        r_.integer(*v, what, static_cast<int>(spec.minValue), static_cast<int>(spec.maxValue))));
+  } else {
+    const auto vec = r_.vector(*v, what, count, spec.minValue, spec.maxValue, excl);
+    if ((spec.flags & kNonZero) &&
+        std::all_of(vec.begin(), vec.end(), [](float x) { return x == 0.0f; }))
+      r_.fail(*v, what + ": expected a non-zero vector");
+    out.insert(out.end(), vec.begin(), vec.end());
+  }
+}
+
+std::array<float, 9> SceneParser::rotation(const YAML::Node& n, const std::string& what) {
+  auto axisAngle = [](Vec3f a, float deg) {
+    const float t = deg * 3.14159265358979f / 180.0f, c = std::cos(t), s = std::sin(t), k = 1 - c;
+    return std::array<float, 9>{
+        c + a.x * a.x * k,       a.x * a.y * k - a.z * s, a.x * a.z * k + a.y * s,
+        a.y * a.x * k + a.z * s, c + a.y * a.y * k,       a.y * a.z * k - a.x * s,
+        a.z * a.x * k - a.y * s, a.z * a.y * k + a.x * s, c + a.z * a.z * k};
+  };
+  auto mul = [](const std::array<float, 9>& a, const std::array<float, 9>& b) {
+    std::array<float, 9> r{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int k = 0; k < 3; ++k) r[3 * i + j] += a[3 * i + k] * b[3 * k + j];
+    return r;
+  };
+  r_.plain(n, what);
+  if (n.IsMap()) {
+    MapReader m(r_, n, what);
+    auto axis = m.get("axis");
+    auto angle = m.get("angle");
+    m.finish();
+    if (!axis || !angle) r_.fail(n, what + ": expected 'axis' and 'angle' (degrees)");
+    const Vec3f a = r_.direction(*axis, what + ".axis");
+    const float deg = r_.number(*angle, what + ".angle");
+    return axisAngle(a, deg);
+  }
+  if (!n.IsSequence())
+    r_.fail(n, what + ": expected [x, y, z] angles in degrees or {axis, angle}, got " +
+                   Reader::show(n));
+  const Vec3f e = r_.vec3(n, what);
+  // Rotate about x, then y, then z (fixed axes): R = Rz Ry Rx.
+  return mul(axisAngle(Vec3f(0, 0, 1), e.z),
+             mul(axisAngle(Vec3f(0, 1, 0), e.y), axisAngle(Vec3f(1, 0, 0), e.x)));
+}
+
+std::array<float, 3> SceneParser::mirror(const YAML::Node& n, const std::string& what) {
+  std::array<float, 3> flags{0, 0, 0};
+  auto axis = [&](const YAML::Node& a) {
+    const std::string s = r_.word(a, what, {"x", "y", "z"});
+    flags[s[0] - 'x'] = 1.0f;
+  };
+  r_.plain(n, what);
+  if (n.IsSequence()) {
+    if (n.size() == 0) r_.fail(n, what + ": expected at least one axis (x, y or z)");
+    for (size_t i = 0; i < n.size(); ++i) axis(n[i]);
+  } else {
+    axis(n);
+  }
+  return flags;
+}
+
+std::array<float, 6> SceneParser::repeat(const YAML::Node& n, const std::string& what) {
+  MapReader m(r_, n, what);
+  auto period = m.get("period");
+  if (!period)
+    r_.fail(n, what + ": expected a 'period' [x, y, z] (0 = no repetition on that axis)");
+  const Vec3f p = r_.vec3(*period, what + ".period", 0.0f);
+  if (p.x == 0.0f && p.y == 0.0f && p.z == 0.0f)
+    r_.fail(*period, what + ".period: expected at least one axis with a period above 0");
+  std::array<float, 6> out{p.x, p.y, p.z, -1.0f, -1.0f, -1.0f};
+  if (auto l = m.get("limit")) {
+    r_.plain(*l, what + ".limit");
+    if (!l->IsSequence() || l->size() != 3)
+      r_.fail(*l, what + ".limit: expected a list of 3 integers (copies on each side), got " +
+                      Reader::show(*l));
+    for (int i = 0; i < 3; ++i)
+      out[3 + i] = static_cast<float>(
+          r_.integer((*l)[i], what + ".limit[" + std::to_string(i) + "]", 0, 1000000));
+  }
+  m.finish();
+  return out;
+}
+
+}  // namespace rm::parsing
