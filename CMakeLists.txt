@@ -155,7 +155,8 @@ target_link_libraries(raymarch_scene PUBLIC raymarch_kernel raymarch_anim raymar
                       PRIVATE yaml-cpp)
 
 # An animated scene, frame by frame: the edits of its tracks and camera moves, read by the parser.
-add_library(raymarch_animator STATIC src/anim/animator.cpp)
+# Above the scene library (src/animator), as raymarch_anim (src/anim) is below it.
+add_library(raymarch_animator STATIC src/animator/animator.cpp)
 target_link_libraries(raymarch_animator PUBLIC raymarch_scene)
 
 # The engine: render jobs, the renderer interface, films, task planning, frame sequences.

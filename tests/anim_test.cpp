@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "anim/animator.h"
 #include "anim/frames.h"
 #include "anim/interpolate.h"
+#include "animator/animator.h"
 #include "backends/backends.h"
 #include "engine/job.h"
 #include "scene/scene.h"

@@ -1,7 +1,7 @@
 // An animation, as read from a scene file's `animation` section: how many frames at what rate,
 // tracks that change scene values by their key paths (the paths `--set` takes), and an optional
-// camera move. Plain data; interpolate.h evaluates tracks, animator.h turns a frame into the
-// scene edits that make that frame's scene.
+// camera move. Plain data; interpolate.h evaluates tracks, src/animator/animator.h turns a frame
+// into the scene edits that make that frame's scene.
 #pragma once
 
 #include <array>

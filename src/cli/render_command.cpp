@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "anim/animator.h"
 #include "anim/frames.h"
+#include "animator/animator.h"
 #include "backends/backends.h"
 #include "cli/contact_sheet.h"
 #include "cli/exit_codes.h"

@@ -26,7 +26,7 @@
 #include <thread>
 #include <vector>
 
-#include "anim/animator.h"
+#include "animator/animator.h"
 #include "backends/backends.h"
 #include "engine/field.h"
 #include "engine/job.h"

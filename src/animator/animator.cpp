@@ -1,4 +1,4 @@
-#include "anim/animator.h"
+#include "animator/animator.h"
 
 #include <algorithm>
 #include <cmath>
