@@ -11,6 +11,7 @@ import numbers
 import os
 
 from . import _core
+from . import _rendering
 from . import _yaml
 
 COMBINATIONS = ("union", "intersection", "subtraction")
@@ -530,9 +531,7 @@ class Scene:
 
     def render(self, **kwargs):
         """raymarch.render(self, **kwargs)."""
-        from .image import render
-        return render(self, **kwargs)
+        return _rendering.render(self, **kwargs)
 
     def _repr_png_(self):
-        from .image import render
-        return render(self, width=min(320, self._compiled().width))._repr_png_()
+        return _rendering.render(self, width=min(320, self._compiled().width))._repr_png_()
