@@ -18,9 +18,8 @@
 #include "engine/sequence.h"
 #include "film_compare.h"
 #include "io/image_output.h"
-#include "scene/overrides.h"
 #include "scene/scene.h"
-#include "source_dir.h"
+#include "test_support.h"
 
 namespace {
 
@@ -28,13 +27,7 @@ using namespace rm;
 using namespace rm::cluster;
 
 std::shared_ptr<CompiledScene> small(const std::string& name, int w = 48, int h = 40, int spp = 2) {
-  Scene s = loadScene((rm::test::sourceDir() / "examples" / (name + ".yaml")).string());
-  SceneOverrides o;
-  o.width = w;
-  o.height = h;
-  o.spp = spp;
-  applyOverrides(s, o);
-  return compileScene(s);
+  return compileScene(test::shrunk(loadScene(test::examplePath(name).string()), w, h, spp));
 }
 
 // Renders job on `ranks` in-process ranks (rank 0 keeps the queue and renders too).

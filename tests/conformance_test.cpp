@@ -39,15 +39,13 @@
 #include "film_compare.h"
 #include "io/image_output.h"
 #include "render/pixel.h"
-#include "scene/overrides.h"
 #include "scene/scene.h"
 #include "sdf/shape_table.h"
-#include "source_dir.h"
+#include "test_support.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kSourceDir = rm::test::sourceDir();
 
 // ---------------------------------------------------------------------------------------------
 // Lane types.
@@ -253,14 +251,7 @@ TYPED_TEST(LaneConformance, SmallImagesMatchThePerPixelPipelinePixelByPixel) {
   for (const char* name :
        {"mandelbulb", "shadows", "depth_of_field", "csg", "materials", "glow_fog"}) {
     SCOPED_TRACE(name);
-    rm::Scene sc =
-        rm::loadScene((kSourceDir / "examples" / (std::string(name) + ".yaml")).string());
-    rm::SceneOverrides o;
-    o.width = 24;
-    o.height = 16;
-    o.spp = std::min(sc.settings.spp, 2);
-    rm::applyOverrides(sc, o);
-    const auto scene = rm::compileScene(sc);
+    const auto scene = rm::test::smallExample(name, 24, 16, 2);
     const int w = scene->settings.width, h = scene->settings.height, spp = scene->settings.spp;
     const float angle = rm::pixelAngle(*scene);
     std::vector<rm::FilmPixel> lanes(static_cast<size_t>(w) * h, rm::emptyFilmPixel());
@@ -422,22 +413,11 @@ void expectWithinGpuTolerance(const rm::FilmRegion& got, const rm::FilmRegion& w
   EXPECT_LE(flips, n / 1000);
 }
 
-std::vector<std::string> exampleNames() {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(kSourceDir / "examples"))
-    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using rm::test::exampleNames;
 
+// An example at 64 x 48, with at most 4 samples a pixel.
 std::shared_ptr<rm::CompiledScene> smallExample(const std::string& name) {
-  rm::Scene sc = rm::loadScene((kSourceDir / "examples" / (name + ".yaml")).string());
-  rm::SceneOverrides o;
-  o.width = 64;
-  o.height = 48;
-  o.spp = std::min(sc.settings.spp, 4);
-  rm::applyOverrides(sc, o);
-  return rm::compileScene(sc);
+  return rm::test::smallExample(name, 64, 48, 4);
 }
 
 rm::FilmRegion renderWith(rm::Renderer& r, const rm::RenderJob& job) {
@@ -516,9 +496,8 @@ TEST_P(RendererConformance, CameraMotionBlurMatchesThePerPixelPipelineBitForBit)
   for (const char* name : {"mandelbulb", "depth_of_field"}) {
     SCOPED_TRACE(name);
     const auto scene = smallExample(name);
-    rm::Scene moved =
-        rm::loadScene((kSourceDir / "examples" / (std::string(name) + ".yaml")).string(),
-                      {{"camera.position", "[0.5, -3, 1.5]", "test"}});
+    rm::Scene moved = rm::loadScene(rm::test::examplePath(name).string(),
+                                    {{"camera.position", "[0.5, -3, 1.5]", "test"}});
     const auto close = rm::compileScene(moved);
     scene->motionBlur = 1;
     scene->shutterClose = close->camera;

@@ -16,20 +16,13 @@
 #include "engine/sequence.h"
 #include "engine/tasks.h"
 #include "film_compare.h"
-#include "scene/overrides.h"
 #include "scene/scene.h"
-#include "source_dir.h"
+#include "test_support.h"
 
 namespace {
 
 std::shared_ptr<rm::CompiledScene> smallScene(int w = 32, int h = 24, int spp = 2) {
-  rm::Scene sc = rm::defaultScene();
-  rm::SceneOverrides o;
-  o.width = w;
-  o.height = h;
-  o.spp = spp;
-  rm::applyOverrides(sc, o);
-  return rm::compileScene(sc);
+  return rm::test::smallDefaultScene(w, h, spp);
 }
 
 using rm::test::differingPixels;
@@ -130,12 +123,7 @@ TEST(FilmRegion, AnEmptyPixelResolvesToBlackAndEscaped) {
 // A scene that changes with time: the camera orbits the bulb, a little per frame.
 std::shared_ptr<rm::CompiledScene> orbitScene(double time, int delayMs = 0) {
   if (delayMs) std::this_thread::sleep_for(std::chrono::milliseconds(delayMs));
-  rm::Scene sc = rm::defaultScene();
-  rm::SceneOverrides o;
-  o.width = 40;
-  o.height = 30;
-  o.spp = 1;
-  rm::applyOverrides(sc, o);
+  rm::Scene sc = rm::test::shrunk(rm::defaultScene(), 40, 30, 1);
   const float a = static_cast<float>(time);  // radians
   sc.camera.position = rm::Vec3f(3.0f * std::sin(a), -3.0f * std::cos(a), 1.0f);
   sc.camera.forward = rm::normalize(rm::Vec3f(0.0f) - sc.camera.position);

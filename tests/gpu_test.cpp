@@ -18,9 +18,8 @@
 #include "backends/hybrid/hybrid_renderer.h"
 #include "engine/sequence.h"
 #include "film_compare.h"
-#include "scene/overrides.h"
 #include "scene/scene.h"
-#include "source_dir.h"
+#include "test_support.h"
 
 namespace {
 
@@ -30,14 +29,9 @@ using rm::gpu::GpuSchedule;
 using rm::schedule::Rect;
 using rm::test::differingPixels;
 
+// By default not multiples of the 8 x 4 cells.
 std::shared_ptr<const rm::CompiledScene> smallScene(int w = 67, int h = 45, int spp = 1) {
-  rm::Scene sc = rm::defaultScene();
-  rm::SceneOverrides o;
-  o.width = w;  // not multiples of the 8 x 4 cells
-  o.height = h;
-  o.spp = spp;
-  rm::applyOverrides(sc, o);
-  return rm::compileScene(sc);
+  return rm::test::smallDefaultScene(w, h, spp);
 }
 
 std::unique_ptr<GpuRenderer> emulated(GpuSchedule s, int streams = 4,
@@ -161,12 +155,8 @@ TEST(GpuRenderer, TwoJobsInFlightRenderTheirOwnScenes) {
   const auto renderer = emulated(GpuSchedule::Streams);
   EXPECT_EQ(renderer->maxInFlight(), 2);
   const rm::RenderJob a = rm::wholeImageJob(smallScene(40, 30, 1));
-  rm::Scene other = rm::loadScene((rm::test::sourceDir() / "examples/menger.yaml").string());
-  rm::SceneOverrides o;
-  o.width = 33;
-  o.height = 21;
-  o.spp = 2;
-  rm::applyOverrides(other, o);
+  const rm::Scene other =
+      rm::test::shrunk(rm::loadScene(rm::test::examplePath("menger").string()), 33, 21, 2);
   const rm::RenderJob b = rm::wholeImageJob(rm::compileScene(other));
   rm::FilmRegion fa = rm::filmFor(a), fb = rm::filmFor(b), fc = rm::filmFor(a);
   auto pa = renderer->submit(a, fa);
@@ -245,12 +235,7 @@ TEST(GpuRenderer, CancelStopsARenderInFlight) {
 // on are split by the costs of the frame two before them (the latest finished one).
 TEST(GpuRenderer, PipelinedSequenceDeliversOneFrameWhileTheNextRenders) {
   auto orbit = [](double t) {
-    rm::Scene sc = rm::defaultScene();
-    rm::SceneOverrides o;
-    o.width = 40;
-    o.height = 28;
-    o.spp = 1;
-    rm::applyOverrides(sc, o);
+    rm::Scene sc = rm::test::shrunk(rm::defaultScene(), 40, 28, 1);
     const float a = static_cast<float>(t);
     sc.camera.position = rm::Vec3f(3.0f * std::sin(a), -3.0f * std::cos(a), 1.0f);
     sc.camera.forward = rm::normalize(rm::Vec3f(0.0f) - sc.camera.position);

@@ -17,20 +17,13 @@
 #include "scene/scene.h"
 #include "sdf/evaluate.h"
 #include "sdf/shape_table.h"
-#include "source_dir.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<fs::path> yamlFiles(const fs::path& dir) {
-  std::vector<fs::path> out;
-  if (!fs::is_directory(dir)) return out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && e.path().extension() == ".yaml") out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
+using rm::test::yamlFiles;
 
 const fs::path kSource = rm::test::sourceDir();
 

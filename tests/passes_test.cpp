@@ -22,15 +22,12 @@
 #include "backends/backends.h"
 #include "io/image_output.h"
 #include "render/sample.h"
-#include "scene/overrides.h"
 #include "scene/scene.h"
-#include "source_dir.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
-
-const fs::path kSourceDir = rm::test::sourceDir();
 
 using Vec3d = rm::Vec3<double>;
 double at(const Vec3d& v, int i) { return i == 0 ? v.x : i == 1 ? v.y : v.z; }
@@ -44,22 +41,11 @@ rm::FilmRegion renderScene(const std::shared_ptr<const rm::CompiledScene>& scene
   return film;
 }
 
-std::vector<std::string> exampleNames() {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(kSourceDir / "examples"))
-    if (e.is_regular_file() && e.path().extension() == ".yaml")
-      names.push_back(e.path().stem().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using rm::test::exampleNames;
 
+// An example at 32 x 24, with at most 3 samples a pixel, with or without passes.
 std::shared_ptr<rm::CompiledScene> smallExample(const std::string& name, bool passes) {
-  rm::Scene sc = rm::loadScene((kSourceDir / "examples" / (name + ".yaml")).string());
-  rm::SceneOverrides o;
-  o.width = 32;
-  o.height = 24;
-  o.spp = std::min(sc.settings.spp, 3);
-  rm::applyOverrides(sc, o);
+  rm::Scene sc = rm::test::smallExampleScene(name, 32, 24, 3);
   sc.settings.passes = passes ? 1 : 0;
   return rm::compileScene(sc);
 }
@@ -278,10 +264,8 @@ TEST(Passes, AFloorsShadowPassIsWhereTheSphereBlocksTheLight) {
 // The EXR file: every pass channel, and R, G, B the sum of the light passes as written (the
 // linear display transform applied to each).
 TEST(Passes, TheExrHoldsEveryPassAndTheySumToTheBeauty) {
-  rm::Scene sc = rm::loadScene((kSourceDir / "examples" / "glow_fog.yaml").string());
-  rm::SceneOverrides o;
-  o.width = 24, o.height = 16, o.spp = 2;
-  rm::applyOverrides(sc, o);
+  rm::Scene sc =
+      rm::test::shrunk(rm::loadScene(rm::test::examplePath("glow_fog").string()), 24, 16, 2);
   sc.settings.passes = 1;
   sc.settings.exposure = 1.7f;
   const std::shared_ptr<const rm::CompiledScene> scene = rm::compileScene(sc);

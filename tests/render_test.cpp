@@ -21,9 +21,8 @@
 #include "backends/backends.h"
 #include "film_compare.h"
 #include "io/image_io.h"
-#include "scene/overrides.h"
 #include "scene/scene.h"
-#include "source_dir.h"
+#include "test_support.h"
 
 namespace {
 
@@ -48,25 +47,10 @@ constexpr double kMinPsnr = 35.0;
 
 const fs::path kSourceDir = rm::test::sourceDir();
 
-std::vector<std::string> exampleNames() {
-  std::vector<std::string> names;
-  const fs::path dir = kSourceDir / "examples";
-  if (!fs::is_directory(dir)) return names;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && e.path().extension() == ".yaml")
-      names.push_back(e.path().stem().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using rm::test::exampleNames;
 
 std::shared_ptr<rm::CompiledScene> loadSmall(const std::string& name, int maxSpp = kMaxSpp) {
-  rm::Scene scene = rm::loadScene((kSourceDir / "examples" / (name + ".yaml")).string());
-  rm::SceneOverrides o;
-  o.width = kWidth;
-  o.height = kHeight;
-  o.spp = std::min(scene.settings.spp, maxSpp);
-  rm::applyOverrides(scene, o);
-  return rm::compileScene(scene);
+  return rm::test::smallExample(name, kWidth, kHeight, maxSpp);
 }
 
 struct Rendered {
