@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Builds raymarch and runs the whole test suite (unit, reference-image and CLI tests). Where nvcc
-# is installed the build compiles the CUDA renderer too (its tests skip without a GPU). Then the
-# Python package: pip builds it into a virtual environment (build/venv) and pytest runs
-# python/tests against it (docs/python.md).
+# Builds raymarch and runs the whole test suite (unit, conformance, reference-image, CLI and MPI
+# tests). Where nvcc is installed the build compiles the CUDA renderer too (its tests skip without
+# a GPU). Then the Python package: pip builds it into a virtual environment (build/venv) and
+# ctest's python test runs pytest on python/tests against it (docs/python.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --preset release >/dev/null
 cmake --build --preset release
-ctest --preset release -j2
+ctest --preset release -j2 -LE python
 
 PY=/usr/bin/python3
 [ -x "$PY" ] || PY=python3
@@ -17,4 +17,4 @@ build/venv/bin/pip install -q --disable-pip-version-check nanobind scikit-build-
 # (The package's CUDA renderer is left out here: the CLI build above compiles it already.)
 build/venv/bin/pip install -q --disable-pip-version-check --no-build-isolation \
   --config-settings=cmake.define.RAYMARCH_CUDA=OFF .
-RAYMARCH_CLI="$PWD/build/raymarch" build/venv/bin/python -m pytest -q python/tests
+ctest --preset release -L python

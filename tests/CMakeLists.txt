@@ -25,7 +25,20 @@ target_compile_definitions(raymarch_tests PRIVATE RAYMARCH_SOURCE_DIR="${CMAKE_S
 set_source_files_properties(conformance_test.cpp PROPERTIES
                             COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")
 include(GoogleTest)
-gtest_discover_tests(raymarch_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+# Every test has a label (ctest -L LABEL): unit; conformance (every lane type and renderer held to
+# the per-pixel pipeline, tests/conformance_test.cpp); reference (whole renders of the examples
+# against tests/reference, tests/render_test.cpp); cli (the command line); mpi (under mpirun);
+# python (the Python package's pytest suite); format (the format check). `ctest --preset fast`
+# (CMakePresets.json) runs unit, cli, reference and format, all but the slow ones.
+set(RM_CONFORMANCE_TESTS "LaneConformance/*:*/RendererConformance.*")
+set(RM_REFERENCE_TESTS "Examples.*:Examples/ExampleRender.*:Reproducibility.*:SoftShadows.*")
+gtest_discover_tests(raymarch_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                     TEST_FILTER "-${RM_CONFORMANCE_TESTS}:${RM_REFERENCE_TESTS}"
+                     PROPERTIES LABELS unit)
+gtest_discover_tests(raymarch_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                     TEST_FILTER "${RM_CONFORMANCE_TESTS}" PROPERTIES LABELS conformance)
+gtest_discover_tests(raymarch_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                     TEST_FILTER "${RM_REFERENCE_TESTS}" PROPERTIES LABELS reference)
 
 # Command-line tests (Cli*): tiny renders, so they are fast. PASS_REGULAR_EXPRESSION ignores the
 # exit code, so each behaviour has an exit-code test and an output test.
@@ -240,3 +253,24 @@ if(RM_HAVE_MPI AND RM_MPIRUN)
     set_tests_properties(CliMpi.${case} PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
   endforeach()
 endif()
+
+# The Python package's tests (python/tests, pytest) against the package installed in build/venv,
+# which scripts/test.sh makes and installs (`pip install .`) before it runs this; skipped without
+# the virtual environment.
+add_test(NAME Python.pytest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_tests.sh
+         ${CMAKE_BINARY_DIR}/venv $<TARGET_FILE:raymarch>)
+set_tests_properties(Python.pytest PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 900
+                     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+# The labels of the tests above: mpi (CliMpi.*), format (FormatCheck), python (set above) and cli
+# (the rest). The GoogleTest cases have theirs from gtest_discover_tests.
+get_property(RM_TESTS DIRECTORY PROPERTY TESTS)
+foreach(test ${RM_TESTS})
+  if(test MATCHES "^CliMpi\\.")
+    set_tests_properties(${test} PROPERTIES LABELS mpi)
+  elseif(test STREQUAL "FormatCheck")
+    set_tests_properties(${test} PROPERTIES LABELS format)
+  elseif(NOT test MATCHES "^Python\\.")
+    set_tests_properties(${test} PROPERTIES LABELS cli)
+  endif()
+endforeach()
