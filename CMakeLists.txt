@@ -143,7 +143,12 @@ target_link_libraries(raymarch_assets PUBLIC raymarch_kernel PRIVATE OpenEXR::Op
 
 # Scene files: YAML parsing, overrides, compilation into the flat program.
 add_library(raymarch_scene STATIC
+  src/scene/yaml_reader.cpp
+  src/scene/scene_edits.cpp
   src/scene/parser.cpp
+  src/scene/parser_nodes.cpp
+  src/scene/parser_fractal.cpp
+  src/scene/parser_animation.cpp
   src/scene/fractal_library.cpp
   src/scene/white_balance.cpp
   src/scene/compiler.cpp
@@ -155,7 +160,8 @@ target_link_libraries(raymarch_scene PUBLIC raymarch_kernel raymarch_anim raymar
                       PRIVATE yaml-cpp)
 
 # An animated scene, frame by frame: the edits of its tracks and camera moves, read by the parser.
-add_library(raymarch_animator STATIC src/anim/animator.cpp)
+# Above the scene library (src/animator), as raymarch_anim (src/anim) is below it.
+add_library(raymarch_animator STATIC src/animator/animator.cpp)
 target_link_libraries(raymarch_animator PUBLIC raymarch_scene)
 
 # The engine: render jobs, the renderer interface, films, task planning, frame sequences.
