@@ -233,6 +233,13 @@ TEST(DistanceField, PacketsGiveTheReferenceNumbersAndASphereItsClosedForm) {
     ASSERT_NEAR(d[i], std::sqrt(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]) - 1.5f, 2e-6f) << i;
 }
 
+TEST(Sequence, AResumedSequenceRendersTheFramesNotFinishedInOrder) {
+  const std::vector<int> frames = {7, 0, 2, 4, 6};
+  EXPECT_EQ(rm::framesLeft(frames, [](int f) { return f % 4 == 0; }), (std::vector<int>{7, 2, 6}));
+  EXPECT_EQ(rm::framesLeft(frames, [](int) { return false; }), frames);
+  EXPECT_TRUE(rm::framesLeft(frames, [](int) { return true; }).empty());
+}
+
 TEST(Sequence, FramesAreWhatSingleJobsOfTheirTimesRender) {
   const auto renderer = rm::makeRenderer(rm::Backend::Cpu, 2);
   for (const bool pipelined : {true, false}) {

@@ -815,13 +815,9 @@ int RenderCommand::runSequence() {
 
   // 3. What is left to do: a frame whose file exists is finished (files are written atomically).
   // (Without a frame number in -o every run writes its one file: nothing to resume.)
-  std::vector<int> todo;
-  if (sheetOnly || a.overwrite || !anim::hasFramePattern(pattern)) {
-    todo = frames;
-  } else {
-    for (int f : frames)
-      if (::access(pathOf(f).c_str(), F_OK) != 0) todo.push_back(f);
-  }
+  const bool resumable = !sheetOnly && !a.overwrite && anim::hasFramePattern(pattern);
+  const std::vector<int> todo = framesLeft(
+      frames, [&](int f) { return resumable && ::access(pathOf(f).c_str(), F_OK) == 0; });
   const size_t skipped = frames.size() - todo.size();
   if (!a.quiet && skipped > 0)
     std::fprintf(stderr,

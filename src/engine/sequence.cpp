@@ -67,6 +67,14 @@ std::vector<int> sequenceFrames(const SequenceSpec& spec) {
   return frames;
 }
 
+std::vector<int> framesLeft(const std::vector<int>& frames,
+                            const std::function<bool(int frame)>& finished) {
+  std::vector<int> left;
+  for (int f : frames)
+    if (!finished(f)) left.push_back(f);
+  return left;
+}
+
 std::vector<FrameStats> renderSequence(
     Renderer& renderer, const SequenceSpec& spec,
     const std::function<void(const FrameStats&, const FilmRegion&)>& onFrame,

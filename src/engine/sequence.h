@@ -64,4 +64,10 @@ std::vector<FrameStats> renderSequence(
 // The frame numbers of a spec, in order: `frames`, or first to last by step.
 std::vector<int> sequenceFrames(const SequenceSpec& spec);
 
+// Resuming a sequence: the frames of `frames` that are not finished (finished(frame) false: its
+// output is not there yet), in order. A driver whose outputs are written atomically asks whether
+// a frame's file exists, so a sequence stopped at any moment resumes where it stopped.
+std::vector<int> framesLeft(const std::vector<int>& frames,
+                            const std::function<bool(int frame)>& finished);
+
 }  // namespace rm
