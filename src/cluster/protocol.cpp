@@ -58,6 +58,16 @@ void appendTexels(std::vector<uint8_t>& out,
   }
 }
 
+// A message's fixed part, then its texels.
+template <class Wire>
+std::vector<uint8_t> withTexels(const Wire& w,
+                                const std::vector<std::shared_ptr<const assets::Texels>>& texels) {
+  std::vector<uint8_t> out(sizeof(Wire));
+  std::memcpy(out.data(), &w, sizeof(Wire));
+  appendTexels(out, texels);
+  return out;
+}
+
 // Reads the texels from bytes[at..] (all of the rest), keeps them, and returns the scene bound to
 // this rank's copies of its assets.
 std::shared_ptr<const CompiledScene> receiveAssets(const std::vector<uint8_t>& bytes, size_t at,
@@ -116,10 +126,7 @@ std::vector<uint8_t> encodeJob(const JobMessage& j) {
   w->auxiliary = j.auxiliary ? 1 : 0;
   w->passes = j.passes ? 1 : 0;
   std::memcpy(&w->scene, j.scene.get(), sizeof(CompiledScene));
-  std::vector<uint8_t> out(sizeof(JobWire));
-  std::memcpy(out.data(), w.get(), sizeof(JobWire));
-  appendTexels(out, j.texels);
-  return out;
+  return withTexels(*w, j.texels);
 }
 
 JobMessage decodeJob(const std::vector<uint8_t>& bytes) {
@@ -157,10 +164,7 @@ std::vector<uint8_t> encodeFrame(const FrameMessage& f) {
   w->pad = 0;
   w->time = f.time;
   std::memcpy(&w->scene, f.scene.get(), sizeof(CompiledScene));
-  std::vector<uint8_t> out(sizeof(FrameWire));
-  std::memcpy(out.data(), w.get(), sizeof(FrameWire));
-  appendTexels(out, f.texels);
-  return out;
+  return withTexels(*w, f.texels);
 }
 
 FrameMessage decodeFrame(const std::vector<uint8_t>& bytes) {
