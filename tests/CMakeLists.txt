@@ -250,6 +250,13 @@ if(RM_HAVE_MPI AND RM_MPIRUN)
   endforeach()
 endif()
 
+# --alpha on a scene whose sky is an environment map: refused by the presets, naming the option.
+add_test(NAME CliAlphaWithEnvironmentMapMessage
+  COMMAND raymarch render ${CMAKE_SOURCE_DIR}/examples/studio.yaml ${RM_CLI_TINY} --alpha
+          -o ${RM_CLI_OUT}/alpha-map.png)
+set_tests_properties(CliAlphaWithEnvironmentMapMessage PROPERTIES FIXTURES_REQUIRED CliOut
+  PASS_REGULAR_EXPRESSION "--alpha: error: the sky of a scene with an environment map")
+
 # The Python package's tests (python/tests, pytest) against the package installed in build/venv,
 # which scripts/test.sh makes and installs (`pip install .`) before it runs this; skipped without
 # the virtual environment.
@@ -270,3 +277,4 @@ foreach(test ${RM_TESTS})
     set_tests_properties(${test} PROPERTIES LABELS cli)
   endif()
 endforeach()
+
