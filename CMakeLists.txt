@@ -254,6 +254,9 @@ add_executable(raymarch
   src/cli/outputs.cpp
   src/cli/progress.cpp
   src/cli/render_command.cpp
+  src/cli/render_options.cpp
+  src/cli/render_sequence.cpp
+  src/cli/render_still.cpp
   src/cli/resources.cpp
   src/cli/scaling.cpp
   src/cli/schedule_output.cpp
