@@ -171,67 +171,61 @@ std::string toCsv(const std::vector<Point>& pts) {
   return out;
 }
 
-int runStudy(const ScalingArgs& a) {
-  if (!a.csv.empty()) io::checkWritable(a.csv);  // before a study of minutes
-  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int nmax = a.threadsMax > 0 ? a.threadsMax : hw;
-  std::vector<schedule::Strategy> strategies;
-  if (a.strategies.empty()) {
-    strategies = schedule::allStrategies();
-  } else {
-    for (const std::string& s : a.strategies) strategies.push_back(*schedule::parseStrategy(s));
+// A strategy's strong scaling (a.width x a.height on 1..N threads) into `pts`; returns the
+// serial fraction at the largest thread count, clamped to [0, 1].
+std::optional<double> strongScaling(const ScalingArgs& a, Bench& bench, schedule::Strategy st,
+                                    const std::vector<int>& counts, std::vector<Point>& pts) {
+  const std::string name = schedule::strategyName(st);
+  if (!a.quiet)
+    std::fprintf(stderr, "%s: strong scaling, %d x %d\n", name.c_str(), a.width, a.height);
+  const size_t first = pts.size();
+  for (int n : counts)
+    pts.push_back(
+        point("strong", name, n, a.width, a.height, bench.time(st, n, a.width, a.height)));
+  const double t1 = pts[first].seconds;
+  for (size_t i = first; i < pts.size(); ++i) {
+    Point& p = pts[i];
+    p.speedup = t1 / p.seconds;
+    p.efficiency = 100.0 * counts.front() * t1 / (p.threads * p.seconds);
+    p.karpFlatt = karpFlatt(p.speedup, p.threads);
   }
-  const std::vector<int> counts = threadCounts(nmax);
-  Bench bench(a);
-  std::vector<Point> pts;
-  struct Summary {
-    std::string strategy;
-    std::optional<double> serial;
-  };
-  std::vector<Summary> summaries;
+  // The serial fraction at the largest thread count, clamped to [0, 1], bounds the curve.
+  std::optional<double> serial = pts.back().karpFlatt;
+  if (serial) serial = std::clamp(*serial, 0.0, 1.0);
+  for (size_t i = first; i < pts.size(); ++i)
+    if (serial) pts[i].amdahl = amdahl(*serial, pts[i].threads);
+  return serial;
+}
 
-  for (schedule::Strategy st : strategies) {
-    const std::string name = schedule::strategyName(st);
-    if (a.study != "weak") {
-      if (!a.quiet)
-        std::fprintf(stderr, "%s: strong scaling, %d x %d\n", name.c_str(), a.width, a.height);
-      const size_t first = pts.size();
-      for (int n : counts)
-        pts.push_back(
-            point("strong", name, n, a.width, a.height, bench.time(st, n, a.width, a.height)));
-      const double t1 = pts[first].seconds;
-      for (size_t i = first; i < pts.size(); ++i) {
-        Point& p = pts[i];
-        p.speedup = t1 / p.seconds;
-        p.efficiency = 100.0 * counts.front() * t1 / (p.threads * p.seconds);
-        p.karpFlatt = karpFlatt(p.speedup, p.threads);
-      }
-      // The serial fraction at the largest thread count, clamped to [0, 1], bounds the curve.
-      std::optional<double> serial = pts.back().karpFlatt;
-      if (serial) serial = std::clamp(*serial, 0.0, 1.0);
-      for (size_t i = first; i < pts.size(); ++i)
-        if (serial) pts[i].amdahl = amdahl(*serial, pts[i].threads);
-      summaries.push_back({name, serial});
-    }
-    if (a.study != "strong") {
-      if (!a.quiet)
-        std::fprintf(stderr, "%s: weak scaling, %d pixels per thread\n", name.c_str(),
-                     a.pixelsPerThread);
-      const size_t first = pts.size();
-      for (int n : counts) {
-        const auto [w, h] = nearSquare(static_cast<long long>(a.pixelsPerThread) * n);
-        pts.push_back(point("weak", name, n, w, h, bench.time(st, n, w, h)));
-      }
-      const double t1 = pts[first].seconds;
-      for (size_t i = first; i < pts.size(); ++i) {
-        Point& p = pts[i];
-        p.efficiency = 100.0 * t1 / p.seconds;
-        p.speedup = p.threads * t1 / p.seconds;  // scaled (Gustafson) speed-up
-        p.karpFlatt = karpFlatt(p.speedup, p.threads);
-      }
-    }
+// A strategy's weak scaling (a.pixelsPerThread pixels a thread) into `pts`.
+void weakScaling(const ScalingArgs& a, Bench& bench, schedule::Strategy st,
+                 const std::vector<int>& counts, std::vector<Point>& pts) {
+  const std::string name = schedule::strategyName(st);
+  if (!a.quiet)
+    std::fprintf(stderr, "%s: weak scaling, %d pixels per thread\n", name.c_str(),
+                 a.pixelsPerThread);
+  const size_t first = pts.size();
+  for (int n : counts) {
+    const auto [w, h] = nearSquare(static_cast<long long>(a.pixelsPerThread) * n);
+    pts.push_back(point("weak", name, n, w, h, bench.time(st, n, w, h)));
   }
+  const double t1 = pts[first].seconds;
+  for (size_t i = first; i < pts.size(); ++i) {
+    Point& p = pts[i];
+    p.efficiency = 100.0 * t1 / p.seconds;
+    p.speedup = p.threads * t1 / p.seconds;  // scaled (Gustafson) speed-up
+    p.karpFlatt = karpFlatt(p.speedup, p.threads);
+  }
+}
 
+struct Summary {
+  std::string strategy;
+  std::optional<double> serial;
+};
+
+// The tables, each strategy's serial fraction, and the CSV.
+void report(const ScalingArgs& a, int nmax, const std::vector<Point>& pts,
+            const std::vector<Summary>& summaries) {
   if (a.study != "weak") printTable(pts, "strong");
   if (a.study != "strong") printTable(pts, "weak");
   if (!summaries.empty())
@@ -252,6 +246,28 @@ int runStudy(const ScalingArgs& a) {
     io::writeTextFile(a.csv, toCsv(pts));
     if (!a.quiet) std::fprintf(stderr, "wrote %s\n", a.csv.c_str());
   }
+}
+
+int runStudy(const ScalingArgs& a) {
+  if (!a.csv.empty()) io::checkWritable(a.csv);  // before a study of minutes
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int nmax = a.threadsMax > 0 ? a.threadsMax : hw;
+  std::vector<schedule::Strategy> strategies;
+  if (a.strategies.empty()) {
+    strategies = schedule::allStrategies();
+  } else {
+    for (const std::string& s : a.strategies) strategies.push_back(*schedule::parseStrategy(s));
+  }
+  const std::vector<int> counts = threadCounts(nmax);
+  Bench bench(a);
+  std::vector<Point> pts;
+  std::vector<Summary> summaries;
+  for (schedule::Strategy st : strategies) {
+    if (a.study != "weak")
+      summaries.push_back({schedule::strategyName(st), strongScaling(a, bench, st, counts, pts)});
+    if (a.study != "strong") weakScaling(a, bench, st, counts, pts);
+  }
+  report(a, nmax, pts, summaries);
   return 0;
 }
 
