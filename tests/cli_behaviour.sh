@@ -163,7 +163,12 @@ signals_while_writing)
     for sig in INT KILL; do
       RAYMARCH_NO_TMPFILE=$named "$R" render ../empty-$CASE.yaml -q --width 4000 --height 3000 -o big.exr &
       pid=$!
-      sleep 1.5
+      # The signal goes when the write has begun: a file of the process in this directory (its
+      # temporary, named or not). A fixed delay lost the race on a loaded machine.
+      for _ in $(seq 600); do
+        ls -l /proc/$pid/fd 2>/dev/null | grep -q -- "-> $PWD/" && break
+        sleep 0.05
+      done
       kill -$sig $pid
       wait $pid
       rc=$?
