@@ -36,16 +36,11 @@
 #include "io/image_output.h"
 #include "io/video.h"
 #include "scene/overrides.h"
+#include "scene/presets.h"
 #include "scene/scene.h"
 
 namespace rm::cli {
 namespace {
-
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 // Whether two output paths name one file (through links, "./" and the like).
 bool sameFile(const std::string& a, const std::string& b) {
@@ -387,7 +382,7 @@ int Sequence::writeSheetAndVideo() {
       io::writeVideo(a.video, files, animator->fps(), cancel);
       if (!a.quiet)
         std::fprintf(stderr, "wrote %s (%zu frames at %s frames a second)\n", a.video.c_str(),
-                     files.size(), number(animator->fps()).c_str());
+                     files.size(), sceneNumber(animator->fps()).c_str());
     }
   } catch (const io::Interrupted&) {
     std::fprintf(stderr, "raymarch: interrupted; the frames are in place, the %s was not written\n",
