@@ -233,7 +233,7 @@ foreach(case set_values shorthands aspect_scale_preview progress_json stdin_stdo
   endif()
 endforeach()
 set_tests_properties(CliBehaviour.sequence_resume CliBehaviour.video_and_contact_sheet
-                     PROPERTIES TIMEOUT 240)
+                     CliBehaviour.signals_while_writing PROPERTIES TIMEOUT 240)
 
 # Cluster renders under mpirun (tests/mpi_behaviour.sh), when MPI is built and mpirun is there.
 find_program(RM_MPIRUN NAMES mpirun)

@@ -163,10 +163,19 @@ signals_while_writing)
     for sig in INT KILL; do
       RAYMARCH_NO_TMPFILE=$named "$R" render ../empty-$CASE.yaml -q --width 4000 --height 3000 -o big.exr &
       pid=$!
-      # The signal goes when the write has begun: a file of the process in this directory (its
-      # temporary, named or not). A fixed delay lost the race on a loaded machine.
-      for _ in $(seq 600); do
-        ls -l /proc/$pid/fd 2>/dev/null | grep -q -- "-> $PWD/" && break
+      # The signal goes once the program handles SIGINT (a background job starts with it ignored:
+      # a fixed delay lost that race on a loaded machine), at the write where it begins within 3 s
+      # of that (a file of the process in this directory: its temporary, named or not), else
+      # during the render (a slow build).
+      handled=0
+      for _ in $(seq 2400); do
+        cgt=$(awk '/^SigCgt/ {print $2}' /proc/$pid/status 2>/dev/null)
+        [ -n "$cgt" ] || break
+        if (( (0x$cgt & 2) != 0 )); then
+          handled=$((handled + 1))
+          [ $handled -gt 60 ] && break
+          ls -l /proc/$pid/fd 2>/dev/null | grep -q -- "-> $PWD/" && break
+        fi
         sleep 0.05
       done
       kill -$sig $pid
