@@ -143,18 +143,25 @@ target_link_libraries(raymarch_assets PUBLIC raymarch_kernel PRIVATE OpenEXR::Op
 
 # Scene files: YAML parsing, overrides, compilation into the flat program.
 add_library(raymarch_scene STATIC
+  src/scene/yaml_reader.cpp
+  src/scene/scene_edits.cpp
   src/scene/parser.cpp
+  src/scene/parser_nodes.cpp
+  src/scene/parser_fractal.cpp
+  src/scene/parser_animation.cpp
   src/scene/fractal_library.cpp
   src/scene/white_balance.cpp
   src/scene/compiler.cpp
   src/scene/overrides.cpp
+  src/scene/presets.cpp
   ${CMAKE_BINARY_DIR}/generated/default_scene.cpp
 )
 target_link_libraries(raymarch_scene PUBLIC raymarch_kernel raymarch_anim raymarch_assets
                       PRIVATE yaml-cpp)
 
 # An animated scene, frame by frame: the edits of its tracks and camera moves, read by the parser.
-add_library(raymarch_animator STATIC src/anim/animator.cpp)
+# Above the scene library (src/animator), as raymarch_anim (src/anim) is below it.
+add_library(raymarch_animator STATIC src/animator/animator.cpp)
 target_link_libraries(raymarch_animator PUBLIC raymarch_scene)
 
 # The engine: render jobs, the renderer interface, films, task planning, frame sequences.
@@ -166,6 +173,7 @@ add_library(raymarch_engine STATIC
   src/engine/sequence.cpp
   src/engine/field.cpp
   src/engine/assets.cpp
+  src/engine/still.cpp
 )
 target_link_libraries(raymarch_engine PUBLIC raymarch_kernel raymarch_schedule raymarch_assets)
 set_source_files_properties(src/engine/field.cpp PROPERTIES
@@ -232,9 +240,11 @@ add_library(raymarch_io STATIC
   src/io/atomic_file.cpp
   src/io/image_io.cpp
   src/io/image_output.cpp
+  src/io/render_report.cpp
   src/io/video.cpp
 )
 target_link_libraries(raymarch_io PUBLIC raymarch_engine PRIVATE PNG::PNG OpenEXR::OpenEXR)
+target_compile_definitions(raymarch_io PRIVATE RAYMARCH_VERSION="${PROJECT_VERSION}")
 
 add_executable(raymarch
   src/cli/contact_sheet.cpp
@@ -244,6 +254,9 @@ add_executable(raymarch
   src/cli/outputs.cpp
   src/cli/progress.cpp
   src/cli/render_command.cpp
+  src/cli/render_options.cpp
+  src/cli/render_sequence.cpp
+  src/cli/render_still.cpp
   src/cli/resources.cpp
   src/cli/scaling.cpp
   src/cli/schedule_output.cpp

@@ -19,20 +19,13 @@
 #include "engine/sequence.h"
 #include "engine/tasks.h"
 #include "film_compare.h"
-#include "scene/overrides.h"
 #include "scene/scene.h"
-#include "source_dir.h"
+#include "test_support.h"
 
 namespace {
 
 std::shared_ptr<rm::CompiledScene> smallScene(int w = 32, int h = 24, int spp = 2) {
-  rm::Scene sc = rm::defaultScene();
-  rm::SceneOverrides o;
-  o.width = w;
-  o.height = h;
-  o.spp = spp;
-  rm::applyOverrides(sc, o);
-  return rm::compileScene(sc);
+  return rm::test::smallDefaultScene(w, h, spp);
 }
 
 using rm::test::differingPixels;
@@ -193,12 +186,7 @@ TEST(FilmRegion, AnEmptyPixelResolvesToBlackAndEscaped) {
 // A scene that changes with time: the camera orbits the bulb, a little per frame.
 std::shared_ptr<rm::CompiledScene> orbitScene(double time, int delayMs = 0) {
   if (delayMs) std::this_thread::sleep_for(std::chrono::milliseconds(delayMs));
-  rm::Scene sc = rm::defaultScene();
-  rm::SceneOverrides o;
-  o.width = 40;
-  o.height = 30;
-  o.spp = 1;
-  rm::applyOverrides(sc, o);
+  rm::Scene sc = rm::test::shrunk(rm::defaultScene(), 40, 30, 1);
   const float a = static_cast<float>(time);  // radians
   sc.camera.position = rm::Vec3f(3.0f * std::sin(a), -3.0f * std::cos(a), 1.0f);
   sc.camera.forward = rm::normalize(rm::Vec3f(0.0f) - sc.camera.position);
@@ -243,6 +231,13 @@ TEST(DistanceField, PacketsGiveTheReferenceNumbersAndASphereItsClosedForm) {
   rm::distanceField(sphere->program, x.data(), y.data(), z.data(), n, d.data());
   for (size_t i = 0; i < n; ++i)
     ASSERT_NEAR(d[i], std::sqrt(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]) - 1.5f, 2e-6f) << i;
+}
+
+TEST(Sequence, AResumedSequenceRendersTheFramesNotFinishedInOrder) {
+  const std::vector<int> frames = {7, 0, 2, 4, 6};
+  EXPECT_EQ(rm::framesLeft(frames, [](int f) { return f % 4 == 0; }), (std::vector<int>{7, 2, 6}));
+  EXPECT_EQ(rm::framesLeft(frames, [](int) { return false; }), frames);
+  EXPECT_TRUE(rm::framesLeft(frames, [](int) { return true; }).empty());
 }
 
 TEST(Sequence, FramesAreWhatSingleJobsOfTheirTimesRender) {

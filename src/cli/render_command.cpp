@@ -1,64 +1,37 @@
+// `raymarch render`: the dispatch between a still (render_still.cpp), a sequence
+// (render_sequence.cpp) and a rank serving the cluster, and the helpers those share
+// (render_args.h); `raymarch validate`. The options are in render_options.cpp.
 #include "cli/render_command.h"
 
-#include <unistd.h>
 #include <CLI/CLI.hpp>
-#include <atomic>
-#include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <filesystem>
 #include <fstream>
-#include <functional>
 #include <iostream>
-#include <map>
-#include <mutex>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "anim/animator.h"
 #include "anim/frames.h"
 #include "backends/backends.h"
-#include "cli/contact_sheet.h"
 #include "cli/exit_codes.h"
-#include "cli/frame_selection.h"
-#include "cli/outputs.h"
-#include "cli/progress.h"
+#include "cli/render_args.h"
 #include "cli/resources.h"
-#include "cli/schedule_output.h"
 #include "cli/signals.h"
 #include "cli/stats_output.h"
-#include "cluster/checkpoint.h"
 #include "cluster/cluster_render.h"
 #include "cluster/mpi_session.h"
 #include "engine/job.h"
 #include "engine/sequence.h"
-#include "engine/tasks.h"
 #include "io/image_io.h"
 #include "io/image_output.h"
-#include "io/video.h"
+#include "io/render_report.h"
 #include "scene/overrides.h"
+#include "scene/presets.h"
 #include "scene/scene.h"
 
 namespace rm::cli {
-namespace {
-
-// --disable simd predates --backend: it picks the scalar CPU renderer.
-constexpr const char* kDisableSimd = "simd";
-
-// The shorthand options and the scene keys they set.
-struct Shorthand {
-  const char* option;
-  const char* key;
-  const char* help;
-};
-constexpr Shorthand kShorthands[] = {
-    {"--spp", "render.spp", "Samples per pixel, for anti-aliasing and depth of field"},
-    {"--max-steps", "render.max_steps", "Maximum marching steps per ray"},
-    {"--seed", "render.seed", "Random seed (a decimal integer)"},
-    {"--exposure", "render.exposure", "Exposure multiplier (greater than 0, at most 1e6)"},
-};
 
 SceneEdit parseSet(const std::string& arg) {
   const size_t eq = arg.find('=');
@@ -67,89 +40,25 @@ SceneEdit parseSet(const std::string& arg) {
   return {arg.substr(0, eq), arg.substr(eq + 1), "--set " + arg};
 }
 
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
-// Row-major 4x4 matrices in OpenEXR's row-vector convention (p' = p M): camera space has x right,
-// y up and z along the viewing direction; NDC has x, y in [-1, 1] across the image.
-void cameraMatrices(const CompiledScene& s, float* worldToCamera, float* worldToNDC) {
-  const Camera& c = s.camera;
-  const Vec3f r = c.right, u = c.up, f = c.forward, p = c.position;
-  const float m[16] = {r.x, u.x, f.x, 0, r.y,        u.y,        f.y,        0,
-                       r.z, u.z, f.z, 0, -dot(p, r), -dot(p, u), -dot(p, f), 1};
-  const float aspect = static_cast<float>(s.settings.width) / static_cast<float>(s.settings.height);
-  const float sx = 1.0f / (c.tanHalfFov * aspect), sy = 1.0f / c.tanHalfFov;
-  // Projection: x' = sx x, y' = sy y, w' = z (so x'/w' = sx x / z); z' = 1, a constant depth.
-  const float proj[16] = {sx, 0, 0, 0, 0, sy, 0, 0, 0, 0, 0, 1, 0, 0, 1, 0};
-  for (int i = 0; i < 16; ++i) worldToCamera[i] = m[i];
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) {
-      float v = 0;
-      for (int k = 0; k < 4; ++k) v += m[4 * i + k] * proj[4 * k + j];
-      worldToNDC[4 * i + j] = v;
-    }
-}
-
 int interruptedStatus() { return 128 + interruptSignal(); }
 
-}  // namespace
-
-struct RenderArgs {
-  std::string scene;
-  std::string output = "render.png";
-  std::vector<std::string> set;
-  std::string width, height;
-  std::string shorthand[std::size(kShorthands)];
-  double scale = 0.0;
-  bool preview = false, alpha = false, quiet = false, stats = false, allowNonFinite = false;
-  bool passes = false;
-  std::string statsJson, showSplits, tileTimes, timeline;
-  int threads = 0, bitDepth = 8;
-  std::vector<std::string> disable;
-  std::string backend = "cpu";
-  std::string decompose = "auto";
-  int split = 4, tile = 16, grid = 8;
-  std::string gpuSchedule = "streams";
-  int gpuStreams = 8, device = 0;
-  std::string progress = "auto";
-  std::string maxMemory;
-  std::string frames, chunk, video, contactSheet;
-  std::string distribute = "auto";
-  bool overwrite = false, resume = false, noCheckpoint = false;
-  int contactEvery = 0;
-  CLI::App* app = nullptr;
-  // The scene file's text, read once (standard input can be read only once, and a sequence reads
-  // the scene for every frame).
-  mutable std::optional<std::string> sceneText;
-};
-
-// The scene with the command line's changes (and a frame's, before them).
-Scene readScene(const RenderArgs& a, const std::vector<SceneEdit>& frameEdits = {});
-
-// The scene with the command line's changes, in the order in which they apply (a later one wins):
-// the preview preset, then --set and its shorthands, then the size from --width/--height (the
-// other side from the aspect ratio) and --scale, then --alpha's transparent sky. Every value goes
-// through the scene's parser, so the rules and messages are the file's.
+// The scene with the command line's changes (and a frame's, before them), through the engine's
+// presets (scene/presets.h): --set and its shorthands, --width/--height, --scale, --preview,
+// --alpha. The file (or standard input) is read once: every frame of a sequence parses the same
+// text, even if the file changes while the sequence renders.
 Scene readScene(const RenderArgs& a, const std::vector<SceneEdit>& frameEdits) {
-  std::vector<SceneEdit> user = frameEdits;
-  for (const std::string& s : a.set) user.push_back(parseSet(s));
-  bool sppGiven = false;
+  ScenePresets p;
+  for (const std::string& s : a.set) p.user.push_back(parseSet(s));
   for (size_t i = 0; i < std::size(kShorthands); ++i)
-    if (!a.shorthand[i].empty()) {
-      user.push_back({kShorthands[i].key, a.shorthand[i],
-                      std::string(kShorthands[i].option) + " " + a.shorthand[i]});
-      sppGiven = sppGiven || std::string(kShorthands[i].key) == "render.spp";
-    }
-  if (a.passes) user.push_back({"render.passes", "true", "--passes"});
-  std::vector<SceneEdit> size;
-  if (!a.width.empty()) size.push_back({"render.width", a.width, "--width " + a.width});
-  if (!a.height.empty()) size.push_back({"render.height", a.height, "--height " + a.height});
-  // Standard input can be read only once, and the scene is read more than once below.
-  // The file (or standard input) is read once: every frame of a sequence parses the same text,
-  // even if the file changes while the sequence renders.
+    if (!a.shorthand[i].empty())
+      p.user.push_back({kShorthands[i].key, a.shorthand[i],
+                        std::string(kShorthands[i].option) + " " + a.shorthand[i]});
+  if (a.passes) p.user.push_back({"render.passes", "true", "--passes"});
+  if (!a.width.empty()) p.width = a.width;
+  if (!a.height.empty()) p.height = a.height;
+  p.scale = a.scale;
+  p.preview = a.preview;
+  p.alpha = a.alpha;
   if (!a.scene.empty() && !a.sceneText) {
     std::ostringstream ss;
     if (a.scene == "-") {
@@ -161,241 +70,33 @@ Scene readScene(const RenderArgs& a, const std::vector<SceneEdit>& frameEdits) {
     }
     a.sceneText = ss.str();
   }
-  auto read = [&](const std::vector<SceneEdit>& e) {
-    if (a.scene.empty()) return defaultScene(e);
-    return parseScene(*a.sceneText, a.scene == "-" ? "<stdin>" : a.scene, e);
-  };
-  auto concat = [](std::initializer_list<const std::vector<SceneEdit>*> lists) {
-    std::vector<SceneEdit> out;
-    for (const auto* l : lists) out.insert(out.end(), l->begin(), l->end());
-    return out;
-  };
-  const Scene given = read(concat({&user, &size}));  // validates every value given
-  if (!a.preview && a.scale <= 0.0 && a.width.empty() == a.height.empty() && !a.alpha) return given;
-
-  std::vector<SceneEdit> preview;
-  if (a.preview) {
-    if (!sppGiven) preview.push_back({"render.spp", "1", "--preview"});
-    preview.push_back({"render.epsilon", number(read(user).settings.epsilon * 4.0), "--preview"});
-  }
-  if (a.width.empty() != a.height.empty() || a.scale > 0.0) {
-    const Scene original = read(user);
-    const double w0 = original.settings.width, h0 = original.settings.height;
-    double w = given.settings.width, h = given.settings.height;
-    std::string why;
-    if (!a.width.empty() && a.height.empty()) {
-      h = std::max(1.0, std::round(w * h0 / w0));
-      why = "--width " + a.width + " (the height keeps the scene's aspect ratio)";
-    } else if (a.width.empty() && !a.height.empty()) {
-      w = std::max(1.0, std::round(h * w0 / h0));
-      why = "--height " + a.height + " (the width keeps the scene's aspect ratio)";
-    }
-    if (a.scale > 0.0) {
-      w = std::max(1.0, std::round(w * a.scale));
-      h = std::max(1.0, std::round(h * a.scale));
-      why = "--scale " + number(a.scale);
-    }
-    size.push_back({"render.width", number(w), why});
-    size.push_back({"render.height", number(h), why});
-  }
-  std::vector<SceneEdit> alpha;
-  if (a.alpha)
-    for (const char* key : {"environment.zenith", "environment.horizon", "environment.ground"})
-      alpha.push_back({key, "[0, 0, 0]", "--alpha"});
-  return read(concat({&preview, &user, &size, &alpha}));
+  SceneSource source;
+  source.builtin = a.scene.empty();
+  if (!source.builtin)
+    source.text = *a.sceneText, source.file = a.scene == "-" ? "<stdin>" : a.scene;
+  return rm::readScene(source, p, frameEdits);
 }
 
 RenderCommand::RenderCommand() : args_(std::make_unique<RenderArgs>()) {}
 RenderCommand::~RenderCommand() = default;
 
-CLI::App* RenderCommand::add(CLI::App& parent) {
-  RenderArgs& a = *args_;
-  CLI::App* cmd = parent.add_subcommand(
-      "render",
-      "Render a scene file (or the built-in default) to a PNG or OpenEXR image, or its animation "
-      "(--frames) to numbered images and a video");
-  a.app = cmd;
-  cmd->add_option("scene", a.scene,
-                  "Scene file (YAML); '-' reads standard input; omitted: the built-in Mandelbulb");
-  cmd->add_option("-o,--output", a.output,
-                  "Output image: NAME.png, NAME.exr (float, with depth, normal, steps and "
-                  "iteration channels and metadata) or '-' (PNG to standard output)")
-      ->capture_default_str();
-  cmd->add_option("--frames", a.frames,
-                  "Render the scene's animation: frames 0-99, 0-99:5 (every 5th), 1,5,10-20 or "
-                  "all; -o then takes a pattern such as frames/bulb_%04d.png. Frames whose file "
-                  "exists are skipped, so an interrupted sequence resumes (see --overwrite). "
-                  "chunk:K: one chunk of K frames, for a Slurm job array (see --chunk)")
-      ->type_name("SPEC");
-  cmd->add_option("--chunk", a.chunk,
-                  "With --frames chunk:K: render chunk I, frames I*K to I*K+K-1 (default: I is "
-                  "the Slurm array task's SLURM_ARRAY_TASK_ID)")
-      ->type_name("I");
-  cmd->add_flag("--resume", a.resume,
-                "Under mpirun: finish an interrupted still from its checkpoint (OUTPUT.ckpt, "
-                "written as tasks finish), rendering only the tasks it lacks");
-  cmd->add_option(
-         "--distribute", a.distribute,
-         "Under mpirun, a sequence's frames: frames (each rank renders and writes whole "
-         "frames, dealt as ranks become free), tiles (every frame across all the "
-         "ranks), or auto: frames, the last few (fewer than the ranks) each across all the "
-         "ranks")
-      ->check(CLI::IsMember({"auto", "frames", "tiles"}))
-      ->capture_default_str();
-  cmd->add_flag("--no-checkpoint", a.noCheckpoint,
-                "Under mpirun: keep no checkpoint of a still (a little faster; a killed job "
-                "starts over)");
-  cmd->add_flag("--overwrite", a.overwrite,
-                "With --frames: render every frame again, also those whose file exists");
-  cmd->add_option("--video", a.video,
-                  "With --frames: also encode the frames (PNG) into a video, FILE.mp4, .webm or "
-                  ".gif, at the animation's fps (needs ffmpeg)")
-      ->type_name("FILE");
-  cmd->add_option("--contact-sheet", a.contactSheet,
-                  "With --frames: also write a PNG of thumbnails of every Nth frame (at most 16; "
-                  "--contact-every N). --frames with --preview and -o without a frame number "
-                  "writes only the sheet, at preview quality")
-      ->type_name("FILE");
-  cmd->add_option("--contact-every", a.contactEvery,
-                  "Contact sheet: every Nth frame (default: at most 16 thumbnails)")
-      ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--set", a.set,
-                  "Change a scene value, KEY=VALUE, by its path in the scene file: camera.fov=30, "
-                  "object.mandelbulb.power=9, lights[0].intensity=2, camera.position=[0,-3,1]. "
-                  "Repeatable; read by the same rules as the file")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);  // one KEY=VALUE each: CLI11 would split a value starting '['
-  cmd->add_option("--width", a.width,
-                  "Image width in pixels (render.width); alone, the height follows the scene's "
-                  "aspect ratio");
-  cmd->add_option("--height", a.height,
-                  "Image height in pixels (render.height); alone, the width follows the aspect");
-  cmd->add_option(
-         "--scale", a.scale,
-         "Multiply the image size by this (after --width/--height), e.g. 0.25 for a preview")
-      ->check(CLI::Range(1e-4, 64.0));
-  for (size_t i = 0; i < std::size(kShorthands); ++i)
-    cmd->add_option(kShorthands[i].option, a.shorthand[i],
-                    std::string(kShorthands[i].help) + " (" + kShorthands[i].key + ")");
-  cmd->add_flag("--preview", a.preview,
-                "Quick look: 1 sample per pixel and a 4 times coarser surface threshold (fewer "
-                "marching steps); combine with --scale");
-  cmd->add_option("--threads", a.threads, "Worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
-  std::vector<std::string> backendNames;
-  std::string backendHelp = "Renderer:";
-  for (const BackendInfo& b : backends()) {
-    backendNames.push_back(b.name);
-    backendHelp += std::string(" ") + b.name + " (" + b.description + ")";
-  }
-  cmd->add_option("--backend", a.backend, backendHelp)
-      ->check(CLI::IsMember(backendNames))
-      ->capture_default_str();
-  cmd->add_option("--bit-depth", a.bitDepth, "PNG bits per channel: 8 or 16")
-      ->check(CLI::IsMember({8, 16}))
-      ->capture_default_str();
-  cmd->add_flag("--passes", a.passes,
-                "Also render the passes for compositing (render.passes: diffuse, specular, ...) "
-                "as layers of an EXR output");
-  cmd->add_flag("--alpha", a.alpha,
-                "Transparency: the sky is left out (rendered black); PNG gets an alpha channel "
-                "(the fraction of each pixel's samples that hit a surface) and straight colour, "
-                "EXR premultiplied colour");
-  std::vector<std::string> featureNames;
-  for (const auto& f : kFeatureNames) featureNames.push_back(f.name);
-  featureNames.push_back(kDisableSimd);
-  cmd->add_option("--disable", a.disable,
-                  "Switch optimisations off, to measure them: comma-separated, from " +
-                      featureList(kFeatureAll) +
-                      "; simd: render one pixel at a time (the cpu-scalar backend)")
-      ->delimiter(',')
-      ->check(CLI::IsMember(featureNames));
-  cmd->add_option("--decompose", a.decompose,
-                  "How the image is split into tasks: uniform (a --grid x --grid grid, as the "
-                  "2016 RAYMARCHING proposal's 64 sub-domains), recursive (the proposal's "
-                  "cost-estimate splitting, threshold T0/64), dynamic (small tiles from a "
-                  "queue), guided (tiles, most expensive estimate first), or auto: dynamic on "
-                  "the CPU, uniform for --gpu-schedule streams, dynamic for persistent, guided "
-                  "for hybrid")
-      ->check(CLI::IsMember({"auto", "uniform", "recursive", "dynamic", "guided"}))
-      ->capture_default_str();
-  cmd->add_option("--grid", a.grid, "Uniform decomposition: N x N sub-domains")
-      ->check(CLI::Range(1, 256))
-      ->capture_default_str();
-  cmd->add_option("--gpu-schedule", a.gpuSchedule,
-                  "How the GPU renderer launches its work: streams (the 2016 RAYMARCHING "
-                  "proposal's design: one launch per sub-domain on --gpu-streams streams), "
-                  "persistent (resident warps taking 8x4-pixel items from a global counter), "
-                  "whole (one launch over the image)")
-      ->check(CLI::IsMember({"streams", "persistent", "whole"}))
-      ->capture_default_str();
-  cmd->add_option("--gpu-streams", a.gpuStreams, "Streams of the streams schedule")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
-  cmd->add_option("--device", a.device, "The CUDA device to render on (see raymarch info)")
-      ->check(CLI::Range(0, 63))
-      ->capture_default_str();
-  cmd->add_option("--split", a.split, "Recursive decomposition: split into 2 or 4")
-      ->check(CLI::IsMember({2, 4}))
-      ->capture_default_str();
-  cmd->add_option("--tile", a.tile, "Tile edge in pixels for the dynamic and guided strategies")
-      ->check(CLI::Range(1, 4096))
-      ->capture_default_str();
-  cmd->add_option("--show-splits", a.showSplits,
-                  "Also write the image with the task borders drawn over it (PNG)");
-  cmd->add_option("--tile-times", a.tileTimes,
-                  "Write each task's rectangle, estimate, time, start, end and worker (CSV)");
-  cmd->add_option("--timeline", a.timeline, "Write a timeline of the workers' tasks (PNG)");
-  cmd->add_option("--progress", a.progress,
-                  "Progress: bar, json (one JSON line per update: fraction, elapsed, eta, "
-                  "pixels_per_second, samples), none, or auto (a bar on a terminal), on stderr; "
-                  "or plain, 'Progress: N%' lines for render farms, on stdout (on stderr when the "
-                  "image or statistics go there)")
-      ->check(CLI::IsMember({"auto", "bar", "json", "plain", "none"}))
-      ->capture_default_str();
-  cmd->add_flag("-q,--quiet", a.quiet, "No progress bar or messages (errors are still printed)");
-  cmd->add_flag("--stats", a.stats,
-                "Print render time, pixels/s, rays, estimator evaluations and steps per pixel");
-  cmd->add_option("--stats-json", a.statsJson,
-                  "Write the statistics as JSON to this file ('-': standard output)");
-  cmd->add_flag("--allow-non-finite", a.allowNonFinite,
-                "Exit with 0 even if some samples were not finite (they are drawn black either "
-                "way; without this flag the exit status is 4)");
-  cmd->add_option("--max-memory", a.maxMemory,
-                  "Refuse renders that need more memory than this (e.g. 8G, 512M; default: what "
-                  "the system has available)");
-  cmd->footer(std::string("Options that set scene values (--width, --spp, ...) are shorthands of "
-                          "--set and follow the scene file's rules (docs/scene-format.md).\n") +
-              kExitCodesHelp);
-  return cmd;
-}
-
-namespace {
-
-// The renderer, its options and the decomposition the command line asks for.
-struct RendererChoice {
-  Backend backend = Backend::Cpu;
-  RendererOptions options;
-  bool onGpu = false;
-  schedule::DecomposeOptions decompose;
-};
-
-}  // namespace
-
 // Under mpirun (rank 0): the local renderer wrapped to render every job across the ranks. The
 // ranks send the film's auxiliary fields only for outputs that write them (EXR).
-static std::unique_ptr<Renderer> clusterOr(std::unique_ptr<Renderer> local,
-                                           const std::string& output) {
+// cluster: set to the cluster renderer when there is one.
+std::unique_ptr<Renderer> clusterOr(std::unique_ptr<Renderer> local, const std::string& output,
+                                    cluster::ClusterRenderer** cluster) {
   cluster::MpiSession* mpi = cluster::currentMpiSession();
   if (!mpi || mpi->size() < 2) return local;
   cluster::ClusterOptions o;
   o.auxiliary = io::imageFormatOf(output).value_or(io::ImageFormat::Png) == io::ImageFormat::Exr;
-  return std::make_unique<cluster::ClusterRenderer>(mpi->transport(), std::move(local), o);
+  auto r = std::make_unique<cluster::ClusterRenderer>(mpi->transport(), std::move(local), o);
+  if (cluster) *cluster = r.get();
+  return r;
 }
 
 // The backend --backend names, or the scalar one for --disable simd; the other --disable names
 // go into the overrides.
-static Backend backendAndDisabled(const RenderArgs& a, SceneOverrides& o) {
+Backend backendAndDisabled(const RenderArgs& a, SceneOverrides& o) {
   Backend backend = *parseBackend(a.backend);
   for (const std::string& name : a.disable) {
     if (name == kDisableSimd) backend = Backend::CpuScalar;
@@ -403,28 +104,6 @@ static Backend backendAndDisabled(const RenderArgs& a, SceneOverrides& o) {
       if (name == f.name) o.disabledFeatures |= f.bit;
   }
   return backend;
-}
-
-static int nonFiniteStatus(const RenderArgs& a, uint64_t nonFinite);
-static cluster::FrameHandler frameHandler(const RenderArgs& a, Renderer& local,
-                                          const schedule::DecomposeOptions& decompose);
-static ProgressMode progressMode(const RenderArgs& a);
-static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend);
-static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films);
-static void checkPasses(const RenderArgs& a, const RenderSettings& s, const std::string& image,
-                        bool environmentMap);
-static RenderStats renderProgressively(Renderer& renderer, const RenderJob& job, FilmRegion& film,
-                                       const RenderControl& control, int& samplesDone,
-                                       const std::function<void(int)>& roundDone);
-static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& scene,
-                                     const RenderStats& stats, int frame);
-
-// Throws UsageError for options that need --frames, and for --frames' own mistakes.
-static void checkSequenceOptions(const CLI::App& app, bool sequence) {
-  if (sequence) return;
-  for (const char* o : {"--video", "--overwrite", "--contact-sheet", "--contact-every", "--chunk"})
-    if (app.count(o) > 0)
-      throw UsageError(std::string(o) + " is for frame sequences; give --frames too");
 }
 
 int RenderCommand::run() {
@@ -461,210 +140,7 @@ int RenderCommand::serveCluster() {
   return kExitOk;
 }
 
-int RenderCommand::runLocal() {
-  const RenderArgs& a = *args_;
-  checkSequenceOptions(*a.app, !a.frames.empty());
-  if (a.resume && a.noCheckpoint)
-    throw UsageError("--resume and --no-checkpoint: a resumed still needs its checkpoint");
-  if (a.resume && !a.frames.empty())
-    throw UsageError(
-        "--resume is for stills: a sequence resumes by itself (frames whose file "
-        "exists are skipped)");
-  if (a.resume && !(cluster::currentMpiSession() && cluster::currentMpiSession()->size() > 1))
-    throw UsageError(
-        "--resume is for stills rendered under mpirun, which keep a checkpoint; a "
-        "single-process still renders whole");
-  if (!a.frames.empty()) return runSequence();
-  // 1. The scene.
-  Scene scene = readScene(a);
-  SceneOverrides o;
-  const Backend backend = backendAndDisabled(a, o);
-  applyOverrides(scene, o);
-  if (scene.animation && !a.quiet)
-    std::fprintf(stderr,
-                 "raymarch: note: the scene has an animation of %d frames; without --frames this "
-                 "renders the scene as written (--frames 0-%d renders the animation)\n",
-                 scene.animation->frames, scene.animation->frames - 1);
-  const std::shared_ptr<const CompiledScene> compiled = compileScene(scene);
-  const RenderSettings& s = compiled->settings;
-
-  // 2. The outputs, before spending time on the render.
-  checkOutputs({{"--output", a.output},
-                {"--stats-json", a.statsJson},
-                {"--tile-times", a.tileTimes},
-                {"--show-splits", a.showSplits},
-                {"--timeline", a.timeline}},
-               a.scene);
-  if (a.output == "-" && ::isatty(STDOUT_FILENO))
-    throw io::FileError("-o -: standard output is a terminal; redirect it to a file or a program");
-  if (anim::hasFramePattern(a.output) && !a.quiet)
-    std::fprintf(stderr,
-                 "raymarch: note: -o %s looks like a frame pattern, but without --frames one "
-                 "image is written to that name\n",
-                 a.output.c_str());
-
-  // 3. The renderer (a missing GPU is reported before anything else is spent).
-  const RendererChoice choice = chooseRenderer(a, backend);
-  const std::unique_ptr<Renderer> renderer =
-      clusterOr(makeRenderer(choice.backend, choice.options), a.output);
-
-  checkPasses(a, s, a.output, compiled->env.mapAsset != 0);
-
-  // 4. Memory: the film and what writing needs (and the GPU's host copy), against what there is.
-  if (!enoughMemory(a, s, choice.onGpu ? 2 : 1)) return kExitResources;
-
-  // 5. The render (across the ranks under mpirun).
-  cluster::MpiSession* mpi = cluster::currentMpiSession();
-  const bool onCluster = mpi && mpi->size() > 1;
-  schedule::DecomposeOptions decompose = choice.decompose;
-  if (onCluster && a.decompose == "auto") {
-    // Tasks for ranks: larger than a thread's tiles, most expensive first.
-    decompose.strategy = schedule::Strategy::Guided;
-    if (a.app->count("--tile") == 0) decompose.tileSize = 128;
-  }
-  RenderJob job = wholeImageJob(compiled, decompose);
-  FilmRegion film = filmFor(job);
-  std::vector<cluster::RankStats> rankStats;
-  // On a cluster, each finished task goes to a checkpoint beside the output; --resume merges
-  // what an interrupted run finished and renders only the rest.
-  std::optional<cluster::CheckpointWriter> checkpoint;
-  bool nothingLeft = false;
-  const std::string checkpointFile = cluster::checkpointPath(a.output);
-  if (onCluster && a.output != "-" && !a.noCheckpoint) {
-    const uint64_t hash = cluster::jobHash(
-        job, static_cast<cluster::ClusterRenderer&>(*renderer).options().auxiliary);
-    std::optional<cluster::LoadedCheckpoint> loaded;
-    if (a.resume) {
-      std::string why;
-      loaded = cluster::loadCheckpoint(checkpointFile, hash, s.width, s.height, &why);
-      if (!loaded && !a.quiet)
-        std::fprintf(stderr, "raymarch: nothing to resume (%s); rendering all of it\n",
-                     why.c_str());
-    }
-    std::vector<schedule::Task> all = loaded ? loaded->tasks : planTasks(job, renderer->threads());
-    std::vector<bool> done(all.size(), false);
-    if (loaded) {
-      for (const auto& [task, taskFilm] : loaded->done) {
-        film.merge(taskFilm);
-        done[static_cast<size_t>(task)] = true;
-      }
-      if (!a.quiet)
-        std::fprintf(stderr, "raymarch: resuming: %zu of %zu tasks are in '%s'%s\n",
-                     loaded->done.size(), all.size(), checkpointFile.c_str(),
-                     loaded->ignoredBytes ? " (a torn last record was dropped)" : "");
-    }
-    std::vector<int> original;  // index in `all` of each task left
-    job.tasks.clear();
-    for (size_t i = 0; i < all.size(); ++i)
-      if (!done[i]) {
-        original.push_back(static_cast<int>(i));
-        job.tasks.push_back(all[i]);
-      }
-    nothingLeft = job.tasks.empty();
-    checkpoint.emplace(checkpointFile, hash, all, loaded.has_value(),
-                       loaded ? loaded->validBytes : 0);
-    static_cast<cluster::ClusterRenderer&>(*renderer).options().taskDone =
-        [&checkpoint, original](int task, const std::vector<uint8_t>& result) {
-          checkpoint->recordEncoded(original[static_cast<size_t>(task)], result);
-        };
-  }
-  const ProgressMode mode = progressMode(a);
-  const int64_t pixels = static_cast<int64_t>(s.width) * s.height;
-  Progress progress(mode, pixels, pixels * s.spp, a.output == "-" || a.statsJson == "-");
-  installSignalHandlers();
-  RenderControl control;
-  control.progress = [&progress](double f) { progress.update(f); };
-  control.cancel = &interruptFlag();
-  RenderStats stats;
-  // The path-traced mode renders in rounds of samples (1, 1, 2, 4, ... per pixel) that add up in
-  // the film, so that an interrupted render still writes the image of the rounds done.
-  const bool progressive = s.integrator == Integrator::Path && !onCluster && s.spp > 1;
-  int samplesDone = 0;
-  try {
-    if (nothingLeft) {
-    } else if (progressive) {
-      stats = renderProgressively(*renderer, job, film, control, samplesDone, [&](int done) {
-        if (mode == ProgressMode::None && !a.quiet)
-          std::fprintf(stderr, "raymarch: %d of %d samples per pixel\n", done, s.spp);
-      });
-    } else {
-      stats = renderer->render(job, film, control);
-    }
-  } catch (const cluster::ClusterError& e) {
-    if (checkpoint)
-      throw cluster::ClusterError(std::string(e.what()) + "; the finished tasks are in '" +
-                                  checkpointFile +
-                                  "': the same command with --resume renders the rest");
-    throw;
-  }
-  if (onCluster) rankStats = static_cast<cluster::ClusterRenderer&>(*renderer).lastRanks();
-  if (interruptFlag() && progressive && samplesDone > 0) {
-    if (mode == ProgressMode::Bar) std::fputc('\n', stderr);
-    io::ImageOptions image = imageOptions(a, *compiled, stats, -1);
-    image.cancel = nullptr;  // the image of the finished rounds is written whatever comes now
-    io::writeImage(a.output, film, image);
-    std::fprintf(stderr,
-                 "raymarch: interrupted after %d of %d samples per pixel (some pixels have more); "
-                 "the image so far was written to %s\n",
-                 samplesDone, s.spp,
-                 a.output == "-" ? "standard output" : ("'" + a.output + "'").c_str());
-    return interruptedStatus();
-  }
-  if (interruptFlag()) {
-    if (mode == ProgressMode::Bar) std::fputc('\n', stderr);
-    std::fprintf(stderr, "raymarch: interrupted; nothing was written%s\n",
-                 checkpoint ? ("; the finished tasks are in '" + checkpointFile +
-                               "' (the same command with --resume renders the rest)")
-                                  .c_str()
-                            : "");
-    return interruptedStatus();
-  }
-  progress.finish();
-
-  // 6. The outputs.
-  const io::ImageOptions image = imageOptions(a, *compiled, stats, -1);
-  // Every write checks for a signal up to the moment its file is put in place; one that comes
-  // after the image is in place stops the side outputs that follow.
-  const std::atomic<bool>* cancel = &interruptFlag();
-  bool imageWritten = false;
-  try {
-    io::writeImage(a.output, film, image);
-    imageWritten = true;
-    if (checkpoint) checkpoint->remove();
-    if (!a.showSplits.empty()) {
-      std::vector<float> rgb = film.displayRgb(displayOf(s));
-      drawSplits(rgb, film.width(), film.height(), stats.tasks);
-      io::writePng(a.showSplits, film.width(), film.height(), rgb, 8, cancel);
-    }
-    if (!a.timeline.empty()) {
-      const int w = 1200, h = 60 + 60 * stats.threads;
-      io::writePng(a.timeline, w, h, timelineImage(stats.tasks, stats.threads, w, h), 8, cancel);
-    }
-    if (!a.tileTimes.empty()) io::writeTextFile(a.tileTimes, taskTimesCsv(stats.tasks), cancel);
-    if (a.stats) printStats(stats, *compiled);
-    if (a.stats && !rankStats.empty()) printRankStats(rankStats);
-    if (!a.statsJson.empty()) {
-      const std::string json = statsJson(stats, *compiled, rankStats);
-      if (a.statsJson == "-") {
-        io::checkCancel(cancel);
-        io::writeAll(STDOUT_FILENO, json.data(), json.size());
-      } else {
-        io::writeTextFile(a.statsJson, json, cancel);
-      }
-    }
-  } catch (const io::Interrupted&) {
-    if (imageWritten)
-      std::fprintf(stderr, "raymarch: interrupted; %s was written, the other outputs were not\n",
-                   a.output == "-" ? "the image" : ("'" + a.output + "'").c_str());
-    else
-      std::fprintf(stderr, "raymarch: interrupted; the image was not written\n");
-    return interruptedStatus();
-  }
-  if (!a.quiet && a.output != "-") std::fprintf(stderr, "wrote %s\n", a.output.c_str());
-  return nonFiniteStatus(a, stats.counters.nonFinite);
-}
-
-static int nonFiniteStatus(const RenderArgs& a, uint64_t nonFinite) {
+int nonFiniteStatus(const RenderArgs& a, uint64_t nonFinite) {
   if (nonFinite == 0) return kExitOk;
   std::fprintf(stderr, "raymarch: warning: %llu samples were not finite and were drawn black%s\n",
                static_cast<unsigned long long>(nonFinite),
@@ -672,7 +148,7 @@ static int nonFiniteStatus(const RenderArgs& a, uint64_t nonFinite) {
   return a.allowNonFinite ? kExitOk : kExitNonFinite;
 }
 
-static ProgressMode progressMode(const RenderArgs& a) {
+ProgressMode progressMode(const RenderArgs& a) {
   ProgressMode mode = a.progress == "bar"     ? ProgressMode::Bar
                       : a.progress == "json"  ? ProgressMode::Json
                       : a.progress == "plain" ? ProgressMode::Plain
@@ -682,76 +158,28 @@ static ProgressMode progressMode(const RenderArgs& a) {
   return mode;
 }
 
-// Renders job's samples in rounds [0, 1), [1, 2), [2, 4), [4, 8), ... (each a whole-image job)
-// added into film; samplesDone: the samples per pixel of the rounds finished. A cancelled round
-// still adds the tasks it finished. roundDone(samples) follows each finished round.
-static RenderStats renderProgressively(Renderer& renderer, const RenderJob& job, FilmRegion& film,
-                                       const RenderControl& control, int& samplesDone,
-                                       const std::function<void(int)>& roundDone) {
-  const SampleRange all = jobSamples(job);
-  const int total = all.end - all.begin;
-  RenderStats stats;
-  samplesDone = 0;
-  while (samplesDone < total) {
-    const int count = std::max(1, std::min(samplesDone, total - samplesDone));
-    RenderJob round = job;
-    round.samples = {all.begin + samplesDone, all.begin + samplesDone + count};
-    FilmRegion part = filmFor(round);
-    RenderControl c;
-    c.cancel = control.cancel;
-    const int before = samplesDone;
-    if (control.progress)
-      c.progress = [&](double f) { control.progress((before + f * count) / total); };
-    const RenderStats r = renderer.render(round, part, c);
-    film.merge(part);
-    const double seconds = stats.seconds + r.seconds;
-    const double decompose = stats.decomposeSeconds + r.decomposeSeconds;
-    RayCounters counters = stats.counters;
-    counters.add(r.counters);
-    stats = r;
-    stats.seconds = seconds;
-    stats.decomposeSeconds = decompose;
-    stats.counters = counters;
-    if (r.cancelled) break;
-    samplesDone += count;
-    if (samplesDone < total) roundDone(samplesDone);
-  }
-  return stats;
-}
-
-static RendererChoice chooseRenderer(const RenderArgs& a, Backend backend) {
+// The backend's own defaults (backends.h), then what the options say.
+RendererChoice chooseRenderer(const RenderArgs& a, Backend backend) {
   RendererChoice c;
+  c.backend = resolveBackend(backend);
+  c.options = defaultOptions(c.backend);
   c.options.threads = a.threads;
-  c.options.gpu.schedule = *gpu::parseGpuSchedule(a.gpuSchedule);
+  if (a.app->count("--gpu-schedule") > 0)
+    c.options.gpu.schedule = *gpu::parseGpuSchedule(a.gpuSchedule);
   c.options.gpu.streams = a.gpuStreams;
   c.options.device = a.device;
-  c.backend = resolveBackend(backend);
-  // Hybrid batches are task lists: resident warps suit them best.
-  if (c.backend == Backend::Hybrid && a.app->count("--gpu-schedule") == 0)
-    c.options.gpu.schedule = gpu::GpuSchedule::Persistent;
-  c.onGpu = c.backend == Backend::Cuda || c.backend == Backend::CudaEmulated ||
-            c.backend == Backend::Hybrid;
+  c.onGpu = rendersOnDevice(c.backend);
   schedule::DecomposeOptions& d = c.decompose;
-  if (a.decompose != "auto") {
-    d.strategy = *schedule::parseStrategy(a.decompose);
-  } else if (c.backend == Backend::Cuda || c.backend == Backend::CudaEmulated) {
-    d = gpu::defaultDecomposition(c.options.gpu.schedule);
-  } else if (c.backend == Backend::Hybrid) {
-    d.strategy = schedule::Strategy::Guided;
-  }
+  d = defaultDecomposition(c.backend, c.options);
+  if (a.decompose != "auto") d.strategy = *schedule::parseStrategy(a.decompose);
   d.tileSize = a.tile;
   d.splitWays = a.split;
   d.uniformGrid = a.grid;
   return c;
 }
 
-// Passes (render.passes) are written to EXR; the sky of a scene with a map is the map.
-static void checkPasses(const RenderArgs& a, const RenderSettings& s, const std::string& image,
-                        bool environmentMap) {
-  if (environmentMap && a.alpha)
-    throw UsageError(
-        "--alpha: the sky of a scene with an environment map (environment.map) is the "
-        "map, which --alpha cannot leave out (yet); render without --alpha");
+// Passes (render.passes) are written to EXR.
+void checkPasses(const RenderArgs& a, const RenderSettings& s, const std::string& image) {
   if (!s.passes) return;
   if (!a.quiet && io::imageFormatOf(image).value_or(io::ImageFormat::Png) != io::ImageFormat::Exr)
     std::fprintf(stderr,
@@ -760,7 +188,7 @@ static void checkPasses(const RenderArgs& a, const RenderSettings& s, const std:
                  image.c_str());
 }
 
-static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films) {
+bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films) {
   const uint64_t pixels = static_cast<uint64_t>(s.width) * static_cast<uint64_t>(s.height);
   const std::string image =
       anim::hasFramePattern(a.output) ? anim::framePath(a.output, 0) : a.output;
@@ -788,58 +216,21 @@ static bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films
   return true;
 }
 
-static io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& scene,
-                                     const RenderStats& stats, int frame) {
-  const RenderSettings& s = scene.settings;
-  io::ImageOptions image;
-  image.display = displayOf(s);
+io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& scene,
+                              const RenderStats& stats, int frame) {
+  io::ImageOptions image = io::renderImageOptions(
+      scene, stats, a.scene.empty() ? "<built-in default scene>" : a.scene, frame);
   image.bitDepth = a.bitDepth;
   image.alpha = a.alpha;
   image.cancel = &interruptFlag();
-  image.metadata = {
-      {"software", "raymarch " RAYMARCH_VERSION},
-      {"raymarch.scene", a.scene.empty() ? "<built-in default scene>" : a.scene},
-      {"raymarch.settings",
-       std::to_string(s.width) + "x" + std::to_string(s.height) + ", spp " + std::to_string(s.spp) +
-           ", seed " + std::to_string(s.seed) + ", exposure " + number(s.exposure) +
-           (s.gamma == 0.0f ? std::string(", transfer sRGB") : ", gamma " + number(s.gamma)) +
-           ", tone map " + (s.toneMap == ToneMap::Aces ? "aces" : "none") + ", sampler " +
-           (s.sampler == Sampler::Sobol ? "sobol" : "random") + ", filter " +
-           (s.filter == PixelFilter::Gaussian         ? "gaussian"
-            : s.filter == PixelFilter::BlackmanHarris ? "blackman_harris"
-                                                      : "box") +
-           " " + number(s.filterRadius) + ", epsilon " + number(s.epsilon) +
-           (s.epsilonMode == EpsilonMode::Pixel ? " (pixel footprints)" : " (scene units)") +
-           ", max_steps " + std::to_string(s.maxSteps) + ", backend " + stats.backend +
-           ", features " + featureList(scene.program.features)},
-      {"raymarch.camera",
-       "position [" + number(scene.camera.position.x) + ", " + number(scene.camera.position.y) +
-           ", " + number(scene.camera.position.z) + "], vertical fov " +
-           number(2.0 * std::atan(scene.camera.tanHalfFov) * 180.0 / 3.14159265358979) +
-           " degrees, aperture " + number(scene.camera.aperture) + ", focus distance " +
-           number(scene.camera.focusDistance)},
-      {"raymarch.channels",
-       std::string(
-           "A: fraction of samples that hit; Z: distance to the first sample's hit "
-           "(+inf: sky); N: world-space normal; steps: mean primary steps; iterations: fractal "
-           "iterations") +
-           (s.passes ? "; diffuse, specular, ambient, reflection, emission, background, fog: light "
-                       "passes that add up to R, G, B; shadow: direct light the shadows took "
-                       "away; AO: occlusion factor; materialID: the first sample's material (1.. "
-                       "in scene order, 0 default, -1 sky); trap: its orbit trap; P: its world "
-                       "position"
-                     : "")}};
-  if (frame >= 0) image.metadata.push_back({"raymarch.frame", std::to_string(frame)});
-  image.hasCamera = true;
-  cameraMatrices(scene, image.worldToCamera, image.worldToNDC);
   return image;
 }
 
 // Frame-parallel sequences: a rank renders a whole frame with its local renderer and writes the
 // frame's file itself (the ranks share a file system, as on any cluster); the report is the
 // frame's JSON statistics line.
-static cluster::FrameHandler frameHandler(const RenderArgs& a, Renderer& local,
-                                          const schedule::DecomposeOptions& decompose) {
+cluster::FrameHandler frameHandler(const RenderArgs& a, Renderer& local,
+                                   const schedule::DecomposeOptions& decompose) {
   return [&a, &local, decompose](const cluster::FrameMessage& f) {
     RenderJob job = wholeImageJob(f.scene, decompose);
     job.frame = f.frame;
@@ -860,298 +251,6 @@ static cluster::FrameHandler frameHandler(const RenderArgs& a, Renderer& local,
     r.text = frameStatsJsonLine(fs, *f.scene);
     return r;
   };
-}
-
-// Whether two output paths name one file (through links, "./" and the like).
-static bool sameFile(const std::string& a, const std::string& b) {
-  std::error_code ec;
-  auto canon = [&](const std::string& p) {
-    return std::filesystem::weakly_canonical(std::filesystem::absolute(io::resolveOutput(p), ec),
-                                             ec);
-  };
-  return canon(a) == canon(b);
-}
-
-// --frames: the animation's frames through the engine's sequence driver (frame n + 1 compiled and
-// split while frame n renders, by frame n's measured costs), one file each; finished files are
-// skipped, so a sequence stopped at any moment resumes where it stopped.
-int RenderCommand::runSequence() {
-  RenderArgs a = *args_;  // a copy: a contact sheet changes the size
-  if (a.output == "-")
-    throw UsageError(
-        "-o -: a frame sequence is written to files; give a pattern such as "
-        "frames/bulb_%04d.png");
-  // 1. The animation, and the frames it asks for.
-  SceneOverrides o;
-  const Backend backend = backendAndDisabled(a, o);
-  Scene base = readScene(a);
-  if (!base.animation)
-    throw UsageError(
-        "--frames: " +
-        (a.scene.empty() ? std::string("the built-in default scene") : "'" + a.scene + "'") +
-        " has no animation section (see docs/scene-format.md, \"animation\")");
-  std::vector<int> frames =
-      framesToRender(a.frames, a.chunk, base.animation->frames, a.output, a.quiet);
-  if (frames.empty()) return kExitOk;  // a chunk past the end (said)
-  // A contact sheet of every Nth frame at preview quality: --preview, several frames, and an
-  // output without a frame number.
-  const bool sheetOnly = a.preview && frames.size() > 1 && !anim::hasFramePattern(a.output);
-  std::vector<size_t> picks;
-  if (sheetOnly) {
-    picks = contactSheetPicks(frames.size(), a.contactEvery);
-    std::vector<int> picked;
-    for (size_t i : picks) picked.push_back(frames[i]);
-    frames = picked;
-    if (a.scale <= 0.0 && a.width.empty() && a.height.empty() && base.settings.width > 320)
-      a.scale = 320.0 / base.settings.width;
-    base = readScene(a);
-  } else if (frames.size() > 1 || anim::hasFramePattern(a.output)) {
-    try {
-      anim::checkFramePattern(a.output);
-    } catch (const anim::FrameSpecError& e) {
-      throw UsageError(e.what());
-    }
-  }
-  anim::Animator animator(base, [&a, &o](const std::vector<SceneEdit>& edits) {
-    Scene s = readScene(a, edits);
-    applyOverrides(s, o);
-    return s;
-  });
-  const std::string pattern = a.output;
-  auto pathOf = [&](int f) {
-    return sheetOnly                        ? std::string()
-           : anim::hasFramePattern(pattern) ? anim::framePath(pattern, f)
-                                            : pattern;
-  };
-
-  // 2. The outputs, before spending time on the render.
-  std::vector<OutputFile> outputs = {{"--stats-json", a.statsJson},
-                                     {"--video", a.video},
-                                     {"--contact-sheet", sheetOnly ? a.output : a.contactSheet}};
-  if (!sheetOnly) outputs.insert(outputs.begin(), {"--output", pathOf(frames.front())});
-  // A pattern's directory (frames/ of frames/bulb_%04d.png) is made when missing.
-  if (!sheetOnly && anim::hasFramePattern(pattern)) {
-    const std::filesystem::path dir = std::filesystem::path(pattern).parent_path();
-    std::error_code ec;
-    if (!dir.empty() && !std::filesystem::exists(dir, ec)) {
-      std::filesystem::create_directories(dir, ec);
-      if (ec)
-        throw io::FileError("cannot make the directory '" + dir.string() + "' for -o " + pattern +
-                            ": " + ec.message());
-    }
-  }
-  checkOutputs(outputs, a.scene);
-  for (const char* opt : {"--tile-times", "--show-splits", "--timeline"})
-    if (a.app->count(opt) > 0)
-      throw UsageError(std::string(opt) +
-                       " is for single images; a sequence's per-frame "
-                       "statistics go to --stats-json (one JSON line a frame)");
-  // No side output may be one of the frames (which a later run would take for finished).
-  if (!sheetOnly && anim::hasFramePattern(pattern))
-    for (int f : frames)
-      for (const auto& [opt, path] :
-           {std::pair<const char*, const std::string&>{"--video", a.video},
-            {"--contact-sheet", a.contactSheet},
-            {"--stats-json", a.statsJson}})
-        if (!path.empty() && path != "-" && sameFile(path, pathOf(f)))
-          throw io::FileError("cannot write '" + path + "' (" + opt + "): it is frame " +
-                              std::to_string(f) + "'s file; give it a name of its own");
-  if (!a.video.empty()) {
-    io::checkVideoOutput(a.video);
-    if (sheetOnly || io::imageFormatOf(pattern) != io::ImageFormat::Png)
-      throw UsageError("--video is encoded from PNG frames; give -o a .png pattern");
-  }
-  // Every frame's values are checked before the first renders.
-  animator.check(frames);
-
-  // 3. What is left to do: a frame whose file exists is finished (files are written atomically).
-  // (Without a frame number in -o every run writes its one file: nothing to resume.)
-  std::vector<int> todo;
-  if (sheetOnly || a.overwrite || !anim::hasFramePattern(pattern)) {
-    todo = frames;
-  } else {
-    for (int f : frames)
-      if (::access(pathOf(f).c_str(), F_OK) != 0) todo.push_back(f);
-  }
-  const size_t skipped = frames.size() - todo.size();
-  if (!a.quiet && skipped > 0)
-    std::fprintf(stderr,
-                 "raymarch: %zu of %zu frames are already rendered and are skipped (--overwrite "
-                 "renders them again)\n",
-                 skipped, frames.size());
-
-  // 4. The renderer and memory.
-  const RendererChoice choice = chooseRenderer(a, backend);
-  const std::unique_ptr<Renderer> renderer =
-      clusterOr(makeRenderer(choice.backend, choice.options), a.output);
-  const std::shared_ptr<const CompiledScene> first = animator.compiledAt(frames.front());
-  checkPasses(a, first->settings,
-              sheetOnly ? std::string("the contact sheet") : pathOf(frames.front()),
-              first->env.mapAsset != 0);
-  if (!enoughMemory(a, first->settings,
-                    (choice.onGpu ? 2 : 1) * std::max(1, renderer->maxInFlight())))
-    return kExitResources;
-
-  // 5. The frames.
-  std::optional<ContactSheet> sheet;
-  std::map<int, size_t> sheetSlot;  // frame -> slot
-  if (sheetOnly || !a.contactSheet.empty()) {
-    if (!sheetOnly) picks = contactSheetPicks(frames.size(), a.contactEvery);
-    sheet.emplace(static_cast<int>(picks.size()), first->settings.width, first->settings.height);
-    for (size_t i = 0; i < picks.size(); ++i)
-      sheetSlot[sheetOnly ? frames[i] : frames[picks[i]]] = i;
-  }
-  const ProgressMode mode = progressMode(a);
-  const int64_t pixels = static_cast<int64_t>(first->settings.width) * first->settings.height;
-  const int64_t n = static_cast<int64_t>(todo.size());
-  Progress progress(mode, pixels * n, pixels * first->settings.spp * n, a.statsJson == "-");
-  installSignalHandlers();
-  const std::atomic<bool>* cancel = &interruptFlag();
-  std::mutex scenesMutex;
-  std::map<int, std::shared_ptr<const CompiledScene>> scenes;  // compiled, not yet written
-
-  SequenceSpec spec;
-  spec.frames = todo;
-  spec.fps = animator.fps();
-  spec.base = wholeImageJob(first, choice.decompose);
-  spec.sceneAt = [&](int f, double) {
-    std::shared_ptr<const CompiledScene> c = animator.compiledAt(f);
-    std::lock_guard<std::mutex> lock(scenesMutex);
-    scenes[f] = c;
-    return c;
-  };
-  std::string statsLines;
-  size_t done = 0;
-  uint64_t nonFinite = 0;
-  bool interrupted = false;
-  RenderControl control;
-  control.cancel = cancel;
-  control.progress = [&](double f) {
-    const size_t k = std::min(todo.size() - 1, static_cast<size_t>(f * static_cast<double>(n)));
-    if (!todo.empty()) progress.setFrame(todo[k], static_cast<int>(k + 1), static_cast<int>(n));
-    progress.update(f);
-  };
-  cluster::MpiSession* mpi = cluster::currentMpiSession();
-  const bool frameParallel =
-      mpi && mpi->size() > 1 && !sheetOnly &&
-      (a.distribute == "frames" ||
-       (a.distribute == "auto" && todo.size() >= static_cast<size_t>(mpi->size())));
-  // With auto, the last frames, fewer than the ranks, are rendered each across all the ranks.
-  std::vector<int> dealt = frameParallel ? todo : std::vector<int>{}, tail;
-  if (frameParallel && a.distribute == "auto") {
-    const size_t k = todo.size() % static_cast<size_t>(mpi->size());
-    tail.assign(todo.end() - static_cast<long>(k), todo.end());
-    dealt.resize(todo.size() - k);
-  }
-  try {
-    if (!dealt.empty()) {
-      Renderer& local = static_cast<cluster::ClusterRenderer&>(*renderer).local();
-      cluster::dealFrames(
-          mpi->transport(), dealt,
-          [&](int f) {
-            cluster::FrameMessage m;
-            m.frame = f;
-            m.time = f / animator.fps();
-            m.scene = animator.compiledAt(f);
-            return m;
-          },
-          local, frameHandler(a, local, choice.decompose),
-          [&](const cluster::FrameReport& r) {
-            ++done;
-            nonFinite += r.nonFinite;
-            if (!a.statsJson.empty()) {
-              if (a.statsJson == "-") {
-                io::writeAll(STDOUT_FILENO, r.text.data(), r.text.size());
-              } else {
-                statsLines += r.text;
-                io::writeTextFile(a.statsJson, statsLines, cancel);
-              }
-            }
-            progress.setFrame(r.frame, static_cast<int>(done), static_cast<int>(n));
-            progress.update(static_cast<double>(done) / static_cast<double>(n));
-            if (!a.quiet && mode != ProgressMode::Bar)
-              std::fprintf(stderr, "wrote %s (%zu/%zu, rank %d)\n", pathOf(r.frame).c_str(), done,
-                           todo.size(), r.rank);
-          },
-          {}, cancel);
-    }
-    spec.frames = frameParallel ? tail : todo;
-    if (!spec.frames.empty())
-      renderSequence(
-          *renderer, spec,
-          [&](const FrameStats& fs, const FilmRegion& film) {
-            std::shared_ptr<const CompiledScene> scene;
-            {
-              std::lock_guard<std::mutex> lock(scenesMutex);
-              scene = scenes[fs.frame];
-              scenes.erase(fs.frame);
-            }
-            const RenderSettings& s = scene->settings;
-            if (sheet && sheetSlot.count(fs.frame))
-              sheet->add(static_cast<int>(sheetSlot[fs.frame]), film.displayRgb(displayOf(s)),
-                         film.width(), film.height());
-            if (!sheetOnly)
-              io::writeImage(pathOf(fs.frame), film, imageOptions(a, *scene, fs.render, fs.frame));
-            ++done;
-            nonFinite += fs.render.counters.nonFinite;
-            if (!a.statsJson.empty()) {
-              const std::string line = frameStatsJsonLine(fs, *scene);
-              if (a.statsJson == "-") {
-                io::writeAll(STDOUT_FILENO, line.data(), line.size());
-              } else {
-                statsLines += line;
-                io::writeTextFile(a.statsJson, statsLines, cancel);
-              }
-            }
-            if (a.stats) printStats(fs.render, *scene);
-            if (!a.quiet && mode != ProgressMode::Bar && !sheetOnly)
-              std::fprintf(stderr, "wrote %s (%zu/%zu)\n", pathOf(fs.frame).c_str(), done,
-                           todo.size());
-          },
-          control);
-  } catch (const io::Interrupted&) {
-    interrupted = true;
-  }
-  if (interrupted || interruptFlag()) {
-    if (mode == ProgressMode::Bar) std::fputc('\n', stderr);
-    std::fprintf(stderr,
-                 "raymarch: interrupted after %zu of %zu frames; the finished frames are in "
-                 "place, and the same command renders the rest\n",
-                 done, todo.size());
-    return interruptedStatus();
-  }
-  progress.finish();
-
-  // 6. The contact sheet and the video, from every frame asked for (also those skipped).
-  try {
-    if (sheet) {
-      if (!sheetOnly)
-        for (const auto& [f, slot] : sheetSlot)
-          if ((frameParallel || std::find(todo.begin(), todo.end(), f) == todo.end()) &&
-              io::imageFormatOf(pathOf(f)) == io::ImageFormat::Png) {
-            const io::Image img = io::readPng(pathOf(f));
-            sheet->add(static_cast<int>(slot), img.rgb, img.width, img.height);
-          }
-      const std::string path = sheetOnly ? a.output : a.contactSheet;
-      sheet->write(path, cancel);
-      if (!a.quiet)
-        std::fprintf(stderr, "wrote %s (a contact sheet of %zu frames)\n", path.c_str(),
-                     picks.size());
-    }
-    if (!a.video.empty()) {
-      std::vector<std::string> files;
-      for (int f : frames) files.push_back(pathOf(f));
-      io::writeVideo(a.video, files, animator.fps(), cancel);
-      if (!a.quiet)
-        std::fprintf(stderr, "wrote %s (%zu frames at %s frames a second)\n", a.video.c_str(),
-                     files.size(), number(animator.fps()).c_str());
-    }
-  } catch (const io::Interrupted&) {
-    std::fprintf(stderr, "raymarch: interrupted; the frames are in place, the %s was not written\n",
-                 sheet && a.video.empty() ? "contact sheet" : "video");
-    return interruptedStatus();
-  }
-  return nonFiniteStatus(a, nonFinite);
 }
 
 struct ValidateCommand::Args {
