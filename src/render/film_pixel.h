@@ -5,7 +5,9 @@
 // magnitude, i.e. every practical image), so a merge gives the same bits in any order.
 #pragma once
 
+#include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "render/sample.h"
 
@@ -103,38 +105,33 @@ RM_HD inline PassPixel emptyPassPixel() {
   return p;
 }
 
-// The light passes of a sample, in PassPixel's order.
-RM_HD inline void lightPasses(const SamplePasses<float>& s, Vec3f (&out)[kLightPasses]) {
-  out[0] = s.diffuse, out[1] = s.specular, out[2] = s.ambient, out[3] = s.reflection;
-  out[4] = s.emission, out[5] = s.background, out[6] = s.fog, out[7] = s.shadow;
-}
-
 // Whether the float with these bits is finite: its exponent is not all ones (as isFinite).
 RM_HD inline bool finiteBits(uint32_t b) { return (b & 0x7f800000u) != 0x7f800000u; }
 
-RM_HD inline void addTo(double (&sum)[3], const Vec3f& v) {
-  sum[0] += static_cast<double>(v.x), sum[1] += static_cast<double>(v.y);
-  sum[2] += static_cast<double>(v.z);
-}
-
 // Stage 7 for the passes of sample number `sample` (after addSample, whose colour test they
-// follow: a sample whose colour is not finite adds nothing but its count).
+// follow: a sample whose colour is not finite adds nothing but its count). The light passes are
+// SamplePasses' first 24 floats, in PassPixel's order; a pass that is not finite adds zeros.
+// Usually every one is finite: then the sums are one loop of vector code over the 24 (the packet
+// tracer adds a sample in a few dozen instructions besides its rendering).
 RM_HD inline void addPasses(PassPixel& px, int sample, const SampleResult<float>& s) {
+  constexpr int kFloats = 3 * kLightPasses;
+  static_assert(sizeof(Vec3f) == 3 * sizeof(float) &&
+                    offsetof(SamplePasses<float>, shadow) == (kFloats - 3) * sizeof(float),
+                "the light passes are one block of floats, in PassPixel's order");
+  float light[kFloats];
+  memcpy(light, &s.passes.diffuse, sizeof light);  // diffuse, ..., shadow: one block
+  double* sum = &px.light[0][0];
   const bool finite = finite3(s.color);
-  Vec3f light[kLightPasses];
-  lightPasses(s.passes, light);
-  // A pass that is not finite adds zeros. Usually every pass is finite: then the sums are one
-  // loop of vector code (the packet tracer adds a sample in a few dozen instructions besides its
-  // rendering), tested by the bits without a branch per pass.
-  bool all = finite;
-  for (int k = 0; k < kLightPasses; ++k)
-    all = all & finiteBits(floatBits(light[k].x)) & finiteBits(floatBits(light[k].y)) &
-          finiteBits(floatBits(light[k].z));
-  if (all) {
-    for (int k = 0; k < kLightPasses; ++k) addTo(px.light[k], light[k]);
+  uint32_t bad = 0;
+  for (int j = 0; j < kFloats; ++j) bad |= finiteBits(floatBits(light[j])) ? 0u : 1u;
+  if (finite && bad == 0) {
+    for (int j = 0; j < kFloats; ++j) sum[j] += static_cast<double>(light[j]);
   } else {
-    for (int k = 0; k < kLightPasses; ++k)
-      addTo(px.light[k], finite && finite3(light[k]) ? light[k] : Vec3f(0.0f));
+    for (int k = 0; k < kLightPasses; ++k) {
+      const float* v = light + 3 * k;
+      const bool keep = finite && isFinite(v[0]) && isFinite(v[1]) && isFinite(v[2]);
+      for (int c = 0; c < 3; ++c) sum[3 * k + c] += keep ? static_cast<double>(v[c]) : 0.0;
+    }
   }
   px.ao += isFinite(s.passes.ao) ? static_cast<double>(s.passes.ao) : 1.0;
   if (sample < px.firstSample) {

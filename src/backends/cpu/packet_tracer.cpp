@@ -361,27 +361,29 @@ void tileOrder(int tw, int th, std::vector<int32_t>& order) {
         for (int x = bx; x < bx + 4 && x < tw; ++x) order.push_back(y * tw + x);
 }
 
-// Stage 7 for the samples 0..n-1 of a chunk, in sample order (a pixel's samples are a run), into
-// the tile's sums (ws.acc, ws.passAcc), which go to the film at the tile's end. A tile's pass
-// pixels (224 bytes each) would not stay in cache: where the chunk holds the whole tile (`whole`),
-// each pixel's passes are summed on their own and go to the film at once. Either way a pixel's
-// samples add up in order before the film takes the sum, as in renderPixel.
-[[gnu::noinline]] void addSamples(const TileSamples& ts, int n, bool whole, bool passes,
-                                  FilmRegion& film, PacketWorkspace& ws, RayCounters& c) {
+// Stage 7 for the samples 0..n-1 of a chunk, in sample order: the colours into the tile's sums
+// (ws.acc, which go to the film at the tile's end), the passes straight into the film's pass
+// pixels (224 bytes each: a tile's worth would not stay in cache). Sums of the same samples give
+// the same bits in any order (film_pixel.h), so the film holds what renderPixel's merge gives.
+[[gnu::noinline]] void addSamples(const TileSamples& ts, int n, bool passes, FilmRegion& film,
+                                  PacketWorkspace& ws, RayCounters& c) {
   for (int i = 0; i < n; ++i) addSample(ws.acc[ws.pixel[i]], ts.sample(i), ws.results[i], c);
   if (!passes) return;
-  if (!whole) {
-    for (int i = 0; i < n; ++i) addPasses(ws.passAcc[ws.pixel[i]], ts.sample(i), ws.results[i]);
-    return;
-  }
   const int tw = ts.rect.width();
-  if (ws.passAcc.empty()) ws.passAcc.resize(1);
-  PassPixel& sum = ws.passAcc[0];  // in memory, where the sums stay vector code
-  for (int i = 0; i < n;) {
-    const int pixel = ws.pixel[i];
-    sum = emptyPassPixel();
-    for (; i < n && ws.pixel[i] == pixel; ++i) addPasses(sum, ts.sample(i), ws.results[i]);
-    mergePasses(film.passAt(ts.rect.x0 + pixel % tw, ts.rect.y0 + pixel / tw), sum);
+  auto at = [&](int i) -> PassPixel& {
+    const int p = ws.pixel[i];
+    return film.passAt(ts.rect.x0 + p % tw, ts.rect.y0 + p / tw);
+  };
+  // The film's pass pixels are seldom in cache (they are rows of the whole image apart): their
+  // cache lines are fetched a few samples ahead (measured: 1.03x the beauty-only render on the
+  // headline, against 1.11x without).
+  constexpr int kAhead = 8;
+  for (int i = 0; i < n; ++i) {
+    if (i + kAhead < n) {
+      const char* next = reinterpret_cast<const char*>(&at(i + kAhead));
+      for (size_t b = 0; b < sizeof(PassPixel) + 63; b += 64) __builtin_prefetch(next + b, 1);
+    }
+    addPasses(at(i), ts.sample(i), ws.results[i]);
   }
 }
 
@@ -396,13 +398,11 @@ void renderTilePackets(const CompiledScene& scene, const schedule::Rect& rect, S
   // The tile's pixels accumulate here, in cache, and go to the film once at the end: tiles next
   // to each other are usually rendered at the same time by different threads, and pixels of the
   // film at their border share cache lines.
-  const int64_t total = static_cast<int64_t>(ws.order.size()) * (samples.end - samples.begin);
-  const bool whole = total <= kChunk;  // one chunk holds the tile's samples
   ws.acc.assign(ws.order.size(), emptyFilmPixel());
-  if (passes && !whole) ws.passAcc.assign(ws.order.size(), emptyPassPixel());
   const ConeBlocks blocks(rect.x0, rect.y0, rect.x1, rect.y1);
   conePrepass(scene, blocks, ws, c);
 
+  const int64_t total = static_cast<int64_t>(ws.order.size()) * (samples.end - samples.begin);
   for (int64_t first = 0; first < total; first += kChunk) {
     const int n = static_cast<int>(total - first < kChunk ? total - first : kChunk);
     const TileSamples ts{rect, samples, ws.order, first};
@@ -423,14 +423,11 @@ void renderTilePackets(const CompiledScene& scene, const schedule::Rect& rect, S
       c.bounceRays += static_cast<uint64_t>(slots);
       if (slots > 0) marchRays(scene, angle, ws, slots, c, c.bounceEvals);
     }
-    addSamples(ts, n, whole, passes, film, ws, c);
+    addSamples(ts, n, passes, film, ws, c);
   }
   for (int y = 0; y < th; ++y)
-    for (int x = 0; x < tw; ++x) {
-      const size_t at = static_cast<size_t>(y) * tw + x;
-      mergePixel(film.at(rect.x0 + x, rect.y0 + y), ws.acc[at]);
-      if (passes && !whole) mergePasses(film.passAt(rect.x0 + x, rect.y0 + y), ws.passAcc[at]);
-    }
+    for (int x = 0; x < tw; ++x)
+      mergePixel(film.at(rect.x0 + x, rect.y0 + y), ws.acc[static_cast<size_t>(y) * tw + x]);
 }
 
 }  // namespace rm

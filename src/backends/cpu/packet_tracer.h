@@ -21,10 +21,9 @@ inline constexpr int kPacketLanes = kTwinWidth;
 // Per-thread scratch memory, reused across tiles: nothing allocates per ray. The stages' own
 // states, kept by lane (LaneStore), are the whole of a wavefront's state.
 struct PacketWorkspace {
-  std::vector<int32_t> order;  // the tile's pixels in tracing order
-  std::vector<FilmPixel> acc;  // the tile's film pixels, row-major, added to the film at its end
-  std::vector<PassPixel> passAcc;  // the same for its passes (render.passes)
-  std::vector<float> blockStart;   // per 4x4 block of the tile: the cone pre-pass result
+  std::vector<int32_t> order;     // the tile's pixels in tracing order
+  std::vector<FilmPixel> acc;     // the tile's film pixels, row-major, added to the film at its end
+  std::vector<float> blockStart;  // per 4x4 block of the tile: the cone pre-pass result
   // Per sample of the tile chunk: its pixel (an index into acc) and what it has so far.
   std::vector<int32_t> pixel;
   std::vector<SampleResult<float>> results;
