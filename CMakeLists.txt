@@ -143,6 +143,7 @@ target_link_libraries(raymarch_assets PUBLIC raymarch_kernel PRIVATE OpenEXR::Op
 
 # Scene files: YAML parsing, overrides, compilation into the flat program.
 add_library(raymarch_scene STATIC
+  src/scene/input_limits.cpp
   src/scene/yaml_reader.cpp
   src/scene/scene_edits.cpp
   src/scene/parser.cpp

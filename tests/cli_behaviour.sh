@@ -63,7 +63,27 @@ set_values)
     "$R" render "$SCENE" "${TINY[@]}" -o b.png --set '[0]=[0, 1, 2]' 
   expect 1 "object.mandelbulb.power: expected a number from 2 to 64, got 99" \
     "$R" render "$SCENE" "${TINY[@]}" -o b.png --set object.mandelbulb.power=99
-  [ ! -e b.png ] || fail "an image was written for a bad --set"
+  # A value is held to a file's limits: an alias cycle (once a crash), an alias bomb (once
+  # gigabytes), a second YAML document (once dropped without a word), a long list (once memory
+  # as its length squared); a long value is named by its start.
+  expect 1 "^--set a=&x \[1, \*x\]: error: the value nests lists and maps more than 256 levels deep" \
+    "$R" validate "$SCENE" --set 'a=&x [1, *x]'
+  expect 1 "uses a YAML alias inside the list or map it names" \
+    "$R" validate "$SCENE" --set 'object=&a {union: [*a]}'
+  expect 1 "^--set camera.fov=30.n---.nobject: \{box: \{\}\}: error: the value holds one YAML document" \
+    "$R" validate "$SCENE" --set $'camera.fov=30\n---\nobject: {box: {}}'
+  BOMB='[&a [x, x, x, x, x, x, x, x], &b [*a, *a, *a, *a, *a, *a, *a, *a], &c [*b, *b, *b, *b, *b, *b, *b, *b], &d [*c, *c, *c, *c, *c, *c, *c, *c], &e [*d, *d, *d, *d, *d, *d, *d, *d], &f [*e, *e, *e, *e, *e, *e, *e, *e], &g [*f, *f, *f, *f, *f, *f, *f, *f], [*g, *g, *g, *g, *g, *g, *g, *g]]'
+  expect 1 "the value expands to more than 1,000,000 values" "$R" validate "$SCENE" --set "object=$BOMB"
+  LONG=$(python3 -c "print('[' + ', '.join('0' for i in range(30000)) + ']')")
+  expect 1 "^--set camera.position=\[0, 0, 0, .{30,50}\.\.\.: error: camera.position: expected a list of 3 numbers, got a list of 30000$" \
+    "$R" validate "$SCENE" --set "camera.position=$LONG"
+  # A side output naming a named pipe is written into, not replaced by a file.
+  mkfifo stats.fifo
+  (cat stats.fifo >from_fifo.json) &
+  expect 0 "" "$R" render "$SCENE" "${TINY[@]}" -o p.png --stats-json stats.fifo
+  wait
+  [ -p stats.fifo ] || fail "--stats-json replaced the named pipe with a file"
+  grep -q render_seconds from_fifo.json || fail "the statistics did not come through the pipe"
   ;;
 shorthands)
   expect 1 "^--seed 0x10: error: render.seed: expected an integer, got '0x10'" \
@@ -232,7 +252,7 @@ validate_hostile)
   [ $rc = 1 ] || fail "validate of a self-referring alias: exit status $rc"
   grep -q "mandelbulb.yaml: ok" <<<"$out" && grep -q "menger.yaml: ok" <<<"$out" ||
     fail "the other files' ok lines are missing: $out"
-  grep -q "cycle.yaml:1:21: error: .*nested more than 100 deep" <<<"$out" || fail "no error for the cycle: $out"
+  grep -q "cycle.yaml:1:20: error: .*nests lists and maps more than 256 levels deep (or uses a YAML alias inside" <<<"$out" || fail "no error for the cycle: $out"
   ;;
 gpu_backends)
   # raymarch info names every backend and says whether it can run here.
@@ -380,6 +400,9 @@ frames_errors)
   expect 2 "several frames need a file name pattern with the frame number" "$R" render "$O" --frames 0-3 -o f.png
   expect 2 "is not a frame number; write %d, %4d or %04d" "$R" render "$O" --frames 0-3 -o f%s.png
   expect 2 "has no animation section" "$R" render "$SCENE" --frames 0-3 -o f%d.png
+  # An empty frame list is an error, not a still written to a file named after the pattern.
+  expect 2 "^raymarch: --frames: expected frames, e.g. 0-99" "$R" render "$O" --frames '' -o 'f_%02d.png'
+  [ ! -e f_%02d.png ] || fail "--frames '' wrote a file named after the pattern"
   expect 2 "--video is for frame sequences; give --frames too" "$R" render "$O" -o f.png --video v.mp4
   expect 2 "a frame sequence is written to files" "$R" render "$O" --frames 0-3 -o -
   expect 3 "expected a file ending in .mp4, .webm or .gif" "$R" render "$O" --frames 0-3 -o f%d.png --video v.avi

@@ -7,6 +7,10 @@
 #include <ImfInputFile.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
+#include <fcntl.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
 #include <unistd.h>
 #include <cmath>
 
@@ -334,6 +338,50 @@ TEST(AtomicFile, TheTemporaryIsUnnamedAndACancelLeavesNothing) {
     EXPECT_EQ(filesIn(d), 1u);
   }
   unsetenv("RAYMARCH_NO_TMPFILE");
+  fs::remove_all(d);
+}
+
+// An output naming a named pipe (or a character device such as /dev/null, or a link to one) is
+// written into, never replaced by a regular file; a pipe nobody reads fails at once, without a
+// wait and without a file; a socket is refused. (Tested with pipes and a socket of our own: a
+// regression must not replace the machine's /dev/null.)
+TEST(AtomicFile, APipeOrDeviceIsWrittenIntoNeverReplaced) {
+  const fs::path d = tempDir();
+  const fs::path fifo = d / "stats.fifo", link = d / "link.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  fs::create_symlink(fifo, link);
+  for (const fs::path& target : {fifo, link}) {
+    // A reader first (the text fits in the pipe's buffer, so no thread is needed).
+    const int rfd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+    ASSERT_GE(rfd, 0);
+    rm::io::writeTextFile(target.string(), "{\"render_seconds\": 1}");
+    char buf[256];
+    const ssize_t n = ::read(rfd, buf, sizeof buf);
+    ::close(rfd);
+    EXPECT_EQ(std::string(buf, n > 0 ? static_cast<size_t>(n) : 0), "{\"render_seconds\": 1}")
+        << target;
+    EXPECT_TRUE(fs::is_fifo(fifo)) << "the pipe was replaced through " << target;
+  }
+  EXPECT_EQ(filesIn(d), 2u);  // no temporary, no new file
+  // Nobody reads the pipe now: an error naming it, at once.
+  try {
+    rm::io::writeTextFile(fifo.string(), "x");
+    ADD_FAILURE() << "a pipe without a reader was written";
+  } catch (const rm::io::FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("no process reads"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  // A socket is refused before anything is written.
+  const fs::path sock = d / "s.sock";
+  const int sfd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", sock.c_str());
+  ASSERT_EQ(::bind(sfd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  EXPECT_THROW(rm::io::checkWritable(sock.string()), rm::io::FileError);
+  EXPECT_THROW(rm::io::writeTextFile(sock.string(), "x"), rm::io::FileError);
+  EXPECT_TRUE(fs::is_socket(sock));
+  ::close(sfd);
   fs::remove_all(d);
 }
 

@@ -823,3 +823,46 @@ TEST(ParserDocs, EveryShapeParameterIsDocumentedWithItsDefault) {
     }
   }
 }
+
+// A --set value is held to the same limits as a file, at once and with the edit named: an alias
+// cycle (which once recursed until the stack overflowed), an alias bomb of 1 KB (which grew to
+// gigabytes), a long list (whose bookkeeping once cost memory as its length squared) and a
+// second YAML document (whose rest was dropped without a word).
+TEST(InputLimits, SetValuesAreHeldToTheFilesLimits) {
+  auto editError = [](const std::string& key, const std::string& value) {
+    const rm::SceneEdit e{key, value, "--set " + key + "=..."};
+    try {
+      rm::parseScene("object: {sphere: {}}\n", "<test>", {e});
+    } catch (const rm::SceneError& err) {
+      return std::string(err.what());
+    }
+    return std::string("accepted");
+  };
+  auto expectRefused = [&](const std::string& key, const std::string& value,
+                           const std::string& part) {
+    const std::string got = editError(key, value);
+    EXPECT_NE(got.find("--set " + key + "=...: error: "), std::string::npos) << got;
+    EXPECT_NE(got.find(part), std::string::npos) << got;
+  };
+  expectRefused("a", "&x [1, *x]", "uses a YAML alias inside the list or map it names");
+  expectRefused("object", "&a {union: [*a]}", "uses a YAML alias inside the list or map it names");
+  std::string bomb = "- &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 9; ++i)
+    bomb += "- &a" + std::to_string(i) + " [" + [&] {
+      std::string l;
+      for (int k = 0; k < 10; ++k) l += (k ? ", *a" : "*a") + std::to_string(i - 1);
+      return l;
+    }() + "]\n";
+  ASSERT_LT(bomb.size(), 1200u);
+  expectRefused("object", bomb, "expands to more than 1,000,000 values");
+  std::string list = "[";
+  for (int i = 0; i < 30000; ++i) list += (i ? ", " : "") + std::to_string(i);
+  list += "]";
+  expectRefused("camera.position", list, "expected a list of 3 numbers, got a list of 30000");
+  expectRefused("camera.fov", "30\n---\nobject: {box: {}}", "holds one YAML document");
+  expectRefused("camera.fov", std::string(2u << 20, '1'), "one value holds at most 1,048,576");
+  // A file is held to the same limits, at the position.
+  const rm::SceneError e = parseError("camera: {fov: 30}\n---\nobject: {box: {}}\n");
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_NE(std::string(e.what()).find("holds one YAML document"), std::string::npos);
+}

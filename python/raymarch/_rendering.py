@@ -2,6 +2,7 @@
 render_frames()) and scene.py (Scene.render) use, so that neither imports the other."""
 
 import json
+import numbers
 import sys
 
 import numpy as np
@@ -118,6 +119,17 @@ def _progress_callback(progress, label):
     raise TypeError("progress is True, False or a function taking the fraction done")
 
 
+def _frame_number(frame):
+    """The frame argument as the engine takes it: -1 for the still, else a frame from 0."""
+    if frame is None:
+        return -1
+    if isinstance(frame, bool) or not isinstance(frame, numbers.Integral):
+        raise TypeError(f"frame is a frame number (an integer from 0) or None, not {frame!r}")
+    if frame < 0:
+        raise IndexError(f"frame {frame}: frames are numbered from 0")
+    return int(frame)
+
+
 def render(scene, width=None, height=None, spp=None, backend="auto", threads=0, progress=False,
            frame=None, progressive=None):
     """Renders a Scene (raymarch.render() and Scene.render() both come here; raymarch.render
@@ -127,6 +139,7 @@ def render(scene, width=None, height=None, spp=None, backend="auto", threads=0, 
         if not isinstance(progressive, bool):
             raise TypeError(f"progressive is True, False or None, not {progressive!r}")
         req.progressive = progressive
+    number = _frame_number(frame)
     cb = _progress_callback(progress, "render" if frame is None else f"frame {frame}")
-    result = scene._compiled().render(req, -1 if frame is None else int(frame), cb)
+    result = scene._compiled().render(req, number, cb)
     return Image._from_result(result)

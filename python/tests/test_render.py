@@ -108,6 +108,15 @@ def test_animation_frames_are_the_command_lines(cli, tmp_path):
     assert not np.array_equal(frames[0], frames[1])
     with pytest.raises(IndexError):
         list(rm.render_frames(str(scene), frames=[10 ** 6]))
+    # A negative frame is an error, not the still (it once rendered the still without a word).
+    for bad in (-5, -1):
+        with pytest.raises(IndexError, match="numbered from 0"):
+            rm.render(str(scene), frame=bad, width=SMALL, spp=1)
+        with pytest.raises(IndexError, match="has frames 0 to 95"):
+            list(rm.render_frames(str(scene), frames=[bad], width=SMALL, spp=1))
+    for bad in (1.5, True, "3"):
+        with pytest.raises(TypeError, match="frame number"):
+            rm.render(str(scene), frame=bad, width=SMALL, spp=1)
     with pytest.raises(ValueError, match="no animation"):
         list(rm.render_frames(rm.Scene(rm.sphere())))
 

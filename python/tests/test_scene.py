@@ -139,6 +139,21 @@ def test_scene_errors_carry_the_file_line_and_column():
         rm.Scene.from_yaml("no/such/scene.yaml")
 
 
+def test_scene_text_is_held_to_the_limits_of_a_scene_file():
+    # The same guard as the command line's: a cycle, a second document, an alias bomb.
+    with pytest.raises(rm.SceneError, match="alias inside the list or map it names"):
+        rm.Scene.from_yaml("object: &a {union: [{sphere: {}}, *a]}\n")
+    with pytest.raises(rm.SceneError, match="one YAML document") as e:
+        rm.Scene.from_yaml("object: {sphere: {}}\n---\nobject: {box: {}}\n")
+    assert e.value.line == 3
+    bomb = "a: &a [x, x, x, x, x, x, x, x, x, x]\n"
+    for i, name in enumerate("bcdefg"):
+        prev = "abcdefg"[i]
+        bomb += f"{name}: &{name} [" + ", ".join([f"*{prev}"] * 10) + "]\n"
+    with pytest.raises(rm.SceneError, match="more than 1,000,000 values"):
+        rm.Scene.from_yaml(bomb)
+
+
 def test_bad_arguments_raise_clear_errors():
     with pytest.raises(ValueError, match=r"sphere\.radius: expected a number greater than 0"):
         rm.sphere(-1)

@@ -37,7 +37,12 @@ SceneEdit parseSet(const std::string& arg) {
   const size_t eq = arg.find('=');
   if (eq == std::string::npos || eq == 0)
     throw UsageError("--set '" + arg + "': expected KEY=VALUE, e.g. --set camera.fov=30");
-  return {arg.substr(0, eq), arg.substr(eq + 1), "--set " + arg};
+  // Messages name the edit by its key and the start of its value (a value may be long, or hold
+  // line breaks).
+  std::string shown;
+  for (char c : arg.substr(eq + 1, 61)) shown += c == '\n' ? std::string("\\n") : std::string(1, c);
+  if (arg.size() - eq - 1 > 60) shown = shown.substr(0, 57) + "...";
+  return {arg.substr(0, eq), arg.substr(eq + 1), "--set " + arg.substr(0, eq + 1) + shown};
 }
 
 int interruptedStatus() { return 128 + interruptSignal(); }

@@ -29,7 +29,11 @@ void addAnimation(CLI::App* cmd, RenderArgs& a) {
                   "all; -o then takes a pattern such as frames/bulb_%04d.png. Frames whose file "
                   "exists are skipped, so an interrupted sequence resumes (see --overwrite). "
                   "chunk:K: one chunk of K frames, for a Slurm job array (see --chunk)")
-      ->type_name("SPEC");
+      ->type_name("SPEC")
+      ->check([](const std::string& s) {
+        return s.empty() ? std::string("expected frames, e.g. 0-99, 0-99:5, 1,5,9 or all")
+                         : std::string();
+      });
   cmd->add_option("--chunk", a.chunk,
                   "With --frames chunk:K: render chunk I, frames I*K to I*K+K-1 (default: I is "
                   "the Slurm array task's SLURM_ARRAY_TASK_ID)")

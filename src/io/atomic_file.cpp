@@ -55,6 +55,46 @@ void removeStaleTemporaries(const fs::path& dir) {
   ::closedir(d);
 }
 
+// What kind of thing `target` is, where it exists and is not a regular file ("" otherwise).
+enum class Existing { None, Regular, Directory, Stream, Other };
+Existing existing(const fs::path& target, std::string& kind) {
+  struct stat st {};
+  if (::stat(target.c_str(), &st) != 0) return Existing::None;
+  if (S_ISREG(st.st_mode)) return Existing::Regular;
+  if (S_ISDIR(st.st_mode)) return kind = "a directory", Existing::Directory;
+  if (S_ISCHR(st.st_mode)) return kind = "a character device", Existing::Stream;
+  if (S_ISFIFO(st.st_mode)) return kind = "a named pipe", Existing::Stream;
+  kind = S_ISBLK(st.st_mode) ? "a block device" : S_ISSOCK(st.st_mode) ? "a socket" : "not a file";
+  return Existing::Other;
+}
+
+// A character device or named pipe is written into as it is (no temporary, no rename: that
+// would replace the device or pipe with a file). A pipe nobody reads is an error, not a wait.
+void writeStream(const std::string& path, const fs::path& target,
+                 const std::function<void(int fd)>& write, const std::atomic<bool>* cancel) {
+  const int fd = ::open(target.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int e = errno;
+    throw FileError(
+        "cannot write '" + path + "': " +
+        (e == ENXIO ? std::string("it is a named pipe that no process reads") : errnoText(e)));
+  }
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  try {
+    checkCancel(cancel);
+    write(fd);
+  } catch (const Interrupted&) {
+    ::close(fd);
+    throw;
+  } catch (const std::exception& e) {
+    ::close(fd);
+    const std::string why = e.what();
+    throw FileError("cannot write '" + path + "': " + why +
+                    (why == errnoText(ESPIPE) ? " (this format needs a regular file)" : ""));
+  }
+  ::close(fd);
+}
+
 }  // namespace
 
 std::string resolveOutput(const std::string& path) {
@@ -76,8 +116,21 @@ void checkWritable(const std::string& path) {
   if (!fs::is_directory(dir, ec))
     throw FileError("cannot write '" + path + "': the directory '" + dir.string() +
                     "' does not exist");
-  if (fs::is_directory(target, ec))
-    throw FileError("cannot write '" + path + "': it is a directory");
+  std::string kind;
+  switch (existing(target, kind)) {
+    case Existing::Directory:
+      throw FileError("cannot write '" + path + "': it is a directory");
+    case Existing::Other:
+      throw FileError("cannot write '" + path + "': it is " + kind +
+                      ", not a file (an image or a report is written to a regular file, a "
+                      "character device or a named pipe)");
+    case Existing::Stream:
+      if (::access(target.c_str(), W_OK) != 0)
+        throw FileError("cannot write '" + path + "': " + errnoText(errno));
+      return;  // written into as it is: its directory is not touched
+    default:
+      break;
+  }
   if (::access(dir.c_str(), W_OK) != 0)
     throw FileError("cannot write '" + path + "': the directory '" + dir.string() +
                     "' is not writable (" + errnoText(errno) + ")");
@@ -100,6 +153,8 @@ void writeAtomically(const std::string& path, const std::function<void(int fd)>&
                      const std::atomic<bool>* cancel) {
   checkWritable(path);
   const fs::path target(resolveOutput(path));
+  std::string kind;
+  if (existing(target, kind) == Existing::Stream) return writeStream(path, target, write, cancel);
   const fs::path dir = directoryOf(target);
   removeStaleTemporaries(dir);
 

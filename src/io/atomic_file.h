@@ -8,7 +8,10 @@
 // for testing): it is removed on every error and on a cancelled write, and a later write into the
 // same directory removes those whose process no longer runs.
 // A target that is a symbolic link is written through: the file it leads to is replaced, the link
-// kept. Errors name the user's path, never a temporary's.
+// kept. A target that is a character device or a named pipe (`/dev/null`, `/dev/stdout`, a FIFO a
+// program reads) is written into directly, never replaced (a pipe that no process reads is an
+// error; formats that seek, such as EXR, need a regular file); a block device, a socket or a
+// directory is refused. Errors name the user's path, never a temporary's.
 #pragma once
 
 #include <atomic>

@@ -34,6 +34,7 @@
 #include "io/atomic_file.h"
 #include "io/image_output.h"
 #include "io/render_report.h"
+#include "scene/input_limits.h"
 #include "scene/overrides.h"
 #include "scene/presets.h"
 #include "scene/scene.h"
@@ -104,12 +105,12 @@ nb::object treeOf(const YAML::Node& n, int depth, size_t& budget) {
 
 // The YAML text as nested dicts, lists and scalars (maps keep their order).
 nb::object yamlTree(const std::string& text, const std::string& file) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw rm::SceneError(file, e.mark.line + 1, e.mark.column + 1, e.msg);
-  }
+  // The limits of every input (scene/input_limits.h), as for a scene file.
+  const YAML::Node root = rm::limits::loadYamlDocument(
+      text, "the text", [&file](const YAML::Mark& at, const std::string& what) {
+        throw rm::SceneError(file, at.line >= 0 ? at.line + 1 : 1,
+                             at.column >= 0 ? at.column + 1 : 1, what);
+      });
   size_t budget = 1000000;
   return treeOf(root, 0, budget);
 }

@@ -10,6 +10,7 @@
 
 #include <yaml-cpp/depthguard.h>
 
+#include "scene/input_limits.h"
 #include "scene/parser_internal.h"
 
 namespace rm {
@@ -455,18 +456,8 @@ int SceneParser::materialRef(const YAML::Node& n, const std::string& what, Scene
 Scene parseScene(const std::string& text, const std::string& file,
                  const std::vector<SceneEdit>& edits) {
   parsing::Reader r(file);
-  std::vector<YAML::Node> docs;
-  try {
-    docs = YAML::LoadAll(text);
-  } catch (const YAML::DeepRecursion& e) {
-    r.fail(e.mark,
-           "the file nests lists and maps more than " + std::to_string(e.depth()) + " levels deep");
-  } catch (const YAML::ParserException& e) {
-    r.fail(e.mark, "invalid YAML: " + e.msg);
-  }
-  if (docs.size() > 1)
-    r.fail(docs[1], "a scene file holds one YAML document, but a second one starts here");
-  YAML::Node root = docs.empty() ? YAML::Node() : docs[0];
+  YAML::Node root = limits::loadYamlDocument(
+      text, "the file", [&r](const YAML::Mark& at, const std::string& what) { r.fail(at, what); });
   parsing::applyEdits(root, edits, r);
   parsing::SceneParser p(r);
   return p.parse(root);

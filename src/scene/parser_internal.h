@@ -121,7 +121,10 @@ class Reader {
 
   std::string file_;
   std::vector<std::pair<YAML::Node, YAML::Mark>> nullValues_;
-  std::vector<std::pair<YAML::Node, std::string>> edited_;
+  // The nodes of edits' values, each with its edit's origin (an index into origins_: a value of
+  // N nodes costs N entries, not N copies of its text).
+  std::vector<std::pair<YAML::Node, size_t>> edited_;
+  std::vector<std::string> origins_;
   mutable std::set<std::string> integerOrigins_;
 };
 

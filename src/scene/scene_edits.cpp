@@ -2,6 +2,7 @@
 // key path before the scene is read, so that an edited scene is read by the same rules as a file.
 #include <charconv>
 
+#include "scene/input_limits.h"
 #include "scene/parser_internal.h"
 
 namespace rm::parsing {
@@ -57,12 +58,11 @@ std::vector<PathStep> editPath(const SceneEdit& e) {
 // Each edit's value (YAML) put at its key path, a map key added where missing.
 void applyEdits(YAML::Node& root, const std::vector<SceneEdit>& edits, Reader& r) {
   for (const SceneEdit& e : edits) {
-    YAML::Node value;
-    try {
-      value = YAML::Load(e.value);
-    } catch (const YAML::Exception& x) {
-      throw SceneError(e.origin, 0, 0, "the value is not valid YAML: " + x.msg);
-    }
+    // The same limits as a file's (a cycle or an alias bomb in a value is refused here).
+    const YAML::Node value = limits::loadYamlDocument(
+        e.value, "the value", [&e](const YAML::Mark&, const std::string& what) {
+          throw SceneError(e.origin, 0, 0, what);
+        });
     const std::vector<PathStep> path = editPath(e);
     if (!root.IsMap() && !root.IsNull())
       throw SceneError(e.origin, 0, 0, "the scene is not a map of sections");

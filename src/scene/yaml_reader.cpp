@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 #include "scene/parser_internal.h"
 
@@ -72,7 +73,7 @@ bool decimal(const std::string& s, double& v) {
 
 void Reader::fail(const YAML::Node& n, const std::string& what) const {
   for (const auto& [value, origin] : edited_)
-    if (value.is(n)) throw SceneError(origin, 0, 0, what);
+    if (value.is(n)) throw SceneError(origins_[origin], 0, 0, what);
   if (n.IsNull())
     for (const auto& [value, keyMark] : nullValues_)
       if (value.is(n)) fail(keyMark, what);
@@ -82,22 +83,23 @@ void Reader::fail(const YAML::Node& n, const std::string& what) const {
 void Reader::failAtKey(const YAML::Mark& keyMark, const YAML::Node& value,
                        const std::string& what) const {
   for (const auto& [v, origin] : edited_)
-    if (v.is(value)) throw SceneError(origin, 0, 0, what);
+    if (v.is(value)) throw SceneError(origins_[origin], 0, 0, what);
   fail(keyMark, what);
 }
 
 void Reader::noteEdited(const YAML::Node& value, const std::string& origin) {
-  edited_.emplace_back(value, origin);
-  if (value.IsSequence() || value.IsMap())
-    for (auto it = value.begin(); it != value.end(); ++it) {
-      if (value.IsMap()) {
-        noteEdited(it->second, origin);
-      } else {
-        noteEdited(*it, origin);
-      }
-    }
+  // The value has passed the input limits (input_limits.h), so this walk is bounded.
+  origins_.push_back(origin);
+  const size_t id = origins_.size() - 1;
+  std::vector<YAML::Node> todo{value};
+  while (!todo.empty()) {
+    const YAML::Node n = todo.back();
+    todo.pop_back();
+    edited_.emplace_back(n, id);
+    if (n.IsSequence() || n.IsMap())
+      for (auto it = n.begin(); it != n.end(); ++it) todo.push_back(n.IsMap() ? it->second : *it);
+  }
 }
-
 std::string Reader::show(const YAML::Node& n) {
   if (n.IsScalar()) {
     const std::string& v = n.Scalar();
@@ -156,7 +158,7 @@ int Reader::integer(const YAML::Node& n, const std::string& what, int lo, int hi
     fail(n, what + ": expected an integer from " + std::to_string(lo) + " to " +
                 std::to_string(hi) + ", got " + n.Scalar());
   for (const auto& [value, origin] : edited_)
-    if (value.is(n)) integerOrigins_.insert(origin);
+    if (value.is(n)) integerOrigins_.insert(origins_[origin]);
   return static_cast<int>(v);
 }
 

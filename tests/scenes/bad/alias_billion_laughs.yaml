@@ -1,4 +1,4 @@
-# expect 4:7 object.union[4].union[2].union[1].union[0].union[2]: the scene has more than 10000 nodes (counting every use of a YAML alias; a scene's program holds at most 512 instructions)
+# expect 4:34 the file expands to more than 1,000,000 values (every use of a YAML alias counts
 object:
   union:
     - &a0 {union: [{sphere: {}}, {sphere: {}}]}
