@@ -157,9 +157,17 @@ long_names_and_links)
   ln -s real.png sym.png
   expect 0 "" "$R" render "$SCENE" "${TINY[@]}" -o sym.png
   [ -L sym.png ] && [ -s real.png ] || fail "writing through the link: $(ls -la)"
-  touch .raymarch-999999999-0.tmp  # a stale temporary of a process that no longer runs
-  expect 0 "" "$R" render "$SCENE" "${TINY[@]}" -o again.png
-  [ ! -e .raymarch-999999999-0.tmp ] || fail "the stale temporary was not removed"
+  # A stale temporary of a process of this host that no longer runs goes; one of another host
+  # (or another PID namespace of this one: another container), whose process may be running,
+  # stays: a farm writing into one shared directory loses nothing.
+  tag="$(hostname | tr -c 'A-Za-z0-9.\n-' '_' | cut -c1-48)-$(stat -L -c %i /proc/self/ns/pid)"
+  touch ".raymarch-$tag-999999999-0.tmp" .raymarch-otherhost-4026531836-1-0.tmp
+  touch ".raymarch-$(hostname)-1-999999999-0.tmp"
+  RAYMARCH_NO_TMPFILE=1 expect 0 "" "$R" render "$SCENE" "${TINY[@]}" -o again.png
+  [ ! -e ".raymarch-$tag-999999999-0.tmp" ] || fail "the stale temporary was not removed: $(ls -a)"
+  [ -e .raymarch-otherhost-4026531836-1-0.tmp ] || fail "another host's temporary was removed"
+  [ -e ".raymarch-$(hostname)-1-999999999-0.tmp" ] || fail "another PID namespace's temporary was removed"
+  rm .raymarch-otherhost-4026531836-1-0.tmp ".raymarch-$(hostname)-1-999999999-0.tmp"
   no_temporaries .
   ;;
 signals)
@@ -403,6 +411,10 @@ frames_errors)
   # An empty frame list is an error, not a still written to a file named after the pattern.
   expect 2 "^raymarch: --frames: expected frames, e.g. 0-99" "$R" render "$O" --frames '' -o 'f_%02d.png'
   [ ! -e f_%02d.png ] || fail "--frames '' wrote a file named after the pattern"
+  # A refused sequence leaves no directory it made behind.
+  expect 3 "the directory 'p0' does not exist" "$R" render "$O" --frames 0-3 -o 'p%d/f.png'
+  env PATH=/nonexistent "$R" render "$O" --frames 0-3 -o 'made/here/f%d.png' --video v.mp4 >/dev/null 2>&1
+  [ ! -e 'p%d' ] && [ ! -e made ] || fail "a refused sequence left its directory: $(ls)"
   expect 2 "--video is for frame sequences; give --frames too" "$R" render "$O" -o f.png --video v.mp4
   expect 2 "a frame sequence is written to files" "$R" render "$O" --frames 0-3 -o -
   expect 3 "expected a file ending in .mp4, .webm or .gif" "$R" render "$O" --frames 0-3 -o f%d.png --video v.avi

@@ -61,6 +61,7 @@ class Sequence {
  private:
   bool readFrames();
   void checkOutputFiles();
+  void checkOutputsAndFrames(const std::vector<OutputFile>& outputs);
   void findFramesLeft();
   bool startRenderer();
   void startFrames();
@@ -170,17 +171,33 @@ void Sequence::checkOutputFiles() {
                                      {"--video", a.video},
                                      {"--contact-sheet", sheetOnly ? a.output : a.contactSheet}};
   if (!sheetOnly) outputs.insert(outputs.begin(), {"--output", pathOf(frames.front())});
-  // A pattern's directory (frames/ of frames/bulb_%04d.png) is made when missing.
+  // A pattern's directory (frames/ of frames/bulb_%04d.png) is made when missing, and removed
+  // again (what of it this run made, where still empty) when a check below refuses the render.
+  std::vector<std::filesystem::path> made;  // innermost first
   if (!sheetOnly && anim::hasFramePattern(pattern)) {
     const std::filesystem::path dir = std::filesystem::path(pattern).parent_path();
     std::error_code ec;
-    if (!dir.empty() && !std::filesystem::exists(dir, ec)) {
+    for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(p, ec);
+         p = p.parent_path())
+      made.push_back(p);
+    if (!made.empty()) {
       std::filesystem::create_directories(dir, ec);
       if (ec)
         throw io::FileError("cannot make the directory '" + dir.string() + "' for -o " + pattern +
                             ": " + ec.message());
     }
   }
+  try {
+    checkOutputsAndFrames(outputs);
+  } catch (...) {
+    std::error_code ec;
+    for (const std::filesystem::path& d : made) std::filesystem::remove(d, ec);  // empty only
+    throw;
+  }
+}
+
+// The checks of checkOutputFiles once the directory of the frames is there.
+void Sequence::checkOutputsAndFrames(const std::vector<OutputFile>& outputs) {
   checkOutputs(outputs, a.scene);
   for (const char* opt : {"--tile-times", "--show-splits", "--timeline"})
     if (a.app->count(opt) > 0)

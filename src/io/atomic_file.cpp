@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -25,29 +26,50 @@ fs::path directoryOf(const fs::path& target) {
   return target.has_parent_path() ? target.parent_path() : fs::path(".");
 }
 
+// Who we are in a temporary's name: the host and the PID namespace (a shared directory may be
+// written by other machines, or other containers of this one, whose process numbers mean nothing
+// here), letters, digits, '.' and '-' only, at most 64 bytes.
+const std::string& ownerTag() {
+  static const std::string tag = [] {
+    char host[256] = {};
+    if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+    std::string t;
+    for (const char* c = host; *c && t.size() < 48; ++c)
+      t.push_back(std::isalnum(static_cast<unsigned char>(*c)) || *c == '.' || *c == '-' ? *c
+                                                                                         : '_');
+    if (t.empty()) t = "host";
+    struct stat ns {};
+    t.append("-").append(std::to_string(::stat("/proc/self/ns/pid", &ns) == 0 ? ns.st_ino : 0));
+    return t;
+  }();
+  return tag;
+}
+
 // A short temporary name of ours, whatever the length of the target's (names are at most 255
-// bytes; a target's own name may already be 251).
+// bytes; a target's own name may already be 251): `.raymarch-TAG-PID-N.tmp`.
 std::string temporaryName() {
-  return ".raymarch-" + std::to_string(::getpid()) + "-" +
+  return ".raymarch-" + ownerTag() + "-" + std::to_string(::getpid()) + "-" +
          std::to_string(gTemporaryCounter.fetch_add(1)) + ".tmp";
 }
 
-// Removes `.raymarch-PID-N.tmp` files in `dir` whose process no longer runs: what a killed run
-// with named temporaries left.
+// Removes temporaries in `dir` that this host and PID namespace left (`.raymarch-TAG-PID-N.tmp`
+// with our tag and a PID that no longer runs): what a killed run with named temporaries left.
+// Another host's, or another container's, are never touched: their process may be running.
 void removeStaleTemporaries(const fs::path& dir) {
   DIR* d = ::opendir(dir.c_str());
   if (!d) return;
+  const std::string prefix = ".raymarch-" + ownerTag() + "-";
   const std::string self = std::to_string(::getpid());
   while (dirent* e = ::readdir(d)) {
     const std::string name = e->d_name;
-    constexpr const char* kPrefix = ".raymarch-";
-    if (name.rfind(kPrefix, 0) != 0 || name.size() < 15 ||
+    if (name.rfind(prefix, 0) != 0 || name.size() < prefix.size() + 7 ||
         name.compare(name.size() - 4, 4, ".tmp") != 0)
       continue;
-    const size_t dash = name.find('-', 10);
+    const size_t dash = name.find('-', prefix.size());
     if (dash == std::string::npos) continue;
-    const std::string pid = name.substr(10, dash - 10);
-    if (pid.empty() || pid == self || pid.find_first_not_of("0123456789") != std::string::npos)
+    const std::string pid = name.substr(prefix.size(), dash - prefix.size());
+    if (pid.empty() || pid.size() > 9 || pid == self ||
+        pid.find_first_not_of("0123456789") != std::string::npos)
       continue;
     if (::kill(static_cast<pid_t>(std::stol(pid)), 0) == -1 && errno == ESRCH)
       ::unlink((dir / name).c_str());

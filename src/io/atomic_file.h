@@ -4,9 +4,10 @@
 // The data goes to an unnamed temporary file in the target's directory (Linux O_TMPFILE), which
 // vanishes by itself if the process dies, and is linked in place of the target once complete (a
 // rename, so readers see the old file or the new one). Where the file system has no O_TMPFILE the
-// temporary has a name, `.raymarch-PID-N.tmp` (also when the environment has RAYMARCH_NO_TMPFILE=1,
-// for testing): it is removed on every error and on a cancelled write, and a later write into the
-// same directory removes those whose process no longer runs.
+// temporary has a name, `.raymarch-HOST-NS-PID-N.tmp` (also when the environment has
+// RAYMARCH_NO_TMPFILE=1, for testing): it is removed on every error and on a cancelled write, and
+// a later write into the same directory removes those this host and PID namespace left whose
+// process no longer runs (never another machine's or container's: a shared directory stays safe).
 // A target that is a symbolic link is written through: the file it leads to is replaced, the link
 // kept. A target that is a character device or a named pipe (`/dev/null`, `/dev/stdout`, a FIFO a
 // program reads) is written into directly, never replaced (a pipe that no process reads is an
