@@ -77,6 +77,12 @@ set_values)
   LONG=$(python3 -c "print('[' + ', '.join('0' for i in range(30000)) + ']')")
   expect 1 "^--set camera.position=\[0, 0, 0, .{30,50}\.\.\.: error: camera.position: expected a list of 3 numbers, got a list of 30000$" \
     "$R" validate "$SCENE" --set "camera.position=$LONG"
+  # A section the edit made is the edit's fault; a scene that is not a map is the file's.
+  printf 'object: {sphere: {}}\n' >nosection.yaml
+  expect 1 "^--set a.b=1: error: unknown key 'a' in the scene" "$R" validate nosection.yaml --set a.b=1
+  printf '42\n' >scalar.yaml
+  expect 1 "^scalar.yaml:1:1: error: the scene: expected a map of sections" \
+    "$R" render scalar.yaml "${TINY[@]}" -o s.png
   # A side output naming a named pipe is written into, not replaced by a file.
   mkfifo stats.fifo
   (cat stats.fifo >from_fifo.json) &

@@ -3,16 +3,20 @@
 // decomposition and rank count; a failing or silent rank ends the job with its rank and host named.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <mutex>
 #include <thread>
 
 #include "backends/backends.h"
+#include "cluster/checkpoint.h"
 #include "cluster/cluster_render.h"
 #include "cluster/protocol.h"
 #include "engine/sequence.h"
@@ -494,3 +498,50 @@ TEST(ClusterRender, AWorkersErrorReachesRankZero) {
 }
 
 }  // namespace
+
+// A checkpoint whose last record was cut short (a stopped run) and one damaged part way (bytes
+// flipped in a middle record) both resume from the sound records before the fault, and tell the
+// two apart: only the first is "a torn last record".
+TEST(Checkpoint, ATornTailAndADamagedMiddleAreToldApart) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("raymarch_ckpt_" + std::to_string(::getpid())))
+          .string();
+  std::vector<schedule::Task> tasks;
+  for (int i = 0; i < 4; ++i) tasks.push_back({schedule::Rect{i * 4, 0, i * 4 + 4, 4}, 1.0});
+  {
+    CheckpointWriter w(path, 42, tasks, false);
+    for (int i = 0; i < 4; ++i) {
+      FilmRegion f(16, 4, tasks[static_cast<size_t>(i)].rect);
+      f.at(i * 4, 0).weight = 1.0f + static_cast<float>(i);
+      w.record(i, f);
+    }
+  }
+  std::ifstream in(path, std::ios::binary);
+  const std::string whole((std::istreambuf_iterator<char>(in)), {});
+  in.close();
+  auto load = [&](const std::string& bytes) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    std::string why;
+    auto l = loadCheckpoint(path, 42, 16, 4, &why);
+    EXPECT_TRUE(l.has_value()) << why;
+    return l ? *l : LoadedCheckpoint{};
+  };
+  const LoadedCheckpoint sound = load(whole);
+  EXPECT_EQ(sound.done.size(), 4u);
+  EXPECT_EQ(sound.ignoredBytes, 0u);
+  const LoadedCheckpoint torn = load(whole.substr(0, whole.size() - 5));
+  EXPECT_EQ(torn.done.size(), 3u);
+  EXPECT_GT(torn.ignoredBytes, 0u);
+  EXPECT_FALSE(torn.damaged);
+  // A byte in the body of the second record (records start with "RMCK", as the file does).
+  size_t second = whole.find("RMCK", 8);
+  ASSERT_NE(second, std::string::npos);
+  second = whole.find("RMCK", second + 4);
+  ASSERT_NE(second, std::string::npos);
+  std::string flipped = whole;
+  flipped[second + 20] = static_cast<char>(flipped[second + 20] ^ 0x5a);
+  const LoadedCheckpoint damaged = load(flipped);
+  EXPECT_EQ(damaged.done.size(), 1u);
+  EXPECT_TRUE(damaged.damaged);
+  std::filesystem::remove(path);
+}

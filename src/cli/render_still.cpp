@@ -117,7 +117,11 @@ void startCheckpoint(const RenderArgs& a, const RenderJob& job, bool auxiliary, 
     if (!a.quiet)
       std::fprintf(stderr, "raymarch: resuming: %zu of %zu tasks are in '%s'%s\n",
                    still.finished.size(), still.tasks.size(), file.c_str(),
-                   loaded->ignoredBytes ? " (a torn last record was dropped)" : "");
+                   !loaded->ignoredBytes ? ""
+                   : loaded->damaged
+                       ? " (the file is damaged part way: the tasks recorded after the damage are "
+                         "rendered again)"
+                       : " (a torn last record was dropped)");
   }
   out.emplace(file, hash, still.tasks, loaded.has_value(), loaded ? loaded->validBytes : 0);
 }

@@ -184,6 +184,9 @@ std::optional<LoadedCheckpoint> loadCheckpoint(const std::string& path, uint64_t
     if (!get(b, at, magic) || magic != kRecordMagic || !get(b, at, task) || !get(b, at, size) ||
         task >= n || size > b.size() - at || b.size() - at - size < sizeof check) {
       out.ignoredBytes = b.size() - start;
+      // Torn: the file ends inside the record (a run stopped while writing it). Otherwise the
+      // record's head is damaged.
+      out.damaged = magic == kRecordMagic ? task >= n : b.size() - start >= sizeof magic;
       break;
     }
     std::vector<uint8_t> body(b.begin() + static_cast<long>(at),
@@ -192,6 +195,7 @@ std::optional<LoadedCheckpoint> loadCheckpoint(const std::string& path, uint64_t
     get(b, at, check);
     if (check != fnv(body.data(), body.size())) {
       out.ignoredBytes = b.size() - start;
+      out.damaged = true;
       break;
     }
     ResultMessage r;
@@ -199,6 +203,7 @@ std::optional<LoadedCheckpoint> loadCheckpoint(const std::string& path, uint64_t
       r = decodeResult(body, w, h);
     } catch (const std::exception&) {
       out.ignoredBytes = b.size() - start;
+      out.damaged = true;
       break;
     }
     out.validBytes = at;

@@ -49,7 +49,8 @@ struct LoadedCheckpoint {
   std::vector<schedule::Task> tasks;             // the job's whole task list
   std::vector<std::pair<int, FilmRegion>> done;  // finished tasks' films
   size_t ignoredBytes = 0;                       // a torn or corrupt tail
-  size_t validBytes = 0;                         // the sound part of the file
+  bool damaged = false;   // the tail is a damaged record (not one cut short by a stopped run)
+  size_t validBytes = 0;  // the sound part of the file
 };
 
 // The checkpoint at `path` for this job, or nullopt with `why` (none, another job, damaged head).

@@ -1,6 +1,7 @@
 // Scene edits (--set KEY=VALUE, and the animator's frames): values put into the YAML tree at a
 // key path before the scene is read, so that an edited scene is read by the same rules as a file.
 #include <charconv>
+#include <optional>
 
 #include "scene/input_limits.h"
 #include "scene/parser_internal.h"
@@ -64,10 +65,14 @@ void applyEdits(YAML::Node& root, const std::vector<SceneEdit>& edits, Reader& r
           throw SceneError(e.origin, 0, 0, what);
         });
     const std::vector<PathStep> path = editPath(e);
-    if (!root.IsMap() && !root.IsNull())
-      throw SceneError(e.origin, 0, 0, "the scene is not a map of sections");
+    if (!root.IsMap() && !root.IsNull())  // the file's fault, not the edit's
+      r.fail(root,
+             "the scene: expected a map of sections (render, camera, lights, environment, "
+             "materials, object), got " +
+                 Reader::show(root));
     if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
     YAML::Node cur = root;
+    std::optional<YAML::Node> made;  // the outermost map the path made
     std::string where;
     for (size_t s = 0; s < path.size(); ++s) {
       const PathStep& step = path[s];
@@ -97,11 +102,16 @@ void applyEdits(YAML::Node& root, const std::vector<SceneEdit>& edits, Reader& r
         cur[step.key] = value;
       } else {
         YAML::Node child = cur[step.key];
-        if (!child.IsDefined() || child.IsNull()) cur[step.key] = YAML::Node(YAML::NodeType::Map);
+        if (!child.IsDefined() || child.IsNull()) {
+          cur[step.key] = YAML::Node(YAML::NodeType::Map);
+          if (!made) made = cur[step.key];
+        }
         cur.reset(cur[step.key]);
       }
     }
-    r.noteEdited(value, e.origin);
+    // Errors about the value, or about a map the path made for it (an unknown section), name
+    // the edit.
+    r.noteEdited(made ? *made : value, e.origin);
   }
 }
 
