@@ -362,6 +362,15 @@ assert all(l['costs_from'] in (-2,-1) or l['costs_from']<l['frame'] for l in lin
   # --overwrite renders them again, to the same bytes.
   expect 0 "" "$R" render "$O" "${ARGS[@]}" -o b/f_%03d.png -q --overwrite
   for f in a/f_*.png; do cmp -s "$f" "b/${f#a/}" || fail "--overwrite: b/${f#a/} differs"; done
+  # Frames left broken (cut short, garbage, empty, another frame's image) are not taken for
+  # finished: each is named and rendered again, to the uninterrupted run's bytes.
+  head -c 300 a/f_008.png >b/f_008.png
+  printf 'garbage' >b/f_016.png
+  : >b/f_024.png
+  cp a/f_000.png b/f_032.png
+  expect_text 0 "frame 8's file 'b/f_008.png' is not a finished frame.*frame 16's.*frame 24's.*frame 32's file 'b/f_032.png' is not a finished frame \(it holds frame 0\)" \
+    "$R" render "$O" "${ARGS[@]}" -o b/f_%03d.png --progress none
+  for f in a/f_*.png; do cmp -s "$f" "b/${f#a/}" || fail "after the broken frames: b/${f#a/} differs"; done
   # SIGINT between frames: the finished frames stay, the message says how to go on.
   rm -f b/*.png
   "$R" render "$O" "${ARGS[@]}" -o b/f_%03d.png --progress none 2>int.txt &

@@ -227,8 +227,21 @@ void Sequence::checkOutputsAndFrames(const std::vector<OutputFile>& outputs) {
 // in -o every run writes its one file: nothing to resume.)
 void Sequence::findFramesLeft() {
   const bool resumable = !sheetOnly && !a.overwrite && anim::hasFramePattern(pattern);
-  todo = framesLeft(frames,
-                    [&](int f) { return resumable && ::access(pathOf(f).c_str(), F_OK) == 0; });
+  // A frame's file is finished when it is whole, of this render's size and names its frame: one
+  // cut short, damaged, or another frame's is said and rendered again.
+  todo = framesLeft(frames, [&](int f) {
+    const std::string path = pathOf(f);
+    if (!resumable || ::access(path.c_str(), F_OK) != 0) return false;
+    const std::string problem =
+        io::frameFileProblem(path, base.settings.width, base.settings.height, f);
+    if (problem.empty()) return true;
+    if (!a.quiet)
+      std::fprintf(stderr,
+                   "raymarch: frame %d's file '%s' is not a finished frame (%s); "
+                   "rendering it again\n",
+                   f, path.c_str(), problem.c_str());
+    return false;
+  });
   const size_t skipped = frames.size() - todo.size();
   if (!a.quiet && skipped > 0)
     std::fprintf(stderr,

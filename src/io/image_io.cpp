@@ -7,6 +7,7 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfIO.h>
+#include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
@@ -15,6 +16,7 @@
 #include <cmath>
 #include <csetjmp>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 namespace rm::io {
@@ -53,7 +55,8 @@ void writePngTo(int fd, const PngSpec& spec, const RowSource& rows,
   const size_t rowValues = static_cast<size_t>(spec.width) * spec.channels;
   std::vector<float> values(rowValues);
   std::vector<unsigned char> row(rowValues * (spec.bitDepth / 8));
-  volatile bool cancelled = false;  // read after a longjmp
+  std::vector<png_text> text(spec.text.size());  // before the setjmp, as every object here
+  volatile bool cancelled = false;               // read after a longjmp
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
     std::fclose(fp);
@@ -68,6 +71,13 @@ void writePngTo(int fd, const PngSpec& spec, const RowSource& rows,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   // The encoded values already carry the display gamma; say it is sRGB-like.
   png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+  for (size_t i = 0; i < text.size(); ++i) {
+    text[i].compression = PNG_TEXT_COMPRESSION_NONE;
+    text[i].key = const_cast<char*>(spec.text[i].first.c_str());
+    text[i].text = const_cast<char*>(spec.text[i].second.c_str());
+    text[i].text_length = spec.text[i].second.size();
+  }
+  if (!text.empty()) png_set_text(png, info, text.data(), static_cast<int>(text.size()));
   png_write_info(png, info);
   for (int y = 0; y < spec.height; ++y) {
     if (cancel && cancel->load(std::memory_order_relaxed)) {
@@ -230,6 +240,85 @@ Image readPng(const std::string& path) {
   out.rgb.resize(buf.size());
   for (size_t i = 0; i < buf.size(); ++i) out.rgb[i] = buf[i] / 255.0f;
   return out;
+}
+
+namespace {
+
+// Reads the whole PNG from fp (every chunk and its checksum), checking its size and the frame it
+// names; false with the reason in err.message. `row` lives outside this function, so that the
+// longjmp of a libpng error leaves no local of this one changed since the setjmp.
+bool readPngChecked(FILE* fp, PngError& err, std::vector<unsigned char>& row, int width, int height,
+                    int frame) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, onPngError, onPngWarning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return false;
+  }
+  png_init_io(png, fp);
+  png_read_info(png, info);
+  const int w = static_cast<int>(png_get_image_width(png, info));
+  const int h = static_cast<int>(png_get_image_height(png, info));
+  if (w != width || h != height) {
+    std::snprintf(err.message, sizeof err.message, "%d x %d pixels, not %d x %d", w, h, width,
+                  height);
+    png_longjmp(png, 1);
+  }
+  png_textp text = nullptr;
+  const int texts = png_get_text(png, info, &text, nullptr);
+  for (int i = 0; i < texts; ++i) {
+    if (std::strcmp(text[i].key, "raymarch.frame") != 0) continue;
+    char* end = nullptr;
+    const long named = std::strtol(text[i].text, &end, 10);
+    if (end == text[i].text || *end != '\0' || named != frame) {
+      std::snprintf(err.message, sizeof err.message, "it holds frame %.40s", text[i].text);
+      png_longjmp(png, 1);
+    }
+  }
+  row.resize(png_get_rowbytes(png, info));
+  const int passes = png_set_interlace_handling(png);
+  for (int p = 0; p < passes; ++p)
+    for (int y = 0; y < h; ++y) png_read_row(png, row.data(), nullptr);
+  png_read_end(png, nullptr);  // the chunks after the image, and their checksums
+  png_destroy_read_struct(&png, &info, nullptr);
+  return true;
+}
+
+// The problem with a PNG that should be a width x height image of frame `frame`, or "".
+std::string pngProblem(const std::string& path, int width, int height, int frame) {
+  FILE* fp = std::fopen(path.c_str(), "rb");
+  if (!fp) return std::strerror(errno);
+  PngError err;
+  std::vector<unsigned char> row;
+  const bool ok = readPngChecked(fp, err, row, width, height, frame);
+  std::fclose(fp);
+  return ok ? "" : err.message;
+}
+
+std::string exrProblem(const std::string& path, int width, int height, int frame) {
+  try {
+    Imf::InputFile in(path.c_str());
+    const Imath::Box2i dw = in.header().dataWindow();
+    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+    if (w != width || h != height)
+      return std::to_string(w) + " x " + std::to_string(h) + " pixels, not " +
+             std::to_string(width) + " x " + std::to_string(height);
+    const auto* f = in.header().findTypedAttribute<Imf::StringAttribute>("raymarch.frame");
+    if (f && f->value() != std::to_string(frame)) return "it holds frame " + f->value();
+    if (!in.isComplete()) return "it is incomplete";
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
+}  // namespace
+
+std::string frameFileProblem(const std::string& path, int width, int height, int frame) {
+  const std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+  if (ext == ".png" || ext == ".PNG") return pngProblem(path, width, height, frame);
+  if (ext == ".exr" || ext == ".EXR") return exrProblem(path, width, height, frame);
+  return "";
 }
 
 }  // namespace rm::io

@@ -23,6 +23,9 @@ struct PngSpec {
   int width = 0, height = 0;
   int channels = 3;  // 3: RGB, 4: RGBA (straight alpha)
   int bitDepth = 8;  // 8 or 16
+  // Text chunks (key, text): a frame of a sequence names its frame ("raymarch.frame"), so that a
+  // resumed sequence can tell another frame's file from its own.
+  std::vector<std::pair<std::string, std::string>> text;
 };
 
 // A display value as a PNG sample of bitDepth bits: clamped to [0, 1] (NaN to 0), rounded.
@@ -69,5 +72,10 @@ struct Image {
   std::vector<float> rgb;  // interleaved, [0, 1]
 };
 Image readPng(const std::string& path);
+
+// What is wrong with an existing frame file that should hold frame `frame` at width x height
+// (PNG or EXR): "" when it is whole (every chunk's checksum, or the EXR complete), of that size,
+// and names that frame (or names none); else the reason, e.g. "it holds frame 7".
+std::string frameFileProblem(const std::string& path, int width, int height, int frame);
 
 }  // namespace rm::io

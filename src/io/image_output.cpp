@@ -122,7 +122,9 @@ std::vector<Channel> exrChannels(const FilmRegion& film, const Display& display)
 void writeImage(const std::string& path, const FilmRegion& film, const ImageOptions& o) {
   checkImagePath(path);
   if (*imageFormatOf(path) == ImageFormat::Png) {
-    const PngSpec spec{film.width(), film.height(), o.alpha ? 4 : 3, o.bitDepth};
+    PngSpec spec{film.width(), film.height(), o.alpha ? 4 : 3, o.bitDepth, {}};
+    for (const auto& [key, value] : o.metadata)
+      if (key == "raymarch.frame") spec.text.emplace_back(key, value);
     const RowSource rows = [&](int y, float* out) { pngRow(film, o, y, out); };
     if (path == "-") {
       writePngTo(STDOUT_FILENO, spec, rows, o.cancel);
