@@ -130,16 +130,15 @@ add_library(raymarch_anim STATIC
 target_include_directories(raymarch_anim PUBLIC src)
 
 # Scene assets: the store of immutable texels that compiled scenes name by content id, and the
-# environment maps (image-based lighting: OpenEXR and Radiance .hdr readers via stb_image, the
-# maps' irradiance) that the parser loads into it.
-find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
-find_library(STB_LIBRARY stb REQUIRED)
+# environment maps (image-based lighting: OpenEXR through OpenEXR, Radiance .hdr through its own
+# checked reader, the maps' irradiance) that the parser loads into it.
 add_library(raymarch_assets STATIC
   src/assets/texture_store.cpp
   src/assets/environment_map.cpp
+  src/assets/radiance_hdr.cpp
 )
-target_include_directories(raymarch_assets PUBLIC src PRIVATE ${STB_INCLUDE_DIR})
-target_link_libraries(raymarch_assets PUBLIC raymarch_kernel PRIVATE OpenEXR::OpenEXR ${STB_LIBRARY})
+target_include_directories(raymarch_assets PUBLIC src)
+target_link_libraries(raymarch_assets PUBLIC raymarch_kernel PRIVATE OpenEXR::OpenEXR)
 
 # Scene files: YAML parsing, overrides, compilation into the flat program.
 add_library(raymarch_scene STATIC

@@ -9,7 +9,6 @@ packages=(
   libcli11-dev      # command line
   libpng-dev        # PNG output
   libopenexr-dev    # OpenEXR output and environment maps
-  libstb-dev        # Radiance .hdr environment maps (stb_image)
   libgtest-dev      # tests
   libbenchmark-dev  # kernel benchmarks
   libxsimd-dev      # SIMD packets

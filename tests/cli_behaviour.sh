@@ -254,6 +254,21 @@ validate_hostile)
     fail "the other files' ok lines are missing: $out"
   grep -q "cycle.yaml:1:20: error: .*nests lists and maps more than 256 levels deep (or uses a YAML alias inside" <<<"$out" || fail "no error for the cycle: $out"
   ;;
+truncated_map)
+  # A run-length encoded .hdr map cut short mid-scanline: validate names the file and the
+  # scanline at once (a reader that waits for more bytes would run until the timeout).
+  python3 -c '
+import sys
+row = bytes([2, 2, 0, 64]) + (bytes([64]) + bytes(range(128, 192))) * 4
+sys.stdout.buffer.write(b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 32 +X 64\n" + row * 20 + row[:99])
+' >cut.hdr
+  printf 'environment: {map: %s}\nobject: {sphere: {}}\n' "$WORK/cut.hdr" >cut.yaml
+  out=$(timeout 20 "$R" validate cut.yaml 2>&1)
+  rc=$?
+  [ $rc = 1 ] || fail "validate of a scene with a truncated map: exit status $rc: $out"
+  grep -q "cut.yaml:1:20: error: environment.map: environment map '.*cut.hdr': cut short at scanline 21 of 32" <<<"$out" ||
+    fail "no error naming the map and the scanline: $out"
+  ;;
 gpu_backends)
   # raymarch info names every backend and says whether it can run here.
   expect 0 "cpu +available" "$R" info

@@ -6,14 +6,20 @@
 
 #include <unistd.h>
 
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <future>
 #include <memory>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "assets/environment_map.h"
@@ -259,7 +265,7 @@ TEST(EnvironmentMap, AUniformMapLightsADiffuseSphereByItsRadiance) {
   fs::remove_all(d);
 }
 
-// Radiance .hdr files (stb_image): a flat RGBE file written here, read back.
+// Radiance .hdr files: a flat RGBE file written here, read back.
 TEST(EnvironmentMap, ReadsRadianceHdrFiles) {
   const fs::path d = tempDir();
   const std::string path = (d / "sky.hdr").string();
@@ -277,6 +283,169 @@ TEST(EnvironmentMap, ReadsRadianceHdrFiles) {
   ASSERT_EQ(map->height, 2);
   EXPECT_NEAR(map->rgb()[0], 0.5, 0.01);
   EXPECT_NEAR(map->rgb()[4 * 3], 2.0, 0.04);
+  fs::remove_all(d);
+}
+
+// Radiance .hdr files written here byte by byte: the header, then the texels as given.
+using Rgbe = std::vector<std::array<unsigned char, 4>>;
+const std::string kHdrHeader = "#?RADIANCE\n# test\nFORMAT=32-bit_rle_rgbe\n\n";
+
+void writeBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+std::string flatTexels(const Rgbe& texels) {
+  std::string out;
+  for (const auto& t : texels) out.append(reinterpret_cast<const char*>(t.data()), 4);
+  return out;
+}
+
+// Run-length encoded scanlines (2, 2, width, then each channel as runs of equal bytes and
+// one-byte literals), the way Radiance writes them.
+std::string rleTexels(const Rgbe& texels, int width) {
+  std::string out;
+  for (size_t row = 0; row < texels.size(); row += width) {
+    out += {2, 2, static_cast<char>(width >> 8), static_cast<char>(width & 255)};
+    for (int c = 0; c < 4; ++c)
+      for (int x = 0; x < width;) {
+        int n = 1;
+        while (x + n < width && n < 127 && texels[row + x + n][c] == texels[row + x][c]) ++n;
+        if (n > 1)
+          out += static_cast<char>(128 + n);
+        else
+          out += static_cast<char>(1);
+        out += static_cast<char>(texels[row + x][c]);
+        x += n;
+      }
+  }
+  return out;
+}
+
+// A width x width/2 image of varied texels: bright, dim, black (exponent 0) and repeated ones.
+Rgbe testTexels(int width) {
+  Rgbe t;
+  std::mt19937 rng(7);
+  for (int i = 0; i < width * width / 2; ++i) {
+    if (i % 3 == 2) {
+      t.push_back(t.back());
+      continue;
+    }
+    std::array<unsigned char, 4> p{
+        static_cast<unsigned char>(rng() | 128), static_cast<unsigned char>(rng()),
+        static_cast<unsigned char>(rng()), static_cast<unsigned char>(rng() % 5 == 0 ? 0 : rng())};
+    t.push_back(p);
+  }
+  return t;
+}
+
+// What a texel means: each mantissa times 2^(exponent - 136), black for exponent 0.
+float expected(const std::array<unsigned char, 4>& t, int c) {
+  return t[3] == 0 ? 0.0f : static_cast<float>(std::ldexp(double(t[c]), t[3] - 136));
+}
+
+void expectTexels(const std::string& path, const Rgbe& texels, int width) {
+  const auto map = rm::assets::loadEnvironmentMap(path);
+  ASSERT_EQ(map->width, width);
+  ASSERT_EQ(map->height, width / 2);
+  for (size_t i = 0; i < texels.size(); ++i)
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(map->rgb()[3 * i + c], expected(texels[i], c)) << i;
+}
+
+// The error loading `path` gives ("<no error>" if none). The load runs on its own thread: one
+// that does not finish within 10 s fails the test and ends the program rather than hang.
+std::string hdrError(const std::string& path) {
+  std::packaged_task<std::string()> task([path] {
+    try {
+      rm::assets::loadEnvironmentMap(path);
+    } catch (const rm::assets::EnvironmentMapError& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  });
+  std::future<std::string> result = task.get_future();
+  std::thread(std::move(task)).detach();
+  if (result.wait_for(std::chrono::seconds(10)) != std::future_status::ready) {
+    ADD_FAILURE() << "loading " << path << " did not finish in 10 s";
+    std::_Exit(1);
+  }
+  return result.get();
+}
+
+#define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << (text)
+
+TEST(EnvironmentMap, RadianceFlatAndRunLengthFilesDecodeExactly) {
+  const fs::path d = tempDir();
+  const Rgbe texels = testTexels(16);
+  writeBytes((d / "flat.hdr").string(), kHdrHeader + "-Y 8 +X 16\n" + flatTexels(texels));
+  writeBytes((d / "rle.hdr").string(), kHdrHeader + "-Y 8 +X 16\n" + rleTexels(texels, 16));
+  // No FORMAT line: Radiance's own default, 32-bit RGBE.
+  writeBytes((d / "plain.hdr").string(), "#?RGBE\n\n-Y 2 +X 4\n" + flatTexels(testTexels(4)));
+  expectTexels((d / "flat.hdr").string(), texels, 16);
+  expectTexels((d / "rle.hdr").string(), texels, 16);
+  expectTexels((d / "plain.hdr").string(), testTexels(4), 4);
+  fs::remove_all(d);
+}
+
+TEST(EnvironmentMap, TruncatedRadianceFilesFailFast) {
+  const fs::path d = tempDir();
+  const Rgbe texels = testTexels(64);
+  const std::string head = kHdrHeader + "-Y 32 +X 64\n";
+  const std::string rle = rleTexels(texels, 64), flat = flatTexels(texels);
+  for (size_t keep : {rle.size() - 1, rle.size() / 2, rle.size() / 2 + 3, size_t(5), size_t(0)}) {
+    const std::string path = (d / ("rle" + std::to_string(keep) + ".hdr")).string();
+    writeBytes(path, head + rle.substr(0, keep));
+    EXPECT_HAS(hdrError(path), "': cut short");
+  }
+  writeBytes((d / "rle-end.hdr").string(), head + rle.substr(0, rle.size() - 1));
+  EXPECT_HAS(hdrError((d / "rle-end.hdr").string()), "cut short at scanline 32 of 32");
+  writeBytes((d / "flat.hdr").string(), head + flat.substr(0, flat.size() - 4 * 64 - 1));
+  EXPECT_HAS(hdrError((d / "flat.hdr").string()), "cut short at scanline 31 of 32");
+  // A literal of zero bytes never advances (a reader that accepts it loops at the end of file).
+  std::string zero = head + rle;
+  zero[head.size() + 4] = 0;
+  writeBytes((d / "zero.hdr").string(), zero);
+  EXPECT_HAS(hdrError((d / "zero.hdr").string()), "scanline 1 of 32: a run of no texels");
+  // 91 bytes that claim to be 8192 x 4096, flat or run-length encoded: refused from the file's
+  // size before anything is allocated or decoded.
+  const std::string big = kHdrHeader + "-Y 4096 +X 8192\n";
+  const std::string flatTiny = big + std::string(91 - big.size(), '\x80');
+  const std::string rleTiny = big + "\x02\x02\x20" + std::string(91 - big.size() - 3, '\x00');
+  writeBytes((d / "tiny.hdr").string(), flatTiny);
+  writeBytes((d / "tiny-rle.hdr").string(), rleTiny);
+  ASSERT_EQ(fs::file_size(d / "tiny.hdr"), 91u);
+  ASSERT_EQ(fs::file_size(d / "tiny-rle.hdr"), 91u);
+  const std::string texelBytes = std::to_string(91 - big.size()) + " bytes of texels";
+  EXPECT_HAS(hdrError((d / "tiny.hdr").string()), "cut short at scanline 1 of 4096 (" + texelBytes);
+  EXPECT_HAS(hdrError((d / "tiny-rle.hdr").string()), "cut short: " + texelBytes);
+  // Far more bytes than the size declared.
+  writeBytes((d / "long.hdr").string(), head + flat + std::string(1 << 20, '\x80'));
+  EXPECT_HAS(hdrError((d / "long.hdr").string()), "far more than a 64 x 32 image can use");
+  fs::remove_all(d);
+}
+
+TEST(EnvironmentMap, MalformedRadianceHeadersAreRefused) {
+  const fs::path d = tempDir();
+  const std::string texels = flatTexels(testTexels(4));
+  auto error = [&](const std::string& bytes) {
+    writeBytes((d / "bad.hdr").string(), bytes);
+    return hdrError((d / "bad.hdr").string());
+  };
+  EXPECT_HAS(error("#?PNG\n\n-Y 2 +X 4\n" + texels), "not a Radiance HDR image");
+  EXPECT_HAS(error("#?RADIANCE\n" + std::string(70000, 'x')), "the Radiance header has no end");
+  EXPECT_HAS(error("#?RADIANCE\n\n\x01\x02garbage\n" + texels), "the resolution line '??garbage'");
+  EXPECT_HAS(error("#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 2 +X 4\n" + texels),
+             "pixel format '32-bit_rle_xyze' is not supported");
+  EXPECT_HAS(error("#?RADIANCE\n\n+Y 2 +X 4\n" + texels), "is not '-Y height +X width'");
+  EXPECT_HAS(error("#?RADIANCE\n\n-Y 2 +X 4 5\n" + texels), "is not '-Y height +X width'");
+  EXPECT_HAS(error("#?RADIANCE\n\n-Y 2 +X -4\n" + texels), "is not '-Y height +X width'");
+  for (const char* size :
+       {"-Y 0 +X 0", "-Y 4096 +X 0", "-Y 99999999999 +X 4", "-Y 8192 +X 16384", "-Y 4 +X 4"})
+    EXPECT_HAS(error(std::string("#?RADIANCE\n\n") + size + "\n" + texels),
+               "declares a size no map can have");
+  // Old-style run-length markers (a texel of 1, 1, 1) would be misread as a colour: refused.
+  std::string old = "#?RADIANCE\n\n-Y 2 +X 4\n" + texels;
+  old.replace(old.size() - 8, 3, "\x01\x01\x01");
+  EXPECT_HAS(error(old), "scanline 2 of 2: old-style run-length encoding");
   fs::remove_all(d);
 }
 
@@ -309,6 +478,10 @@ TEST(EnvironmentMap, BadMapsAreReportedWhereTheSceneNamesThem) {
   EXPECT_NE(error("environment: {map: " + (d / "square.exr").string() + "}\n" + base)
                 .find("twice as wide as high"),
             std::string::npos);
+  writeBytes((d / "cut.hdr").string(), kHdrHeader + "-Y 2 +X 4\n" + std::string(20, '\x80'));
+  EXPECT_HAS(error("environment: {map: " + (d / "cut.hdr").string() + "}\n" + base),
+             "s.yaml:1:20: error: environment.map: environment map '" + (d / "cut.hdr").string() +
+                 "': cut short at scanline 2 of 2");
   EXPECT_NE(error("environment: {map: {intensity: 2}}\n" + base).find("expected a 'file'"),
             std::string::npos);
   fs::remove_all(d);

@@ -2,7 +2,6 @@
 
 #include <ImfArray.h>
 #include <ImfRgbaFile.h>
-#include <stb_image.h>
 
 #include <algorithm>
 #include <cctype>
@@ -11,6 +10,7 @@
 #include <map>
 #include <mutex>
 
+#include "assets/radiance_hdr.h"
 #include "render/environment.h"
 
 namespace rm::assets {
@@ -46,24 +46,6 @@ std::vector<float> readExrRgb(const std::string& path, int& w, int& h) {
   } catch (const std::exception& e) {
     throw EnvironmentMapError("environment map '" + path + "': " + e.what());
   }
-}
-
-std::vector<float> readHdrRgb(const std::string& path, int& w, int& h) {
-  int channels = 0;
-  // The size first: a map too large is refused before it is decoded.
-  if (stbi_info(path.c_str(), &w, &h, &channels) &&
-      (w > kMaxEnvironmentWidth || h > kMaxEnvironmentWidth))
-    throw EnvironmentMapError("environment map '" + path + "': " + std::to_string(w) + " x " +
-                              std::to_string(h) + " is larger than " +
-                              std::to_string(kMaxEnvironmentWidth) + " wide");
-  float* data = stbi_loadf(path.c_str(), &w, &h, &channels, 3);
-  if (!data)
-    throw EnvironmentMapError("environment map '" + path +
-                              "': not a Radiance HDR image it can read (" + stbi_failure_reason() +
-                              ")");
-  std::vector<float> rgb(data, data + static_cast<size_t>(w) * h * 3);
-  stbi_image_free(data);
-  return rgb;
 }
 
 }  // namespace
@@ -111,7 +93,7 @@ std::shared_ptr<const EnvironmentMap> loadEnvironmentMap(const std::string& path
   if (ext == ".exr") {
     rgb = readExrRgb(path, w, h);
   } else if (ext == ".hdr") {
-    rgb = readHdrRgb(path, w, h);
+    rgb = readRadianceHdr(path, w, h);
   } else {
     throw EnvironmentMapError("environment map '" + path + "': unknown image type '" + ext +
                               "' (expected .exr or .hdr)");
