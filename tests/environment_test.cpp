@@ -467,6 +467,13 @@ TEST(EnvironmentMap, BadMapsAreReportedWhereTheSceneNamesThem) {
   EXPECT_NE(
       error("environment: {map: " + (d / "none.exr").string() + "}\n" + base).find("no such file"),
       std::string::npos);
+  // A name that is there but is no file says what it is (it once said "no such file").
+  fs::create_directories(d / "maps.exr");
+  EXPECT_NE(error("environment: {map: " + (d / "maps.exr").string() + "}\n" + base)
+                .find("it is a directory"),
+            std::string::npos);
+  EXPECT_NE(error("environment: {map: /dev/zero}\n" + base).find("it is a device, not a file"),
+            std::string::npos);
   std::ofstream((d / "sky.png").string()) << "not a map";
   EXPECT_NE(error("environment: {map: " + (d / "sky.png").string() + "}\n" + base)
                 .find("unknown image type '.png' (expected .exr or .hdr)"),

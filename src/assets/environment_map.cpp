@@ -80,8 +80,15 @@ std::shared_ptr<const EnvironmentMap> loadEnvironmentMap(const std::string& path
   static std::mutex mutex;
   static std::map<std::string, std::shared_ptr<const EnvironmentMap>> cache;
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw EnvironmentMapError("environment map '" + path + "': no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    const auto st = std::filesystem::status(path, ec);
+    const char* what = !std::filesystem::exists(st)             ? "no such file"
+                       : std::filesystem::is_directory(st)      ? "it is a directory"
+                       : std::filesystem::is_fifo(st)           ? "it is a named pipe, not a file"
+                       : std::filesystem::is_character_file(st) ? "it is a device, not a file"
+                                                                : "it is not a regular file";
+    throw EnvironmentMapError("environment map '" + path + "': " + what);
+  }
   const std::string key =
       std::filesystem::weakly_canonical(path, ec).string() + "|" +
       std::to_string(std::filesystem::last_write_time(path, ec).time_since_epoch().count());
