@@ -452,6 +452,11 @@ frames_errors)
     env PATH=/nonexistent "$R" render "$O" --frames 0-3 -o f%d.png --video v.mp4
   RAYMARCH_FFMPEG=/nonexistent expect 3 "RAYMARCH_FFMPEG is '/nonexistent', which is not an executable file" \
     "$R" render "$O" --frames 0-3 -o f%d.png --video v.mp4
+  # An ffmpeg that stops reading (or writes nothing) and exits 0 is a failure, not a video.
+  printf '#!/bin/sh\nhead -c 10 >/dev/null\nexit 0\n' >quitter && chmod +x quitter
+  RAYMARCH_FFMPEG=$PWD/quitter expect 3 "ffmpeg (stopped reading after [0-9]+ of 4 frames|exited with status 0 but wrote nothing)" \
+    "$R" render "$O" --frames 0-3 --width 16 --spp 1 -q -o q%d.png --video q.mp4
+  [ ! -e q.mp4 ] || fail "a video was left by an ffmpeg that stopped early"
   expect 3 "cannot write 'f2.png' \(--contact-sheet\): it is frame 2's file" \
     "$R" render "$O" --frames 0-3 -o f%d.png --contact-sheet f2.png
   # One frame to a plain name is rendered every time (nothing to resume), also over an old file.

@@ -168,6 +168,7 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
           return status;
         };
         bool interrupted = false, pipeClosed = false;
+        size_t sent = 0;  // frames ffmpeg took whole
         std::string unreadable;
         std::vector<char> buf(1 << 16);
         for (const std::string& f : frames) {
@@ -196,6 +197,7 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
           }
           ::close(src);
           if (pipeClosed) break;
+          ++sent;
         }
         closeAll();  // ffmpeg sees the end of its input
         if (interrupted || !unreadable.empty()) ::kill(pid, SIGTERM);
@@ -215,6 +217,15 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
           throw FileError("ffmpeg failed" +
                           (message.empty() ? std::string() : ": " + message.substr(0, 800)));
         }
+        // An ffmpeg that stops reading and still says it succeeded made a video without every
+        // frame: that is a failure too (and so is one that wrote nothing).
+        if (sent < frames.size())
+          throw FileError("ffmpeg stopped reading after " + std::to_string(sent) + " of " +
+                          std::to_string(frames.size()) +
+                          " frames (and exited with status 0): the video would miss frames");
+        struct stat st {};
+        if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size == 0)
+          throw FileError("ffmpeg exited with status 0 but wrote nothing");
       },
       cancel);
 }
