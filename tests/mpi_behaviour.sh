@@ -148,6 +148,9 @@ resume)
     [ -n "$pid" ] || fail "rank $victim not found (did the render finish first?)"
     kill -9 "$pid"
     wait $job
+    rc=$?
+    # What a user sees (docs/cluster.md): mpirun ends the job with its own status, 128 + 9.
+    [ "$rc" = 137 ] || fail "rank $victim killed: mpirun's exit status $rc, documented as 137"
     [ ! -e r.png ] || fail "rank $victim killed: an image was written"
     [ -f r.png.ckpt ] || fail "rank $victim killed: no checkpoint"
     out=$("${MPIRUN[@]}" -np 2 "$R" render "$S" "${ARGS[@]}" -o r.png --resume --stats-json r.json 2>&1) ||
