@@ -42,6 +42,22 @@ expect_text() {
 json() {  # json FILE KEY: a number from a stats JSON file
   python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2"
 }
+same_pixels() {  # same_pixels A.png B.png: the same image header and pixel data (text chunks aside)
+  python3 - "$1" "$2" <<'PY'
+import struct, sys, zlib
+def image(path):
+    data = open(path, "rb").read()
+    chunks, at = [], 8
+    while at < len(data):
+        n, kind = struct.unpack(">I4s", data[at:at + 8])
+        if kind in (b"IHDR", b"IDAT"):
+            chunks.append((kind, data[at + 8:at + 8 + n]))
+        at += 12 + n
+    head = b"".join(c for k, c in chunks if k == b"IHDR")
+    return head, zlib.decompress(b"".join(c for k, c in chunks if k == b"IDAT"))
+sys.exit(0 if image(sys.argv[1]) == image(sys.argv[2]) else 1)
+PY
+}
 no_temporaries() {
   if ls -a "$1" | grep -E '\.tmp$|^\.raymarch-' >/dev/null; then
     fail "temporary files left in $1: $(ls -a "$1")"
@@ -323,9 +339,9 @@ animation_frame_is_a_still)
   expect 0 "" "$R" render "$A" --frames 5 -o frame.png --threads 1 -q
   expect 0 "" "$R" render "$A" -o still.png --threads 1 -q --set camera.fov=45 \
     --set object.mandelbulb.iterations=6 --set 'lights[0].intensity=1.5' --set 'camera.position=[0, -4, 1]'
-  cmp -s frame.png still.png || fail "frame 5 differs from the still with the same values"
+  same_pixels frame.png still.png || fail "frame 5 differs from the still with the same values"
   expect 0 "" "$R" render "$A" -o still0.png --threads 1 -q
-  cmp -s frame.png still0.png && fail "frame 5 is the scene as written: the tracks did nothing"
+  same_pixels frame.png still0.png && fail "frame 5 is the scene as written: the tracks did nothing"
   # The same for an orbit and a spline (frame 37 of the example), any backend, EXR too.
   O=$SRC/examples/mandelbulb_orbit.yaml
   expect 0 "" "$R" render "$O" --frames 37 -o orbit.exr --width 32 --spp 1 -q

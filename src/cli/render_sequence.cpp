@@ -219,7 +219,13 @@ void Sequence::checkOutputsAndFrames(const std::vector<OutputFile>& outputs) {
     if (sheetOnly || io::imageFormatOf(pattern) != io::ImageFormat::Png)
       throw UsageError("--video is encoded from PNG frames; give -o a .png pattern");
   }
-  // Every frame's values are checked before the first renders.
+  // Every frame's values are checked before the first renders (about half a millisecond a
+  // frame: a long sequence says so rather than print nothing for minutes).
+  if (!a.quiet && frames.size() >= 10000)
+    std::fprintf(stderr,
+                 "raymarch: checking the animation's values at each of %zu frames before the "
+                 "first renders (about %.0f s)\n",
+                 frames.size(), 0.0005 * static_cast<double>(frames.size()));
   animator->check(frames);
 }
 
