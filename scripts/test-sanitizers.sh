@@ -11,3 +11,8 @@ ctest --preset debug -j2
 # A short fuzz run of mutated example scenes under the same build (fixed seed: the same 500 files
 # each time; bench/fuzz-scenes.py --count 6000 --seed N for a longer one).
 python3 bench/fuzz-scenes.py --raymarch build-debug/raymarch --count 500 --seed 1
+# The same for the inputs beside the scene file (--set values and key paths, animation sections
+# and --frames specs, environment-map files, the Python API's arguments); bench/fuzz-inputs.py
+# --count 20000 for the long run (docs/fuzzing.md).
+python3 bench/fuzz-inputs.py --raymarch build-debug/raymarch --python build/venv/bin/python \
+  --count 300 --seed 1

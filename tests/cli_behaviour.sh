@@ -256,6 +256,46 @@ full_disk)
   grep -q "No space left on device" <<<"$out" || fail "the message does not say why: $out"
   expect 0 "" "$R" render "$SCENE" "${TINY[@]}" -o ok.png --allow-non-finite
   ;;
+disk_full_each_output)
+  # Every output in turn on a full disk (a device node like /dev/full, made here so that nothing
+  # of the machine's is at stake): a clear error, exit status 3, no temporary, and the device is
+  # still a device.
+  if ! mknod full c 1 7 2>/dev/null; then
+    echo "skipped: making a device node needs root"
+    exit 0
+  fi
+  for name in full.png full.exr full.json full.csv; do ln -s full "$name"; done
+  O=$SRC/examples/mandelbulb_orbit.yaml
+  for args in "-o full.png" "-o full.exr" "-o ok.png --stats-json full.json" \
+    "-o ok.png --tile-times full.csv" "--frames 0-1 -o f%d.png --stats-json full.json" \
+    "--frames 0-3 -o g%d.png --contact-sheet full.png"; do
+    scene=$SCENE
+    case $args in --frames*) scene=$O ;; esac
+    # shellcheck disable=SC2086  # the options are a word list
+    out=$("$R" render "$scene" "${TINY[@]}" $args 2>&1)
+    rc=$?
+    [ $rc = 3 ] || fail "$args on a full disk: exit status $rc ($out)"
+    grep -Eq "No space left on device|needs a regular file" <<<"$out" || fail "$args: the message does not say why: $out"
+    [ -c full ] || fail "$args: the device was replaced"
+    no_temporaries .
+  done
+  ;;
+same_output_twice)
+  # Two renders writing the same file at once: each ends well, and the file is one whole image,
+  # the one or the other, never a mix; no temporary is left.
+  "$R" render "$SCENE" --width 200 --height 200 --spp 2 --threads 1 -q -o a.png --seed 1
+  "$R" render "$SCENE" --width 200 --height 200 --spp 2 --threads 1 -q -o b.png --seed 2
+  for round in 1 2 3; do
+    "$R" render "$SCENE" --width 200 --height 200 --spp 2 --threads 1 -q -o same.png --seed 1 &
+    p1=$!
+    "$R" render "$SCENE" --width 200 --height 200 --spp 2 --threads 1 -q -o same.png --seed 2 &
+    p2=$!
+    wait $p1 || fail "round $round: the first render failed"
+    wait $p2 || fail "round $round: the second render failed"
+    cmp -s same.png a.png || cmp -s same.png b.png || fail "round $round: the file is neither image"
+    no_temporaries .
+  done
+  ;;
 memory)
   expect 5 "a 8192 x 8192 image needs about 4\.[0-9] GiB of memory .* but 1\.0 GiB is the --max-memory limit" \
     "$R" render "$SCENE" -q --width 8192 --height 8192 -o big.png --max-memory 1G
