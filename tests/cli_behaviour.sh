@@ -545,6 +545,27 @@ assert (w,h)==(4*48+5*4,4*48+5*4),(w,h)" || fail "contact sheet size"
   expect 0 "a contact sheet of 3 frames" "$R" render "$O" --frames 0-5 --width 16 --spp 1 -o g_%02d.png \
     --contact-sheet sheet2.png --contact-every 2
   [ "$(ls | grep -c '^f')" = 0 ] || fail "a contact sheet wrote frames"
+  # SIGINT while the video is encoded (an ffmpeg that takes its time): the run stops at once with
+  # status 130, leaves no video and keeps the frames.
+  printf '#!/bin/sh\ncat >/dev/null\nsleep 20\n' >slow_ffmpeg && chmod +x slow_ffmpeg
+  RAYMARCH_FFMPEG=$PWD/slow_ffmpeg "$R" render "$O" --frames 0-2 --width 16 --spp 1 -q -o s_%d.png \
+    --video slow.mp4 &
+  pid=$!
+  for _ in $(seq 1 200); do
+    pgrep -f slow_ffmpeg >/dev/null && break
+    sleep 0.05
+  done
+  sleep 0.3
+  start=$(date +%s)
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  [ $rc = 130 ] || fail "SIGINT while encoding: exit status $rc"
+  [ $(($(date +%s) - start)) -le 5 ] || fail "SIGINT while encoding: the run waited for ffmpeg"
+  [ ! -e slow.mp4 ] || fail "SIGINT while encoding left a video"
+  [ "$(ls s_*.png | wc -l)" = 3 ] || fail "SIGINT while encoding: the frames are not all there"
+  pkill -f slow_ffmpeg 2>/dev/null
+  no_temporaries .
   if ! command -v ffmpeg >/dev/null; then
     echo "ffmpeg is not installed: the video checks are skipped"
   else

@@ -160,9 +160,17 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
         }, old{};
         ignore.sa_handler = SIG_IGN;
         ::sigaction(SIGPIPE, &ignore, &old);
+        // Waits for ffmpeg; a cancel (Ctrl-C) while it encodes stops it (SIGTERM, then SIGKILL
+        // after 2 s) rather than waiting for it to finish.
         auto reap = [&] {
-          int status = 0;
-          while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+          int status = 0, waited = 0;
+          bool stopped = false;
+          for (;;) {
+            const pid_t r = ::waitpid(pid, &status, WNOHANG);
+            if (r == pid || (r < 0 && errno != EINTR)) break;
+            if (cancel && cancel->load() && !stopped) ::kill(pid, SIGTERM), stopped = true;
+            if (stopped && ++waited == 40) ::kill(pid, SIGKILL);
+            ::usleep(50000);
           }
           ::sigaction(SIGPIPE, &old, nullptr);
           return status;
