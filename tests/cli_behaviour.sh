@@ -280,6 +280,29 @@ disk_full_each_output)
     no_temporaries .
   done
   ;;
+signals_while_reading)
+  # A signal while the scene is still being read (from a pipe that has not ended): the run stops
+  # at once with 128 + the signal, and writes nothing. (Not SIGINT here: a background job of a
+  # script starts with SIGINT ignored, and the handler comes once the scene is read; in a
+  # terminal Ctrl-C ends the run as SIGTERM does.)
+  for sig in TERM KILL; do
+    mkfifo in.fifo
+    (echo "object: {sphere: {}}"; sleep 8) >in.fifo &
+    feeder=$!
+    "$R" render - -o sig.png "${TINY[@]}" <in.fifo &
+    pid=$!
+    sleep 0.5
+    kill -$sig $pid
+    wait $pid
+    rc=$?
+    want=$(case $sig in INT) echo 130 ;; TERM) echo 143 ;; KILL) echo 137 ;; esac)
+    [ "$rc" = "$want" ] || fail "SIG$sig while reading the scene: exit status $rc, expected $want"
+    kill $feeder 2>/dev/null
+    wait $feeder 2>/dev/null
+    rm -f in.fifo
+    [ -z "$(ls -A)" ] || fail "SIG$sig while reading the scene left files: $(ls -A)"
+  done
+  ;;
 same_output_twice)
   # Two renders writing the same file at once: each ends well, and the file is one whole image,
   # the one or the other, never a mix; no temporary is left.
