@@ -303,6 +303,31 @@ signals_while_reading)
     [ -z "$(ls -A)" ] || fail "SIG$sig while reading the scene left files: $(ls -A)"
   done
   ;;
+shared_directory_two_hosts)
+  # One directory written by two "hosts" at once (another host name and PID namespace, as a
+  # container or another machine of a farm is): a render here, which cleans stale temporaries,
+  # never removes the other's, whose process this host cannot see. Both finish.
+  if ! unshare --pid --fork --uts --mount-proc true 2>/dev/null; then
+    echo "skipped: making PID and host namespaces needs root"
+    exit 0
+  fi
+  mkdir D
+  RAYMARCH_NO_TMPFILE=1 unshare --pid --fork --uts --mount-proc sh -c \
+    'hostname other-host; exec "$0" render "$1" -q --width 700 --height 700 --spp 4 --threads 1 -o D/theirs.exr' \
+    "$R" "$SCENE" &
+  theirs=$!
+  for _ in $(seq 1 400); do
+    ls -a D | grep -q '^\.raymarch-other-host-' && break
+    sleep 0.05
+  done
+  ls -a D | grep -q '^\.raymarch-other-host-' || fail "the other host's temporary never appeared: $(ls -a D)"
+  RAYMARCH_NO_TMPFILE=1 expect 0 "" "$R" render "$SCENE" "${TINY[@]}" -o D/ours.png
+  ls -a D | grep -q '^\.raymarch-other-host-' || [ -s D/theirs.exr ] ||
+    fail "our render removed the other host's temporary"
+  wait $theirs || fail "the other host's render failed"
+  [ -s D/theirs.exr ] && [ -s D/ours.png ] || fail "an output is missing: $(ls -a D)"
+  no_temporaries D
+  ;;
 same_output_twice)
   # Two renders writing the same file at once: each ends well, and the file is one whole image,
   # the one or the other, never a mix; no temporary is left.
