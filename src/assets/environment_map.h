@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "assets/texture_store.h"
+#include "core/input_limits.h"
 
 namespace rm::assets {
 
@@ -37,6 +38,6 @@ std::shared_ptr<const EnvironmentMap> makeEnvironmentMap(int width, int height,
                                                          std::vector<float> rgb);
 
 // The largest map accepted (a 2:1 image; the texel lookup indexes rows and columns in floats).
-inline constexpr int kMaxEnvironmentWidth = 8192;
+inline constexpr int kMaxEnvironmentWidth = limits::kMaxMapWidth;
 
 }  // namespace rm::assets

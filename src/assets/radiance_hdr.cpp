@@ -6,14 +6,15 @@
 #include <fstream>
 
 #include "assets/environment_map.h"
+#include "core/input_limits.h"
 
 namespace rm::assets {
 namespace {
 
 // A header longer than this is not a Radiance header (real ones are a few hundred bytes).
-constexpr std::uint64_t kMaxHeaderBytes = 64 * 1024;
+constexpr std::uint64_t kMaxHeaderBytes = limits::kMaxHdrHeaderBytes;
 // Bytes a file may carry after its last scanline before it is refused as not what it says.
-constexpr std::uint64_t kMaxTrailingBytes = 64 * 1024;
+constexpr std::uint64_t kMaxTrailingBytes = limits::kMaxHdrTrailingBytes;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
   throw EnvironmentMapError("environment map '" + path + "': " + what);

@@ -2,7 +2,7 @@
 // the scene text Python passes, and any later input (the explorer's requests, imported files). A
 // YAML document is walked as the reader will walk it, aliases expanded, so a small text that
 // describes a huge tree ("billion laughs") or a cycle (`&a [*a]`) is refused at once, at its
-// position, instead of growing without bound. docs/scene-format.md, "Limits", lists them.
+// position, instead of growing without bound. The limits are core/input_limits.h's.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -11,12 +11,9 @@
 #include <functional>
 #include <string>
 
-namespace rm::limits {
+#include "core/input_limits.h"
 
-constexpr size_t kMaxTextBytes = 16u << 20;   // one scene file or value, in bytes
-constexpr int kMaxYamlDepth = 256;            // lists and maps nested in one another
-constexpr long kMaxYamlNodes = 1000000;       // values, every use of an alias counted
-constexpr size_t kMaxScalarBytes = 1u << 20;  // one value (a number, a word, a path)
+namespace rm::limits {
 
 // Where a limit was passed: the node (for its position) and what was passed.
 using Refusal = std::function<void(const YAML::Mark& at, const std::string& what)>;
