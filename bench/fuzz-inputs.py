@@ -155,7 +155,7 @@ def case_set(args, rng, work):
             if rng.random() < 0.3:
                 value = fuzz_scenes.mutate(value, rng)
         must_fail |= bad
-        sets += ["--set", f"{key}={value}"]
+        sets += ["--set", f"{key}={value}".replace("\0", "")]  # a command line has no NUL
     os.mkdir(os.path.join(work, "out"))
     cmd = [args.raymarch, "render", scene, "--width", "16", "--height", "12", "--spp", "1",
            "--threads", "1", "-q", "-o", "out/x.png"] + sets
@@ -249,7 +249,10 @@ def one(args, kind, index):
     rng = random.Random(args.seed * 1000003 + index)
     work = tempfile.mkdtemp(prefix=f"fuzz{index}-", dir=args.tmp)
     try:
-        rc, out, seconds, problems, what = KINDS[kind](args, rng, work)
+        try:
+            rc, out, seconds, problems, what = KINDS[kind](args, rng, work)
+        except Exception as e:  # the fuzzer's own fault: reported, the run goes on
+            rc, out, seconds, problems, what = "fuzzer", repr(e), 0.0, [f"fuzzer error: {e!r}"], ""
         leftovers = [f for f in os.listdir(work) if f.startswith(".raymarch-") or
                      f.endswith(".tmp")]
         if leftovers:

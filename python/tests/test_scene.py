@@ -145,7 +145,7 @@ def test_scene_text_is_held_to_the_limits_of_a_scene_file():
         rm.Scene.from_yaml("object: &a {union: [{sphere: {}}, *a]}\n")
     with pytest.raises(rm.SceneError, match="one YAML document") as e:
         rm.Scene.from_yaml("object: {sphere: {}}\n---\nobject: {box: {}}\n")
-    assert e.value.line == 3
+    assert e.value.line == 2  # the "---" that starts it
     bomb = "a: &a [x, x, x, x, x, x, x, x, x, x]\n"
     for i, name in enumerate("bcdefg"):
         prev = "abcdefg"[i]

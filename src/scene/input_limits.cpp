@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/depthguard.h>
 
+#include <optional>
+#include <string_view>
 #include <vector>
 
 namespace rm::limits {
@@ -11,6 +13,38 @@ std::string count(long n) {
   std::string s = std::to_string(n);
   for (int i = static_cast<int>(s.size()) - 3; i > 0; i -= 3) s.insert(static_cast<size_t>(i), ",");
   return s;
+}
+
+// Where a second YAML document starts in `text`, if one does: a document marker at the start of a
+// line ("---", or "..." and then more) after content. (Markers at the start of a line cannot be
+// inside a value: YAML ends a block scalar there and forbids them in quoted ones.)
+std::optional<YAML::Mark> secondDocument(const std::string& text) {
+  bool content = false, ended = false;
+  size_t at = 0;
+  for (int line = 0; at <= text.size(); ++line) {
+    size_t end = text.find('\n', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view l(text.data() + at, end - at);
+    auto marker = [&](const char* m) {
+      return l.substr(0, 3) == m && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+    };
+    const size_t first = l.find_first_not_of(" \t\r");
+    const bool blank = first == std::string_view::npos || l[first] == '#';
+    YAML::Mark here;
+    here.pos = static_cast<int>(at), here.line = line, here.column = 0;
+    if (marker("---")) {
+      if (content || ended) return here;
+      content = l.find_first_not_of(" \t\r", 3) != std::string_view::npos &&
+                l[l.find_first_not_of(" \t\r", 3)] != '#';
+    } else if (marker("...")) {
+      ended = content || ended;
+    } else if (!blank && l[0] != '%') {
+      if (ended) return here;
+      content = true;
+    }
+    at = end + 1;
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -60,20 +94,21 @@ YAML::Node loadYamlDocument(const std::string& text, const std::string& what,
     refuse(YAML::Mark::null_mark(), what + " has " + count(static_cast<long>(text.size())) +
                                         " bytes; at most " +
                                         count(static_cast<long>(kMaxTextBytes)) + " are read");
-  std::vector<YAML::Node> docs;
+  // One document: yaml-cpp's LoadAll can loop for ever on some broken texts (a stray ',' at the
+  // top), so the first document is loaded on its own and a second is found by its marker.
+  if (const std::optional<YAML::Mark> second = secondDocument(text))
+    refuse(*second, what + " holds one YAML document, but a second one starts here");
+  YAML::Node doc;
   try {
-    docs = YAML::LoadAll(text);
+    doc = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
     refuse(e.mark,
            what + " nests lists and maps more than " + std::to_string(e.depth()) + " levels deep");
   } catch (const YAML::ParserException& e) {
     refuse(e.mark, "invalid YAML in " + what + ": " + e.msg);
   }
-  if (docs.size() > 1)
-    refuse(docs[1].Mark(), what + " holds one YAML document, but a second one starts here");
-  if (docs.empty()) return YAML::Node();
-  checkYamlTree(docs[0], what, refuse);
-  return docs[0];
+  checkYamlTree(doc, what, refuse);
+  return doc;
 }
 
 }  // namespace rm::limits

@@ -1,4 +1,4 @@
-# expect 4:1 the file holds one YAML document, but a second one starts here
+# expect 3:1 the file holds one YAML document, but a second one starts here
 object: {sphere: {}}
 ---
 object: {box: {}}
