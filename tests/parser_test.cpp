@@ -863,7 +863,7 @@ TEST(InputLimits, SetValuesAreHeldToTheFilesLimits) {
   expectRefused("camera.fov", std::string(2u << 20, '1'), "one value holds at most 1,048,576");
   // Texts on which yaml-cpp's LoadAll loops for ever (a stray ',' or ']' at the top): refused.
   expectRefused("camera.fov", ",nan", "camera.fov: expected a number");
-  expectRefused("lights[0].color", "[0], 1, 2]", "expected a list of 3 numbers");
+  expectRefused("camera.position", "[0], 1, 2]", "expected a list of 3 numbers");
   expectRefused("camera.fov", "30\n...\nx: 1", "holds one YAML document");
   // A file is held to the same limits, at the position.
   const rm::SceneError e = parseError("camera: {fov: 30}\n---\nobject: {box: {}}\n");
