@@ -15,4 +15,4 @@ python3 bench/fuzz-scenes.py --raymarch build-debug/raymarch --count 500 --seed 
 # and --frames specs, environment-map files, the Python API's arguments); bench/fuzz-inputs.py
 # --count 20000 for the long run (docs/fuzzing.md).
 python3 bench/fuzz-inputs.py --raymarch build-debug/raymarch --python build/venv/bin/python \
-  --count 300 --seed 1
+  --count 300 --seed 1 --timeout 60  # (-O0 with sanitizers: an alias bomb's refusal takes seconds)

@@ -311,10 +311,17 @@ shared_directory_two_hosts)
     echo "skipped: making PID and host namespaces needs root"
     exit 0
   fi
+  if [ -n "${RM_SLOW_BUILD:-}" ]; then
+    # The other's temporary lives while its image is written: in the sanitizer build a render
+    # long enough to catch that takes minutes (the release build runs this case).
+    echo "skipped in the slow build"
+    exit 0
+  fi
   mkdir D
+  SIZE=700  # a few seconds of rendering, and a write long enough to be seen
   RAYMARCH_NO_TMPFILE=1 unshare --pid --fork --uts --mount-proc sh -c \
-    'hostname other-host; exec "$0" render "$1" -q --width 700 --height 700 --spp 4 --threads 1 -o D/theirs.exr' \
-    "$R" "$SCENE" &
+    'hostname other-host; exec "$0" render "$1" -q --width "$2" --height "$2" --spp 4 --threads 1 -o D/theirs.exr' \
+    "$R" "$SCENE" "$SIZE" &
   theirs=$!
   for _ in $(seq 1 400); do
     ls -a D | grep -q '^\.raymarch-other-host-' && break
@@ -331,12 +338,14 @@ shared_directory_two_hosts)
 same_output_twice)
   # Two renders writing the same file at once: each ends well, and the file is one whole image,
   # the one or the other, never a mix; no temporary is left.
-  "$R" render "$SCENE" --width 200 --height 200 --spp 2 --threads 1 -q -o a.png --seed 1
-  "$R" render "$SCENE" --width 200 --height 200 --spp 2 --threads 1 -q -o b.png --seed 2
+  S=(--width 200 --height 200 --spp 2 --threads 1 -q)
+  [ -z "${RM_SLOW_BUILD:-}" ] || S=(--width 48 --height 48 --spp 1 --threads 1 -q)
+  "$R" render "$SCENE" "${S[@]}" -o a.png --seed 1
+  "$R" render "$SCENE" "${S[@]}" -o b.png --seed 2
   for round in 1 2 3; do
-    "$R" render "$SCENE" --width 200 --height 200 --spp 2 --threads 1 -q -o same.png --seed 1 &
+    "$R" render "$SCENE" "${S[@]}" -o same.png --seed 1 &
     p1=$!
-    "$R" render "$SCENE" --width 200 --height 200 --spp 2 --threads 1 -q -o same.png --seed 2 &
+    "$R" render "$SCENE" "${S[@]}" -o same.png --seed 2 &
     p2=$!
     wait $p1 || fail "round $round: the first render failed"
     wait $p2 || fail "round $round: the second render failed"
