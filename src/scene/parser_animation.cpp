@@ -184,13 +184,8 @@ std::vector<double> SceneParser::keyValue(const YAML::Node& v, const std::string
       anim::Quat q;
       r_.plain(v, what);
       if (v.IsMap()) {
-        MapReader m(r_, v, what);
-        auto axis = m.get("axis");
-        auto angle = m.get("angle");
-        m.finish();
-        if (!axis || !angle) r_.fail(v, what + ": expected 'axis' and 'angle' (degrees)");
-        const Vec3f a = r_.direction(*axis, what + ".axis");
-        q = anim::quatFromAxisAngle({a.x, a.y, a.z}, r_.number(*angle, what + ".angle"));
+        const AxisAngle aa = axisAngle(r_, v, what);
+        q = anim::quatFromAxisAngle({aa.axis.x, aa.axis.y, aa.axis.z}, aa.degrees);
       } else if (v.IsSequence()) {
         const Vec3f e = r_.vec3(v, what);
         q = anim::quatFromEuler({e.x, e.y, e.z});

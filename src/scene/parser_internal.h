@@ -131,6 +131,14 @@ class Reader {
 // A node's path for a message, its middle elided when deep nesting makes it long.
 std::string shortPath(const std::string& what);
 
+// A rotation written as {axis: [x, y, z], angle: degrees} (the caller has checked it is a map):
+// the unit axis and the angle.
+struct AxisAngle {
+  Vec3f axis;
+  float degrees;
+};
+AxisAngle axisAngle(Reader& r, const YAML::Node& n, const std::string& what);
+
 // The scene from its YAML tree, section by section.
 class SceneParser {
  public:

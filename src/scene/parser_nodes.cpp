@@ -136,14 +136,8 @@ std::array<float, 9> SceneParser::rotation(const YAML::Node& n, const std::strin
   };
   r_.plain(n, what);
   if (n.IsMap()) {
-    MapReader m(r_, n, what);
-    auto axis = m.get("axis");
-    auto angle = m.get("angle");
-    m.finish();
-    if (!axis || !angle) r_.fail(n, what + ": expected 'axis' and 'angle' (degrees)");
-    const Vec3f a = r_.direction(*axis, what + ".axis");
-    const float deg = r_.number(*angle, what + ".angle");
-    return axisAngle(a, deg);
+    const AxisAngle aa = parsing::axisAngle(r_, n, what);
+    return axisAngle(aa.axis, aa.degrees);
   }
   if (!n.IsSequence())
     r_.fail(n, what + ": expected [x, y, z] angles in degrees or {axis, angle}, got " +

@@ -233,6 +233,15 @@ void MapReader::finish() {
   }
 }
 
+AxisAngle axisAngle(Reader& r, const YAML::Node& n, const std::string& what) {
+  MapReader m(r, n, what);
+  auto axis = m.get("axis");
+  auto angle = m.get("angle");
+  m.finish();
+  if (!axis || !angle) r.fail(n, what + ": expected 'axis' and 'angle' (degrees)");
+  return {r.direction(*axis, what + ".axis"), r.number(*angle, what + ".angle")};
+}
+
 // A node's path for a message, its middle elided when deep nesting makes it long.
 std::string shortPath(const std::string& what) {
   if (what.size() <= 80) return what;
