@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -495,6 +496,88 @@ TEST(ClusterRender, AWorkersErrorReachesRankZero) {
   EXPECT_THROW(renderOnCluster(*t[0], *cpu, job, film, o), ClusterError);
   stopWorkers(*t[0]);
   bad.join();
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// One task of the whole image, about `seconds` long on one thread of this build (its samples per
+// pixel set from a small render's speed), so that a job cut short shows in the time.
+RenderJob oneLongTask(double seconds) {
+  const RenderJob probe = wholeImageJob(small("mandelbulb", 64, 64, 4));
+  FilmRegion f = filmFor(probe);
+  const auto t0 = std::chrono::steady_clock::now();
+  makeRenderer(Backend::Cpu, 1)->render(probe, f, {});
+  const double perSample = secondsSince(t0) / (64 * 64 * 4);
+  const int spp = std::clamp(static_cast<int>(seconds / (320 * 320 * perSample)) + 1, 1, 4096);
+  RenderJob job = wholeImageJob(small("mandelbulb", 320, 320, spp));
+  job.tasks = {schedule::Task{jobRegion(job), 1.0}};
+  return job;
+}
+
+// A worker rank serving on a thread, with `signal` as its interrupt flag.
+std::thread serveOnThread(Transport& t, const std::atomic<bool>* signal) {
+  return std::thread([&t, signal] { serveTasks(t, *makeRenderer(Backend::Cpu, 1), 30.0, signal); });
+}
+
+// `flag` set after `ms` milliseconds, as a signal handler would.
+std::thread raiseLater(std::atomic<bool>& flag, int ms) {
+  return std::thread([&flag, ms] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+    flag = true;
+  });
+}
+
+ClusterOptions workersOnly() {
+  ClusterOptions o;
+  o.rankZeroRenders = false;
+  return o;
+}
+
+// A signal to one worker alone (its interrupt flag set mid-task): rank 0 hears of it and ends
+// the job naming the rank, instead of waiting for ever for the task the worker dropped.
+TEST(ClusterRender, ASignalToAWorkerEndsTheJobWithItsName) {
+  const RenderJob job = oneLongTask(4.0);
+  FilmRegion film = filmFor(job);
+  std::vector<std::unique_ptr<Transport>> t = localCluster(2);
+  std::atomic<bool> workerSignal{false};
+  std::thread worker = serveOnThread(*t[1], &workerSignal);
+  std::thread signal = raiseLater(workerSignal, 300);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    renderOnCluster(*t[0], *makeRenderer(Backend::Cpu, 1), job, film, workersOnly());
+    ADD_FAILURE() << "no error";
+  } catch (const ClusterError& e) {
+    EXPECT_NE(std::string(e.what()).find("rank 1 on local-1: was stopped by a signal"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_LT(secondsSince(t0), 5.0);
+  signal.join();
+  stopWorkers(*t[0]);
+  worker.join();
+}
+
+// A job interrupted on rank 0 (Ctrl-C, or another rank's failure) stops the task in hand on
+// every rank at once: the workers do not render on for the rest of a long task.
+TEST(ClusterRender, AnInterruptedJobStopsEveryRanksTaskAtOnce) {
+  const RenderJob job = oneLongTask(4.0);  // the old behaviour: the worker rendered it all
+  FilmRegion film = filmFor(job);
+  std::vector<std::unique_ptr<Transport>> t = localCluster(2);
+  std::thread worker = serveOnThread(*t[1], nullptr);
+  std::atomic<bool> interrupt{false};
+  RenderControl control;
+  control.cancel = &interrupt;
+  std::thread signal = raiseLater(interrupt, 200);
+  const auto t0 = std::chrono::steady_clock::now();
+  const ClusterStats s =
+      renderOnCluster(*t[0], *makeRenderer(Backend::Cpu, 1), job, film, workersOnly(), control);
+  EXPECT_TRUE(s.render.cancelled);
+  stopWorkers(*t[0]);
+  worker.join();  // the worker has stopped its task and served the stop
+  EXPECT_LT(secondsSince(t0), 1.5);
+  signal.join();
 }
 
 }  // namespace

@@ -15,6 +15,27 @@ fail() {
   exit 1
 }
 SCENE=$SRC/examples/menger.yaml
+# A still to r.png on two ranks in the background (its mpirun in $job, its output in LOG), once
+# its checkpoint holds more than BYTES: start_still BYTES LOG RENDER-ARGS...
+start_still() {
+  local bytes=$1 log=$2
+  shift 2
+  rm -f r.png r.png.ckpt
+  "${MPIRUN[@]}" -np 2 "$R" render "$@" -q -o r.png >"$log" 2>&1 &
+  job=$!
+  for _ in $(seq 1 500); do
+    [ -f r.png.ckpt ] && [ "$(stat -c %s r.png.ckpt)" -gt "$bytes" ] && break
+    sleep 0.02
+  done
+}
+# The processes of that render of rank RANK, or of every rank: rank_pids RANK|all
+rank_pids() {
+  local p rank
+  for p in $(pgrep -f "raymarch render .*-o r.png"); do
+    rank=$(tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | sed -n 's/^OMPI_COMM_WORLD_RANK=//p')
+    [ -n "$rank" ] && { [ "$1" = all ] || [ "$1" = "$rank" ]; } && echo "$p"
+  done
+}
 
 case $CASE in
 images)
@@ -133,18 +154,9 @@ resume)
     fail "uninterrupted render"
   total=$(python3 -c "import json; print(json.load(open('full.json'))['tasks'])")
   for victim in 0 1; do
-    rm -f r.png r.png.ckpt
-    "${MPIRUN[@]}" -np 2 "$R" render "$S" "${ARGS[@]}" -q -o r.png >log$victim.txt 2>&1 &
-    job=$!
-    # Wait for the checkpoint to hold some tasks, then kill the rank.
-    for _ in $(seq 1 300); do
-      [ -f r.png.ckpt ] && [ "$(stat -c %s r.png.ckpt)" -gt 2000000 ] && break
-      sleep 0.02
-    done
-    pid=""
-    for p in $(pgrep -f "raymarch render .*-o r.png"); do
-      tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$victim" && pid=$p
-    done
+    # Once the checkpoint holds some tasks, kill the rank.
+    start_still 2000000 log$victim.txt "$S" "${ARGS[@]}"
+    pid=$(rank_pids $victim)
     [ -n "$pid" ] || fail "rank $victim not found (did the render finish first?)"
     kill -9 "$pid"
     wait $job
@@ -166,6 +178,43 @@ resume)
   # --resume without mpirun is refused.
   out=$("$R" render "$S" --width 16 -o x.png --resume 2>&1)
   [ $? = 2 ] && grep -q "for stills rendered under mpirun" <<<"$out" || fail "--resume alone: $out"
+  ;;
+signals)
+  # Ctrl-C or scancel (SIGINT / SIGTERM to mpirun, or to every rank), and a signal to one rank
+  # alone, while the checkpoint is being written: the job ends within seconds (the other ranks
+  # stop their tasks), writes no image, says where the finished tasks are, and its checkpoint is
+  # sound (no torn or damaged record): --resume gives the bytes of an uninterrupted run.
+  S=$SRC/examples/mandelbulb.yaml
+  ARGS=(--width 480 --spp 32 --threads 1 --tile 32)
+  "${MPIRUN[@]}" -np 2 "$R" render "$S" "${ARGS[@]}" -q -o full.png || fail "uninterrupted render"
+  for how in INT:mpirun TERM:all TERM:0 TERM:1; do
+    sig=${how%%:*} who=${how#*:}
+    start_still 1000000 log.txt "$S" "${ARGS[@]}"
+    pids=$(rank_pids "$who")
+    [ "$who" = mpirun ] && pids=$job
+    [ -n "$pids" ] || fail "$how: no process to signal (did the render finish first?)"
+    start=$(date +%s)
+    # shellcheck disable=SC2086  # a list of process ids
+    kill -$sig $pids
+    wait $job
+    rc=$?
+    took=$(($(date +%s) - start))
+    [ "$took" -le 10 ] || fail "$how: the job took $took s to end"
+    # What a user sees (docs/cluster.md): rank 0 interrupted ends with 128 + the signal (mpirun
+    # says 1 when it forwards the signal itself); a worker interrupted ends the job with status 7.
+    case $who in
+    mpirun | all) want="1|130|143" msg="interrupted; nothing was written; the finished tasks are in 'r.png.ckpt'" ;;
+    0) want=143 msg="interrupted; nothing was written; the finished tasks are in 'r.png.ckpt'" ;;
+    1) want=7 msg="rank 1 on .*: was stopped by a signal; the finished tasks are in 'r.png.ckpt'" ;;
+    esac
+    grep -Eqx "$want" <<<"$rc" || fail "$how: exit status $rc, expected $want: $(cat log.txt)"
+    grep -q "$msg" log.txt || fail "$how: the message: $(cat log.txt)"
+    [ ! -e r.png ] || fail "$how: an image was written"
+    out=$("${MPIRUN[@]}" -np 2 "$R" render "$S" "${ARGS[@]}" -o r.png --resume 2>&1) || fail "$how: resume: $out"
+    grep -q "resuming: [0-9]* of [0-9]* tasks are in 'r.png.ckpt'$" <<<"$out" ||
+      fail "$how: the checkpoint is not sound: $out"
+    cmp -s full.png r.png || fail "$how: resumed: a different image"
+  done
   ;;
 netns)
   # Two "hosts": network namespaces joined by a veth pair, rank 1 launched in the second through an

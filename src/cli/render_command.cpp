@@ -142,6 +142,8 @@ int RenderCommand::serveCluster() {
   if (!cluster::serveTasks(mpi.transport(), *renderer, 3600.0, &interruptFlag(),
                            frameHandler(a, *renderer, choice.decompose)))
     throw cluster::ClusterError("rank 0 sent nothing for an hour");
+  // Also after a signal: this rank told rank 0, whose status is the job's (mpirun reports the
+  // first rank to end with another status than 0).
   return kExitOk;
 }
 

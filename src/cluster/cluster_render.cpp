@@ -1,11 +1,10 @@
 #include "cluster/cluster_render.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <deque>
 #include <map>
-#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -48,36 +47,50 @@ std::vector<std::shared_ptr<const assets::Texels>> texelsFor(Transport& t, int t
   return out;
 }
 
+// A worker stopped by a signal. When the same signal reached rank 0 (Ctrl-C or scancel reach
+// every rank, in no set order), it is rank 0's interruption: true, once rank 0 has seen it
+// within half a second. Otherwise a signal to that rank alone, which ends the job naming it.
+bool interruptedHere(const Transport& t, int rank, const std::atomic<bool>* cancel) {
+  const Clock::time_point t0 = Clock::now();
+  while (cancel && since(t0) < 0.5) {
+    if (cancel->load()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  throw ClusterError("rank " + std::to_string(rank) + " on " + t.host(rank) +
+                     ": was stopped by a signal");
+}
+
 }  // namespace
 
 bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic<bool>* cancel,
                 const FrameHandler& frames) {
-  // A heartbeat while serving, so that rank 0 tells a long task from a lost rank.
-  std::mutex mutex;
-  std::condition_variable wake;
-  bool finished = false;
-  std::thread heartbeat;
+  // On a rank other than 0, a watcher thread while serving: a heartbeat every kHeartbeatSeconds,
+  // so that rank 0 tells a long task from a lost rank, and the task in hand stopped within a
+  // tenth of a second of a signal to this rank or of rank 0 abandoning the job. (Rank 0's own
+  // worker is stopped by rank 0 itself, through `cancel`.)
+  std::atomic<bool> stopTask{false};
+  std::atomic<bool> finished{false};
+  std::thread watcher;
   if (t.rank() != 0)
-    heartbeat = std::thread([&] {
-      std::unique_lock<std::mutex> lock(mutex);
-      while (!wake.wait_for(lock, std::chrono::duration<double>(kHeartbeatSeconds),
-                            [&] { return finished; }))
-        t.send(0, kTagHeartbeat, {});
+    watcher = std::thread([&] {
+      Clock::time_point beat = Clock::now();
+      while (!finished) {
+        if (t.receive({kTagAbandon}, 0.1) || (cancel && cancel->load())) stopTask = true;
+        if (since(beat) >= kHeartbeatSeconds) {
+          t.send(0, kTagHeartbeat, {});
+          beat = Clock::now();
+        }
+      }
     });
   struct Join {
-    std::mutex& m;
-    std::condition_variable& w;
-    bool& f;
-    std::thread& h;
+    std::atomic<bool>& f;
+    std::thread& w;
     ~Join() {
-      {
-        std::lock_guard<std::mutex> lock(m);
-        f = true;
-      }
-      w.notify_all();
-      if (h.joinable()) h.join();
+      f = true;
+      if (w.joinable()) w.join();
     }
-  } join{mutex, wake, finished, heartbeat};
+  } join{finished, watcher};
+  const std::atomic<bool>* taskCancel = t.rank() != 0 ? &stopTask : cancel;
   // The jobs announced, by number, each with its arrival time (task times are from it). A task
   // may overtake its job (messages of different tags keep no order), so it waits for it.
   struct KnownJob {
@@ -89,6 +102,14 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
   std::map<int, KnownJob> jobs;
   std::deque<std::pair<int, TaskMessage>> waiting;  // (source, task) whose job has not come
   bool failed = false;  // after an error: only waits for rank 0's stop (draining what it sends)
+  // A signal to this rank alone (kill, a node's shutdown): rank 0 is told, so that it ends the job
+  // and keeps its checkpoint, instead of waiting for ever for the tasks this rank dropped.
+  auto dropInterrupted = [&] {
+    if (t.rank() != 0) {
+      t.send(0, kTagInterrupted, {});
+      failed = true;
+    }
+  };
   for (;;) {
     std::optional<std::pair<int, TaskMessage>> ready;
     for (auto it = waiting.begin(); it != waiting.end(); ++it)
@@ -106,7 +127,10 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
         if (m->tag == kTagFrame) {
           if (!frames) throw ClusterError("a frame, but this rank renders no frames");
           FrameReport r = frames(decodeFrame(m->data));
-          if (cancel && cancel->load()) continue;
+          if (cancel && cancel->load()) {
+            dropInterrupted();
+            continue;
+          }
           r.rank = t.rank();
           t.send(m->source, kTagFrameDone, encodeFrameReport(r));
           continue;
@@ -143,10 +167,13 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
       if (known.passes) r.film.enablePasses();
       r.start = since(t0);
       RenderControl control;
-      control.cancel = cancel;
+      control.cancel = taskCancel;
       const RenderStats s = local.render(job, r.film, control);
       // A cancelled task's film is partial: it must never reach the image or a checkpoint.
-      if (s.cancelled || (cancel && cancel->load())) continue;
+      if (s.cancelled || (taskCancel && taskCancel->load())) {
+        if (cancel && cancel->load()) dropInterrupted();
+        continue;
+      }
       r.end = since(t0);
       r.counters = s.counters;
       // For a PNG, each pixel as its mean (all its samples are in this task): <= 16 bytes a
@@ -222,9 +249,12 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
       t.send(r, kTagJob, std::move(bytes));
     }
   }
+  // Rank 0's own worker stops its task when the job ends early: on a signal to rank 0 (seen here
+  // within a quarter of a second) or when another rank fails.
+  std::atomic<bool> localCancel{false};
   std::thread localWorker;
   const bool localWorks = std::find(workers.begin(), workers.end(), 0) != workers.end();
-  if (localWorks) localWorker = std::thread([&] { serveTasks(t, local, 1e9, control.cancel); });
+  if (localWorks) localWorker = std::thread([&] { serveTasks(t, local, 1e9, &localCancel); });
 
   // Tasks go out most expensive first (by their estimates; a stable order for equal ones), so the
   // last to finish are small ones: the ranks end together.
@@ -247,7 +277,12 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
     ++outstanding[static_cast<size_t>(r)];
     lastHeard[static_cast<size_t>(r)] = Clock::now();
   };
-  auto stopAll = [&] {  // rank 0's own worker; the others serve the next job
+  auto stopAll = [&](bool early) {  // rank 0's own worker; the others serve the next job
+    if (early) {
+      localCancel = true;
+      for (int r : workers)
+        if (r != 0) t.send(r, kTagAbandon, {});
+    }
     if (localWorker.joinable()) {
       t.send(0, kTagStop, {});
       localWorker.join();
@@ -261,7 +296,8 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
         stats.cancelled = true;
         break;
       }
-      std::optional<Message> m = t.receive({kTagResult, kTagError, kTagHeartbeat}, 0.25);
+      std::optional<Message> m =
+          t.receive({kTagResult, kTagError, kTagHeartbeat, kTagInterrupted}, 0.25);
       if (!m) {
         checkForLostRanks(t, workers, outstanding, lastHeard, o.timeoutSeconds, "rendering");
         continue;
@@ -276,6 +312,10 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
       if (m->tag == kTagError)
         throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) + ": " +
                            std::string(m->data.begin(), m->data.end()));
+      if (m->tag == kTagInterrupted && interruptedHere(t, r, control.cancel)) {
+        stats.cancelled = true;
+        break;
+      }
       const ResultHead res = decodeResultHead(m->data, film.imageWidth(), film.imageHeight());
       if (res.job != jobId) continue;  // a late result of a cancelled job
       if (res.id < 0 || static_cast<size_t>(res.id) >= tasks.size() ||
@@ -301,10 +341,10 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
       sendTask(r);
     }
   } catch (...) {
-    stopAll();
+    stopAll(true);
     throw;
   }
-  stopAll();
+  stopAll(stats.cancelled);
   stats.seconds = since(r0);
   return out;
 }
@@ -337,7 +377,8 @@ void dealFrames(Transport& t, const std::vector<int>& frames,
       for (int r = 0; r < n; ++r) sendFrame(r);
     while (done < frames.size()) {
       if (cancel && cancel->load()) break;
-      std::optional<Message> m = t.receive({kTagFrameDone, kTagError, kTagHeartbeat}, 0.25);
+      std::optional<Message> m =
+          t.receive({kTagFrameDone, kTagError, kTagHeartbeat, kTagInterrupted}, 0.25);
       if (!m) {
         checkForLostRanks(t, ranks, outstanding, lastHeard, o.timeoutSeconds, "rendering a frame");
         continue;
@@ -349,6 +390,7 @@ void dealFrames(Transport& t, const std::vector<int>& frames,
       if (m->tag == kTagError)
         throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) + ": " +
                            std::string(m->data.begin(), m->data.end()));
+      if (m->tag == kTagInterrupted && interruptedHere(t, r, cancel)) break;
       const FrameReport report = decodeFrameReport(m->data);
       --outstanding[static_cast<size_t>(r)];
       ++done;

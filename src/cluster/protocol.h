@@ -35,6 +35,8 @@ enum Tag : int {
   kTagJob = 6,        // queue -> worker: the scene and samples of the tasks that follow
   kTagFrame = 7,      // queue -> worker: render and write this whole frame (frame-parallel)
   kTagFrameDone = 8,  // worker -> queue: the frame is written (its report)
+  kTagAbandon = 9,    // queue -> worker: the job ended early (a signal, a failed rank): drop the task
+  kTagInterrupted = 10,  // worker -> queue: a signal stopped this rank (its task was dropped)
 };
 
 constexpr double kHeartbeatSeconds = 1.0;
