@@ -365,6 +365,13 @@ commands)
   expect_text 0 "render .*validate .*bench .*raymarch render --help.*Exit status: 0 success; 1 invalid scene" "$R" --help
   expect 2 "^raymarch: .*--bit-depth" "$R" render --bit-depth 12
   expect 3 "cannot write '.png': the name '.png' has no extension" "$R" render "$SCENE" "${TINY[@]}" -o .png
+  # The default backend is auto (the GPU where there is one, else the CPU), as the docs say: the
+  # help shows it, and a render without --backend runs on what 'info' says auto picks here.
+  "$R" render --help | grep -q -- "--backend [A-Z]*.*=auto$" || fail "render --help: the default backend is not auto"
+  auto=$("$R" info | sed -n 's/^  auto *-> \([a-z-]*\) .*/\1/p')
+  [ -n "$auto" ] || fail "info does not say what auto picks: $("$R" info)"
+  expect 0 "" "$R" render "$SCENE" "${TINY[@]}" -o d.png --stats-json d.json
+  [ "$(json d.json backend)" = "$auto" ] || fail "a render without --backend ran on $(json d.json backend), not $auto"
   ;;
 alpha)
   expect 0 "" "$R" render "$SCENE" "${TINY[@]}" -o a.png --alpha

@@ -52,7 +52,7 @@ struct RenderArgs {
   std::string statsJson, showSplits, tileTimes, timeline;
   int threads = 0, bitDepth = 8;
   std::vector<std::string> disable;
-  std::string backend = "cpu";
+  std::string backend = "auto";  // the GPU where one is present, else the CPU (docs say so)
   std::string decompose = "auto";
   int split = 4, tile = 16, grid = 8;
   std::string gpuSchedule = "streams";
