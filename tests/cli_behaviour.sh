@@ -96,6 +96,16 @@ set_values)
   # A section the edit made is the edit's fault; a scene that is not a map is the file's.
   printf 'object: {sphere: {}}\n' >nosection.yaml
   expect 1 "^--set a.b=1: error: unknown key 'a' in the scene" "$R" validate nosection.yaml --set a.b=1
+  # A clash that an edit made (the scene has 'objects', the edit adds 'object'; a target beside a
+  # direction) is the edit's fault; a key under a list item names the option too.
+  M=$SRC/examples/menger.yaml
+  expect 1 "^--set object.mandelbulb.power=9: error: the scene: give either 'object' or 'objects'" \
+    "$R" validate "$M" --set object.mandelbulb.power=9
+  printf 'camera: {position: [0, -3, 0], direction: [0, 1, 0]}\nobject: {sphere: {}}\n' >dir.yaml
+  expect 1 "^--set camera.target=\[0, 0, 0\]: error: camera: give either 'target' or 'direction'" \
+    "$R" validate dir.yaml --set 'camera.target=[0, 0, 0]'
+  expect 1 "^--set objects\[0\].mengr.iterations=3: error: unknown key 'mengr' in objects\[0\]" \
+    "$R" validate "$M" --set 'objects[0].mengr.iterations=3'
   printf '42\n' >scalar.yaml
   expect 1 "^scalar.yaml:1:1: error: the scene: expected a map of sections" \
     "$R" render scalar.yaml "${TINY[@]}" -o s.png

@@ -121,7 +121,7 @@ Scene SceneParser::parse(const YAML::Node& root) {
   auto object = top.get("object");
   auto objects = top.get("objects");
   if (object && objects)
-    r_.fail(*objects, "the scene: give either 'object' or 'objects', not both");
+    r_.failEither(*object, *objects, "the scene: give either 'object' or 'objects', not both");
   if (!object && !objects)
     r_.fail(root, "the scene: expected an 'object' (one node) or 'objects' (a list of nodes)");
   if (object) {
@@ -209,7 +209,7 @@ void SceneParser::camera(const YAML::Node& n, CameraSpec& c) {
   Vec3f target(0.0f);
   auto t = m.get("target");
   auto d = m.get("direction");
-  if (t && d) r_.fail(*d, "camera: give either 'target' or 'direction', not both");
+  if (t && d) r_.failEither(*t, *d, "camera: give either 'target' or 'direction', not both");
   if (t) target = r_.vec3(*t, "camera.target");
   c.fromDirection = d.has_value();
   if (d) {

@@ -21,7 +21,8 @@ anim::Animation SceneParser::animation(const YAML::Node& n) {
   auto frames = m.get("frames");
   auto duration = m.get("duration");
   if (frames && duration)
-    r_.fail(*duration, "animation: give either 'frames' or 'duration' (seconds), not both");
+    r_.failEither(*frames, *duration,
+                  "animation: give either 'frames' or 'duration' (seconds), not both");
   if (frames) a.frames = r_.integer(*frames, "animation.frames", 1, 1000000);
   if (duration) {
     const double d = r_.number(*duration, "animation.duration", 0.0f, 1e6f, true);

@@ -66,6 +66,13 @@ class Reader {
     throw SceneError(file_, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what);
   }
   [[noreturn]] void fail(const YAML::Node& n, const std::string& what) const;
+  // Two keys that exclude each other: reported at `second`, or at `first` when an edit (--set)
+  // gave it, so that the clash is blamed on the edit that made it.
+  [[noreturn]] void failEither(const YAML::Node& first, const YAML::Node& second,
+                               const std::string& what) const {
+    fail(fromEdit(first) ? first : second, what);
+  }
+  bool fromEdit(const YAML::Node& n) const;
   // About a key: at its value when an edit put it there, else at the key.
   [[noreturn]] void failAtKey(const YAML::Mark& keyMark, const YAML::Node& value,
                               const std::string& what) const;

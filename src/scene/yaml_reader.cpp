@@ -80,6 +80,12 @@ void Reader::fail(const YAML::Node& n, const std::string& what) const {
   fail(n.Mark(), what);
 }
 
+bool Reader::fromEdit(const YAML::Node& n) const {
+  for (const auto& [value, origin] : edited_)
+    if (value.is(n)) return true;
+  return false;
+}
+
 void Reader::failAtKey(const YAML::Mark& keyMark, const YAML::Node& value,
                        const std::string& what) const {
   for (const auto& [v, origin] : edited_)
