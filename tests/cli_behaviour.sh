@@ -366,6 +366,10 @@ same_output_twice)
 memory)
   expect 5 "a 8192 x 8192 image needs about 4\.[0-9] GiB of memory .* but 1\.0 GiB is the --max-memory limit" \
     "$R" render "$SCENE" -q --width 8192 --height 8192 -o big.png --max-memory 1G
+  # The figure is the sum of the parts it names; a limit below what the program itself needs is
+  # not helped by a smaller image.
+  expect 5 "a 40 x 40 image needs about 65\.1 MiB of memory \(100 KiB for the film at 64 bytes a pixel, 1\.0 MiB to write the image, about 64\.0 MiB for the program\), but 1 KiB is the --max-memory limit; give --max-memory more than the program needs" \
+    "$R" render "$SCENE" -q --width 40 --height 40 -o small.png --max-memory 1K
   expect 2 "expected a size such as 8G" "$R" render "$SCENE" "${TINY[@]}" -o x.png --max-memory lots
   [ ! -e big.png ] || fail "an image was written"
   ;;

@@ -200,11 +200,13 @@ bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films) {
   const std::string image =
       anim::hasFramePattern(a.output) ? anim::framePath(a.output, 0) : a.output;
   const size_t perPixel = sizeof(FilmPixel) + (s.passes ? sizeof(PassPixel) : 0);
-  const uint64_t need =
-      pixels * perPixel * static_cast<uint64_t>(films) +
+  const uint64_t film = pixels * perPixel * static_cast<uint64_t>(films);
+  const uint64_t write =
       io::imageWriteBytes(s.width, s.height,
                           io::imageFormatOf(image).value_or(io::ImageFormat::Png), s.passes != 0) +
-      (a.showSplits.empty() ? 0 : pixels * 3 * sizeof(float)) + (uint64_t(64) << 20);
+      (a.showSplits.empty() ? 0 : pixels * 3 * sizeof(float));
+  const uint64_t program = uint64_t(64) << 20;  // the program, its threads and the scene
+  const uint64_t need = film + write + program;
   std::optional<uint64_t> limit = availableMemory();
   if (!a.maxMemory.empty()) {
     limit = parseSize(a.maxMemory);
@@ -212,12 +214,18 @@ bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films) {
       throw UsageError("--max-memory " + a.maxMemory + ": expected a size such as 8G or 512M");
   }
   if (limit && need > *limit) {
+    // Each part of the figure, so that the parts add up to it; a smaller image helps only when
+    // the limit leaves room for the program.
     std::fprintf(stderr,
-                 "raymarch: a %d x %d image needs about %s of memory (the film keeps %zu bytes a "
-                 "pixel), but %s %s; render it smaller (--scale, --width)\n",
-                 s.width, s.height, formatBytes(need).c_str(), perPixel,
-                 formatBytes(*limit).c_str(),
-                 a.maxMemory.empty() ? "are available" : "is the --max-memory limit");
+                 "raymarch: a %d x %d image needs about %s of memory (%s for the film%s at %zu "
+                 "bytes a pixel, %s to write the image, about %s for the program), but %s %s; %s\n",
+                 s.width, s.height, formatBytes(need).c_str(), formatBytes(film).c_str(),
+                 films > 1 ? "s" : "", perPixel, formatBytes(write).c_str(),
+                 formatBytes(program).c_str(), formatBytes(*limit).c_str(),
+                 a.maxMemory.empty() ? "are available" : "is the --max-memory limit",
+                 *limit > program ? "render it smaller (--scale, --width)"
+                 : a.maxMemory.empty() ? "free some memory"
+                                       : "give --max-memory more than the program needs");
     return false;
   }
   return true;
