@@ -82,7 +82,7 @@ endif()
 if(RM_HAVE_CUDA)
   message(STATUS "raymarch: the CUDA renderer is built (${CMAKE_CUDA_COMPILER}, architectures ${CMAKE_CUDA_ARCHITECTURES})")
 else()
-  message(STATUS "raymarch: the CUDA renderer is not built (no nvcc); --backend cuda will say so")
+  message(STATUS "raymarch: the CUDA renderer is not built (RAYMARCH_CUDA=${RAYMARCH_CUDA}; no nvcc or switched off); --backend cuda will say so")
 endif()
 
 if(NOT RAYMARCH_MPI STREQUAL "OFF")
@@ -206,6 +206,10 @@ if(RM_HAVE_CUDA)
 else()
   add_library(raymarch_cuda STATIC src/backends/cuda/cuda_unavailable.cpp)
   target_link_libraries(raymarch_cuda PUBLIC raymarch_gpu)
+  # Why there is no CUDA renderer, for `raymarch info` and --backend cuda.
+  if(RAYMARCH_CUDA STREQUAL "OFF")
+    target_compile_definitions(raymarch_cuda PRIVATE RM_CUDA_SWITCHED_OFF=1)
+  endif()
 endif()
 
 # CPU threads and the GPU on one task queue.

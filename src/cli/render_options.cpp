@@ -95,8 +95,8 @@ void addSceneValues(CLI::App* cmd, RenderArgs& a) {
 
 // The threads and the renderer.
 void addBackend(CLI::App* cmd, RenderArgs& a) {
-  cmd->add_option("--threads", a.threads, "Worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
+  cmd->add_option("--threads", a.threads, "Worker threads; 0 (the default): all cores")
+      ->check(CLI::Range(0, 1024));
   std::vector<std::string> backendNames;
   std::string backendHelp = "Renderer:";
   for (const BackendInfo& b : backends()) {

@@ -1,4 +1,4 @@
-// cuda_device.h in a build without CUDA (no nvcc when it was configured).
+// cuda_device.h in a build without CUDA (no nvcc when it was configured, or RAYMARCH_CUDA=OFF).
 #include "backends/cuda/cuda_device.h"
 
 namespace rm::gpu {
@@ -6,9 +6,15 @@ namespace rm::gpu {
 const CudaStatus& cudaStatus() {
   static const CudaStatus status = [] {
     CudaStatus s;
+#ifdef RM_CUDA_SWITCHED_OFF
+    s.whyNone =
+        "this raymarch was built without CUDA (it was switched off when it was configured, "
+        "RAYMARCH_CUDA=OFF; see README, \"GPU rendering\")";
+#else
     s.whyNone =
         "this raymarch was built without CUDA (nvcc was not found when it was configured; see "
         "README, \"GPU rendering\")";
+#endif
     return s;
   }();
   return status;
