@@ -13,11 +13,11 @@ namespace rm {
 const std::vector<BackendInfo>& backends() {
   static const std::vector<BackendInfo> list = {
       {Backend::Auto, "auto", "cuda where a CUDA device is present, else cpu"},
-      {Backend::Cpu, "cpu", "CPU threads, SIMD packets with lane refill"},
+      {Backend::Cpu, "cpu", "CPU threads, many pixels at a time with SIMD (the fastest)"},
       {Backend::CpuScalar, "cpu-scalar", "CPU threads, one pixel at a time (the reference)"},
       {Backend::Cuda, "cuda", "the GPU renderer on a CUDA device"},
       {Backend::CudaEmulated, "cuda-emulated",
-       "the GPU renderer's strategies on a CPU emulation of the device (for testing; slow)"},
+       "for testing: the GPU renderer's code on the CPU, without a GPU (slow)"},
       {Backend::Hybrid, "hybrid", "CPU threads and the CUDA device on one task queue"},
   };
   return list;

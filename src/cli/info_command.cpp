@@ -36,7 +36,7 @@ int InfoCommand::run() {
   std::printf("raymarch %s\n\n", RAYMARCH_VERSION);
   const CpuInfo cpu = cpuInfo();
   std::printf("CPU      %s\n", cpu.model.empty() ? "(model unknown)" : cpu.model.c_str());
-  std::printf("         %d hardware threads; SIMD %s, lane groups of %d floats\n", cpu.threads,
+  std::printf("         %d hardware threads; SIMD %s, %d pixels traced together\n", cpu.threads,
               cpu.simd.c_str(), cpu.packetLanes);
 
   const gpu::CudaStatus& cuda = gpu::cudaStatus();

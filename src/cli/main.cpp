@@ -54,8 +54,8 @@ int main(int argc, char** argv) {
   InfoCommand info;
   CLI::App* renderApp = render.add(app);
   CLI::App* validateApp = validate.add(app);
-  CLI::App* bench =
-      app.add_subcommand("bench", "Benchmarks: the 2016 RAYMARCHING proposal's scaling studies");
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Benchmarks: how the render scales with threads and decomposition strategies");
   bench->require_subcommand(1);
   CLI::App* scalingApp = scaling.add(*bench);
   CLI::App* infoApp = info.add(app);

@@ -223,7 +223,7 @@ bool enoughMemory(const RenderArgs& a, const RenderSettings& s, int films) {
                  films > 1 ? "s" : "", perPixel, formatBytes(write).c_str(),
                  formatBytes(program).c_str(), formatBytes(*limit).c_str(),
                  a.maxMemory.empty() ? "are available" : "is the --max-memory limit",
-                 *limit > program ? "render it smaller (--scale, --width)"
+                 *limit > program      ? "render it smaller (--scale, --width)"
                  : a.maxMemory.empty() ? "free some memory"
                                        : "give --max-memory more than the program needs");
     return false;

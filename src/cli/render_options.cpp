@@ -134,10 +134,10 @@ void addImageAndQuality(CLI::App* cmd, RenderArgs& a) {
 // How the image is split into tasks and how the GPU launches them.
 void addParallelism(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--decompose", a.decompose,
-                  "How the image is split into tasks: uniform (a --grid x --grid grid, as the "
-                  "2016 RAYMARCHING proposal's 64 sub-domains), recursive (the proposal's "
-                  "cost-estimate splitting, threshold T0/64), dynamic (small tiles from a "
-                  "queue), guided (tiles, most expensive estimate first), or auto: dynamic on "
+                  "How the image is split into tasks: uniform (a --grid x --grid grid), "
+                  "recursive (split where a sampled cost estimate says the work is), dynamic "
+                  "(small tiles from a queue), guided (tiles, most expensive estimate first), or "
+                  "auto: dynamic on "
                   "the CPU, uniform for --gpu-schedule streams, dynamic for persistent, guided "
                   "for hybrid")
       ->check(CLI::IsMember({"auto", "uniform", "recursive", "dynamic", "guided"}))
@@ -146,8 +146,8 @@ void addParallelism(CLI::App* cmd, RenderArgs& a) {
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_option("--gpu-schedule", a.gpuSchedule,
-                  "How the GPU renderer launches its work: streams (the 2016 RAYMARCHING "
-                  "proposal's design: one launch per sub-domain on --gpu-streams streams), "
+                  "How the GPU renderer launches its work: streams (one launch per "
+                  "sub-domain on --gpu-streams streams), "
                   "persistent (resident warps taking 8x4-pixel items from a global counter), "
                   "whole (one launch over the image)")
       ->check(CLI::IsMember({"streams", "persistent", "whole"}))

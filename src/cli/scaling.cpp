@@ -306,8 +306,7 @@ CLI::App* ScalingCommand::add(CLI::App& bench) {
   cmd->add_option("--height", args->height, "Strong scaling: image height")
       ->check(CLI::Range(1, 32768))
       ->capture_default_str();
-  cmd->add_option("--pixels-per-thread", args->pixelsPerThread,
-                  "Weak scaling: pixels per thread (the 2016 RAYMARCHING proposal's 16)")
+  cmd->add_option("--pixels-per-thread", args->pixelsPerThread, "Weak scaling: pixels per thread")
       ->check(CLI::Range(1, 1 << 24))
       ->capture_default_str();
   cmd->add_option("--spp", args->spp, "Samples per pixel (overrides the scene)")

@@ -65,9 +65,10 @@ void printStats(const RenderStats& s, const CompiledScene& scene) {
   const double pixels = static_cast<double>(r.width) * r.height;
   const double total = static_cast<double>(c.evaluations());
   const bool gpu = !s.device.empty();
-  const std::string lanes = gpu               ? "warps of " + std::to_string(s.laneWidth)
-                            : s.laneWidth > 1 ? "SIMD lane groups of " + std::to_string(s.laneWidth)
-                                              : "scalar";
+  const std::string lanes = gpu ? "warps of " + std::to_string(s.laneWidth)
+                            : s.laneWidth > 1
+                                ? std::to_string(s.laneWidth) + " pixels traced together"
+                                : "one pixel at a time";
   std::fprintf(
       stderr,
       "render time      %.3f s on %d %s (%s)\n"
@@ -76,7 +77,7 @@ void printStats(const RenderStats& s, const CompiledScene& scene) {
       "DE evaluations   %.4g total (%.4g/s): %.4g primary, %.4g shadow, %.4g normal, "
       "%.4g occlusion, %.4g reflection\n"
       "steps per pixel  %.2f\n"
-      "lane utilisation %.1f%% (%s)\n",
+      "SIMD lanes busy  %.1f%% (%s)\n",
       s.seconds, s.threads, s.workerKind.c_str(), s.backend.c_str(), pixels, r.width, r.height,
       r.spp, pixels / s.seconds / 1e6, static_cast<unsigned long long>(c.primaryRays),
       static_cast<unsigned long long>(c.shadowRays), static_cast<unsigned long long>(c.bounceRays),

@@ -27,15 +27,15 @@
 namespace rm::cluster {
 
 enum Tag : int {
-  kTagTask = 1,       // queue -> worker: render this task
-  kTagStop = 2,       // queue -> worker: no more tasks
-  kTagResult = 3,     // worker -> queue: a task's film
-  kTagError = 4,      // worker -> queue: the worker failed (text)
-  kTagHeartbeat = 5,  // worker -> queue: still here (every kHeartbeatSeconds while serving)
-  kTagJob = 6,        // queue -> worker: the scene and samples of the tasks that follow
-  kTagFrame = 7,      // queue -> worker: render and write this whole frame (frame-parallel)
-  kTagFrameDone = 8,  // worker -> queue: the frame is written (its report)
-  kTagAbandon = 9,    // queue -> worker: the job ended early (a signal, a failed rank): drop the task
+  kTagTask = 1,          // queue -> worker: render this task
+  kTagStop = 2,          // queue -> worker: no more tasks
+  kTagResult = 3,        // worker -> queue: a task's film
+  kTagError = 4,         // worker -> queue: the worker failed (text)
+  kTagHeartbeat = 5,     // worker -> queue: still here (every kHeartbeatSeconds while serving)
+  kTagJob = 6,           // queue -> worker: the scene and samples of the tasks that follow
+  kTagFrame = 7,         // queue -> worker: render and write this whole frame (frame-parallel)
+  kTagFrameDone = 8,     // worker -> queue: the frame is written (its report)
+  kTagAbandon = 9,       // queue -> worker: the job ended early (a signal, a rank failed)
   kTagInterrupted = 10,  // worker -> queue: a signal stopped this rank (its task was dropped)
 };
 
