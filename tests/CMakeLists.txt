@@ -17,6 +17,7 @@ add_executable(raymarch_tests
   gpu_test.cpp
   anim_test.cpp
   cluster_test.cpp
+  preview_test.cpp
 )
 target_link_libraries(raymarch_tests PRIVATE raymarch_scene raymarch_animator raymarch_cluster raymarch_backends raymarch_cpu
                       raymarch_gpu raymarch_hybrid raymarch_io raymarch_assets OpenEXR::OpenEXR GTest::gtest_main)

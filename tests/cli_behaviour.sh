@@ -137,6 +137,11 @@ aspect_scale_preview)
   [ "$(json s.json width)x$(json s.json height)" = 64x48 ] || fail "--scale 0.1 gave $(json s.json width)x$(json s.json height)"
   expect 0 "" "$R" render "$SCENE" -q -o p.png --preview --scale 0.05 --stats-json p.json
   [ "$(json p.json spp)" = 1 ] || fail "--preview rendered $(json p.json spp) samples per pixel"
+  # --preview alone: half the scene's size; a size given stays as given.
+  expect 0 "" "$R" render "$WIDE" -q -o p.png --preview --set render.spp=1 --stats-json p.json
+  [ "$(json p.json width)x$(json p.json height)" = 320x240 ] || fail "--preview of 640x480 gave $(json p.json width)x$(json p.json height)"
+  expect 0 "" "$R" render "$WIDE" -q -o p.png --preview --width 64 --stats-json p.json
+  [ "$(json p.json width)x$(json p.json height)" = 64x48 ] || fail "--preview --width 64 gave $(json p.json width)x$(json p.json height)"
   # The user's own values win over the preview preset, whichever comes first on the line, and
   # a shorthand over --set.
   expect 0 "" "$R" render "$SCENE" -q -o q.png --set render.spp=3 --preview --scale 0.05 --stats-json q.json

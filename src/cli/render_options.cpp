@@ -89,8 +89,9 @@ void addSceneValues(CLI::App* cmd, RenderArgs& a) {
     cmd->add_option(kShorthands[i].option, a.shorthand[i],
                     std::string(kShorthands[i].help) + " (" + kShorthands[i].key + ")");
   cmd->add_flag("--preview", a.preview,
-                "Quick look: 1 sample per pixel and a 4 times coarser surface threshold (fewer "
-                "marching steps); combine with --scale");
+                "Quick look: half the scene's width and height (unless a size is given) and 1 "
+                "sample per pixel, with "
+                "the full render's surface threshold, so that it shows the same structures");
 }
 
 // The threads and the renderer.

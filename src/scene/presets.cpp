@@ -21,10 +21,16 @@ std::vector<SceneEdit> concat(std::initializer_list<const std::vector<SceneEdit>
   return out;
 }
 
+// The preview's half size, unless the user gave a size or a scale.
+bool halvesSize(const ScenePresets& p) {
+  return p.preview && !p.width && !p.height && p.scale <= 0.0;
+}
+
 // The size from one side given alone (the other keeps the aspect ratio of the scene as the
 // user's other values leave it) and the scale, as edits after the sides given.
 std::vector<SceneEdit> derivedSize(const ScenePresets& p, const Scene& original,
                                    const Scene& given) {
+  const double scale = p.scale > 0.0 ? p.scale : halvesSize(p) ? 0.5 : 0.0;
   const double w0 = original.settings.width, h0 = original.settings.height;
   double w = given.settings.width, h = given.settings.height;
   std::string why;
@@ -35,10 +41,11 @@ std::vector<SceneEdit> derivedSize(const ScenePresets& p, const Scene& original,
     w = std::max(1.0, std::round(h * w0 / h0));
     why = p.heightOrigin + *p.height + " (the width keeps the scene's aspect ratio)";
   }
-  if (p.scale > 0.0) {
-    w = std::max(1.0, std::round(w * p.scale));
-    h = std::max(1.0, std::round(h * p.scale));
-    why = p.scaleOrigin + sceneNumber(p.scale);
+  if (scale > 0.0) {
+    w = std::max(1.0, std::round(w * scale));
+    h = std::max(1.0, std::round(h * scale));
+    why = p.scale > 0.0 ? p.scaleOrigin + sceneNumber(p.scale)
+                        : p.previewOrigin + " (half the width and height)";
   }
   return {{"render.width", sceneNumber(w), why}, {"render.height", sceneNumber(h), why}};
 }
@@ -56,7 +63,8 @@ Scene readScene(const SceneSource& source, const ScenePresets& p,
   if (p.width) size.push_back({"render.width", *p.width, p.widthOrigin + *p.width});
   if (p.height) size.push_back({"render.height", *p.height, p.heightOrigin + *p.height});
   const Scene given = read(concat({&user, &size}));  // validates every value given
-  const bool resized = p.width.has_value() != p.height.has_value() || p.scale > 0.0;
+  const bool resized =
+      p.width.has_value() != p.height.has_value() || p.scale > 0.0 || halvesSize(p);
   if (!p.preview && !resized && !p.alpha) return given;
 
   std::vector<SceneEdit> preview;
@@ -64,8 +72,10 @@ Scene readScene(const SceneSource& source, const ScenePresets& p,
     const bool sppGiven = std::any_of(user.begin(), user.end(),
                                       [](const SceneEdit& e) { return e.key == "render.spp"; });
     if (!sppGiven) preview.push_back({"render.spp", "1", p.previewOrigin});
-    preview.push_back(
-        {"render.epsilon", sceneNumber(read(user).settings.epsilon * 4.0), p.previewOrigin});
+    // Half the size: half the threshold in pixels is the full render's in scene units.
+    const RenderSettings s = read(user).settings;
+    if (s.epsilonMode == EpsilonMode::Pixel && halvesSize(p))
+      preview.push_back({"render.epsilon", sceneNumber(s.epsilon * 0.5), p.previewOrigin});
   }
   if (resized) {
     const std::vector<SceneEdit> derived = derivedSize(p, read(user), given);

@@ -26,10 +26,12 @@ struct ScenePresets {
   std::optional<std::string> width, height;
   // Origins of the size and scale edits: the value follows ("--width 640", "width=640").
   std::string widthOrigin = "--width ", heightOrigin = "--height ", scaleOrigin = "--scale ";
-  double scale = 0.0;    // > 0: both sides times this, after the size
-  bool preview = false;  // a quick look: 1 sample (unless render.spp was given), a 4x coarser
-                         // surface threshold
-  bool alpha = false;    // a transparent sky
+  double scale = 0.0;  // > 0: both sides times this, after the size
+  // A quick look: half the width and height (unless a size or scale is given) and 1 sample (unless
+  // render.spp was given), with the full render's surface threshold in scene units (a `pixel`
+  // threshold is halved with the size), so that it shows the same structures.
+  bool preview = false;
+  bool alpha = false;  // a transparent sky
   std::string previewOrigin = "--preview", alphaOrigin = "--alpha";
 };
 
