@@ -243,6 +243,7 @@ endif()
 add_library(raymarch_io STATIC
   src/io/atomic_file.cpp
   src/io/image_io.cpp
+  src/io/exr_info.cpp
   src/io/image_output.cpp
   src/io/render_report.cpp
   src/io/video.cpp

@@ -401,6 +401,20 @@ commands)
     "$R" info | grep -q "^CUDA     not built: .*$want" || fail "info does not say '$want': $("$R" info | grep CUDA)"
   fi
   ;;
+exr_info_half_depth)
+  # info FILE.exr lists the channels by layer with their types; --half makes the colour 16-bit;
+  # --depth-sky takes a positive depth or inf, and names itself when refused.
+  expect 0 "" "$R" render "$SCENE" "${TINY[@]}" -o full.exr --passes
+  expect 0 "" "$R" render "$SCENE" "${TINY[@]}" -o half.exr --passes --half --depth-sky inf
+  expect_text 0 "half.exr: OpenEXR, 16 x 16 pixels.*\(main layer\): A \(16-bit float\).*Z \(32-bit float\).*diffuse: diffuse.B \(16-bit float\)" \
+    "$R" info half.exr
+  expect_text 0 "\(main layer\): A \(32-bit float\).*raymarch.settings" "$R" info full.exr
+  [ "$(stat -c %s half.exr)" -lt "$(stat -c %s full.exr)" ] || fail "--half did not make the EXR smaller"
+  echo 'not an image at all' >not.exr
+  expect 3 "cannot read 'not.exr' as an OpenEXR image: .*not an image file" "$R" info not.exr
+  expect 2 "^raymarch: --depth-sky: expected a positive depth such as 1e10, or inf; got '-1'" \
+    "$R" render "$SCENE" "${TINY[@]}" -o x.exr --depth-sky -1
+  ;;
 alpha)
   expect 0 "" "$R" render "$SCENE" "${TINY[@]}" -o a.png --alpha
   [ "$(od -An -tu1 -j25 -N1 a.png | tr -d ' ')" = 6 ] || fail "--alpha did not write an RGBA PNG"

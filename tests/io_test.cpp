@@ -267,6 +267,48 @@ TEST(ImageOutput, ExrChannelsCarryTheFilmsValues) {
   EXPECT_EQ(ch[7].data[3], 1.0f);  // N.Z
 }
 
+// The sky's Z: a large finite depth by default (compositors' depth of field and blur break on
+// +inf), +inf when asked for; --half: the colour channels 16-bit, the data channels 32-bit.
+TEST(ImageOutput, TheSkysDepthIsFiniteAndHalfColourIsSixteenBit) {
+  const fs::path d = tempDir();
+  rm::FilmRegion film(2, 1);
+  film.at(0, 0) = onePixel(rm::Vec3f(0.3f, 0.6f, 0.9f));
+  rm::FilmPixel sky = rm::emptyFilmPixel();
+  sky.weight = 1.0f;  // a sample that hit nothing
+  film.at(1, 0) = sky;
+  auto read = [](const std::string& path, const char* channel) {
+    Imf::InputFile file(path.c_str());
+    std::vector<float> v(2);
+    Imf::FrameBuffer fb;
+    fb.insert(channel, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(v.data()), sizeof(float),
+                                  2 * sizeof(float)));
+    file.setFrameBuffer(fb);
+    file.readPixels(0, 0);
+    return v;
+  };
+  const std::string plain = (d / "plain.exr").string(), inf = (d / "inf.exr").string(),
+                    half = (d / "half.exr").string();
+  rm::io::ImageOptions o;
+  rm::io::writeImage(plain, film, o);
+  EXPECT_EQ(read(plain, "Z")[0], 2.0f);  // onePixel's depth
+  EXPECT_EQ(read(plain, "Z")[1], 1e10f);
+  o.skyDepth = INFINITY;
+  rm::io::writeImage(inf, film, o);
+  EXPECT_TRUE(std::isinf(read(inf, "Z")[1]));
+  o = {};
+  o.halfColour = true;
+  rm::io::writeImage(half, film, o);
+  Imf::InputFile file(half.c_str());
+  for (const char* c : {"R", "G", "B", "A"})
+    EXPECT_EQ(file.header().channels().findChannel(c)->type, Imf::HALF) << c;
+  for (const char* c : {"Z", "N.X", "steps"})
+    EXPECT_EQ(file.header().channels().findChannel(c)->type, Imf::FLOAT) << c;
+  EXPECT_NEAR(read(half, "G")[0], 0.6f, 0.6f / 1024);  // within half's precision
+  EXPECT_EQ(read(half, "Z")[1], 1e10f);
+  EXPECT_LT(fs::file_size(half), fs::file_size(plain));
+  fs::remove_all(d);
+}
+
 TEST(ImageOutput, UnknownExtensionIsRefusedBeforeWriting) {
   const fs::path d = tempDir();
   const std::string path = (d / "x.bmp").string();

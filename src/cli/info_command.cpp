@@ -6,6 +6,7 @@
 
 #include "backends/backends.h"
 #include "backends/cuda/cuda_device.h"
+#include "io/exr_info.h"
 #include "scene/fractal_library.h"
 
 namespace rm::cli {
@@ -23,10 +24,17 @@ CLI::App* InfoCommand::add(CLI::App& app) {
       "info", "Show the CPU, the CUDA devices and driver, and which backends can run here");
   app_->add_flag("--formulas", formulas_,
                  "List the named fractal formulas (fractal: {formula: NAME}) instead");
+  app_->add_option("file", file_,
+                   "An OpenEXR image: list its channels (by layer, with their types) and its "
+                   "metadata instead");
   return app_;
 }
 
 int InfoCommand::run() {
+  if (!file_.empty()) {
+    std::fputs(io::describeExr(file_).c_str(), stdout);
+    return 0;
+  }
   if (formulas_) {
     std::printf("Named fractal formulas (scene files: fractal: {formula: NAME}):\n");
     for (const FractalFormula& f : fractalFormulas())

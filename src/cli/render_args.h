@@ -49,6 +49,8 @@ struct RenderArgs {
   double scale = 0.0;
   bool preview = false, alpha = false, quiet = false, stats = false, allowNonFinite = false;
   bool passes = false;
+  bool half = false;              // EXR colour channels as 16-bit floats
+  std::string depthSky = "1e10";  // EXR: the Z of the sky, a depth or "inf"
   std::string statsJson, showSplits, tileTimes, timeline;
   int threads = 0, bitDepth = 8;
   std::vector<std::string> disable;

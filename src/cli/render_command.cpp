@@ -4,7 +4,9 @@
 #include "cli/render_command.h"
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -237,6 +239,8 @@ io::ImageOptions imageOptions(const RenderArgs& a, const CompiledScene& scene,
       scene, stats, a.scene.empty() ? "<built-in default scene>" : a.scene, frame);
   image.bitDepth = a.bitDepth;
   image.alpha = a.alpha;
+  image.halfColour = a.half;
+  image.skyDepth = a.depthSky == "inf" ? INFINITY : std::strtof(a.depthSky.c_str(), nullptr);
   image.cancel = &interruptFlag();
   return image;
 }

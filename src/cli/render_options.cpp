@@ -1,5 +1,7 @@
 // `raymarch render`'s options, group by group, in the order --help lists them.
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -117,6 +119,23 @@ void addImageAndQuality(CLI::App* cmd, RenderArgs& a) {
   cmd->add_flag("--passes", a.passes,
                 "Also render the passes for compositing (render.passes: diffuse, specular, ...) "
                 "as layers of an EXR output");
+  cmd->add_flag("--half", a.half,
+                "EXR: colour channels (R, G, B, A and the light passes) as 16-bit floats, half "
+                "the size; depth, normals and the other data stay 32-bit");
+  cmd->add_option("--depth-sky", a.depthSky,
+                  "EXR: the Z of pixels where no surface was hit: a depth in scene units (the "
+                  "default 1e10, as Blender writes) or inf")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            if (v == "inf") return "";
+            char* end = nullptr;
+            const float d = std::strtof(v.c_str(), &end);
+            if (end == v.c_str() || *end != '\0' || !std::isfinite(d) || d <= 0.0f)
+              return "expected a positive depth such as 1e10, or inf; got '" + v + "'";
+            return "";
+          },
+          "DEPTH|inf"))
+      ->capture_default_str();
   cmd->add_flag("--alpha", a.alpha,
                 "Transparency: the sky is left out (rendered black); PNG gets an alpha channel "
                 "(the fraction of each pixel's samples that hit a surface) and straight colour, "

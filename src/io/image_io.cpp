@@ -11,6 +11,7 @@
 #include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
+#include <half.h>
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -168,10 +169,18 @@ void writeExr(const std::string& path, const ExrSpec& spec, const BandSource& ba
                                                 std::vector<float>(w * kBandRows));
         std::vector<float*> out;
         for (auto& b : buffers) out.push_back(b.data());
+        // The 16-bit channels: each band converted from its floats (OpenEXR writes a channel
+        // only from a slice of its own type).
+        std::vector<std::vector<Imath::half>> halves(spec.channels.size());
+        for (size_t c = 0; c < spec.channels.size(); ++c)
+          if (std::find(spec.halfChannels.begin(), spec.halfChannels.end(), spec.channels[c]) !=
+              spec.halfChannels.end())
+            halves[c].resize(w * kBandRows);
         try {
           Imf::Header header(spec.width, spec.height);
-          for (const std::string& name : spec.channels)
-            header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+          for (size_t c = 0; c < spec.channels.size(); ++c)
+            header.channels().insert(spec.channels[c],
+                                     Imf::Channel(halves[c].empty() ? Imf::FLOAT : Imf::HALF));
           for (const auto& [key, value] : spec.strings)
             header.insert(key, Imf::StringAttribute(value));
           if (spec.hasCamera) {
@@ -187,13 +196,20 @@ void writeExr(const std::string& path, const ExrSpec& spec, const BandSource& ba
             // Slices addressed by absolute row: base - y0 rows is where row 0 would be (the OpenEXR
             // idiom for writing a band at a time).
             Imf::FrameBuffer fb;
-            for (size_t c = 0; c < spec.channels.size(); ++c)
-              fb.insert(spec.channels[c],
-                        Imf::Slice(Imf::FLOAT,
-                                   reinterpret_cast<char*>(out[c]) -
-                                       static_cast<ptrdiff_t>(y0) *
-                                           static_cast<ptrdiff_t>(w * sizeof(float)),
-                                   sizeof(float), sizeof(float) * w));
+            for (size_t c = 0; c < spec.channels.size(); ++c) {
+              const bool half = !halves[c].empty();
+              const size_t size = half ? sizeof(Imath::half) : sizeof(float);
+              char* base = reinterpret_cast<char*>(out[c]);
+              if (half) {
+                for (size_t i = 0; i < w * static_cast<size_t>(rows); ++i)
+                  halves[c][i] = Imath::half(out[c][i]);
+                base = reinterpret_cast<char*>(halves[c].data());
+              }
+              fb.insert(spec.channels[c], Imf::Slice(half ? Imf::HALF : Imf::FLOAT,
+                                                     base - static_cast<ptrdiff_t>(y0) *
+                                                                static_cast<ptrdiff_t>(w * size),
+                                                     size, size * w));
+            }
             file.setFrameBuffer(fb);
             file.writePixels(rows);
           }

@@ -61,6 +61,8 @@ struct ExrSpec {
   std::vector<std::pair<std::string, std::string>> strings;
   bool hasCamera = false;
   float worldToCamera[16] = {}, worldToNDC[16] = {};
+  // Channels stored as 16-bit floats (the others as 32-bit); written from the same float bands.
+  std::vector<std::string> halfChannels;
 };
 
 void writeExr(const std::string& path, const ExrSpec& spec, const BandSource& bands,

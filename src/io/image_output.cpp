@@ -28,7 +28,7 @@ void pngRow(const FilmRegion& film, const ImageOptions& o, int y, float* out) {
   }
 }
 
-void exrBand(const FilmRegion& film, const Display& display, int y0, int rows,
+void exrBand(const FilmRegion& film, const Display& display, float skyDepth, int y0, int rows,
              const std::vector<float*>& out) {
   const schedule::Rect& r = film.rect();
   const int w = film.width();
@@ -41,7 +41,7 @@ void exrBand(const FilmRegion& film, const Display& display, int y0, int rows,
       out[1][i] = c.y;
       out[2][i] = c.z;
       out[3][i] = p.alpha;
-      out[4][i] = p.depth;
+      out[4][i] = std::isinf(p.depth) ? skyDepth : p.depth;
       out[5][i] = p.normal.x;
       out[6][i] = p.normal.y;
       out[7][i] = p.normal.z;
@@ -108,14 +108,22 @@ const std::vector<std::string>& exrChannelNames(bool passes) {
   return passes ? withPasses : names;
 }
 
-std::vector<Channel> exrChannels(const FilmRegion& film, const Display& display) {
+std::vector<std::string> exrColourChannelNames(bool passes) {
+  std::vector<std::string> names = {"R", "G", "B", "A"};
+  if (passes)
+    for (const char* layer : kLightPassNames)
+      for (const char* c : {".R", ".G", ".B"}) names.push_back(std::string(layer) + c);
+  return names;
+}
+
+std::vector<Channel> exrChannels(const FilmRegion& film, const Display& display, float skyDepth) {
   const size_t n = static_cast<size_t>(film.width()) * film.height();
   std::vector<Channel> ch;
   std::vector<float*> out;
   for (const std::string& name : exrChannelNames(film.hasPasses()))
     ch.push_back({name, std::vector<float>(n)});
   for (Channel& c : ch) out.push_back(c.data.data());
-  exrBand(film, display, 0, film.height(), out);
+  exrBand(film, display, skyDepth, 0, film.height(), out);
   return ch;
 }
 
@@ -139,12 +147,13 @@ void writeImage(const std::string& path, const FilmRegion& film, const ImageOpti
   spec.channels = exrChannelNames(film.hasPasses());
   spec.strings = o.metadata;
   spec.hasCamera = o.hasCamera;
+  if (o.halfColour) spec.halfChannels = exrColourChannelNames(film.hasPasses());
   std::copy_n(o.worldToCamera, 16, spec.worldToCamera);
   std::copy_n(o.worldToNDC, 16, spec.worldToNDC);
   writeExr(
       path, spec,
       [&](int y0, int rows, const std::vector<float*>& out) {
-        exrBand(film, o.display, y0, rows, out);
+        exrBand(film, o.display, o.skyDepth, y0, rows, out);
       },
       o.cancel);
 }

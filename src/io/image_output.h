@@ -42,10 +42,17 @@ enum class ImageFormat { Png, Exr };
 // By extension, case-insensitive: .png, .exr; nullopt otherwise. "-" (standard output) is PNG.
 std::optional<ImageFormat> imageFormatOf(const std::string& path);
 
+// The default Z of the sky in an EXR: 1e10 scene units, Blender's value.
+inline constexpr float kSkyDepth = 1e10f;
+
 struct ImageOptions {
   Display display;     // PNG: the whole transform; EXR: its linear part (exposure, white balance)
   int bitDepth = 8;    // PNG: 8 or 16
   bool alpha = false;  // PNG: RGBA, alpha = coverage, colour straight (divided by the coverage)
+  // EXR: Z where no surface was hit (the sky). A large finite depth by default, as Blender writes,
+  // since an infinite one breaks compositors' depth of field and blur; +inf when asked for.
+  float skyDepth = kSkyDepth;
+  bool halfColour = false;  // EXR: R, G, B, A and the light passes as 16-bit floats
   // EXR header: string attributes and the camera matrices.
   std::vector<std::pair<std::string, std::string>> metadata;
   bool hasCamera = false;
@@ -61,8 +68,11 @@ inline constexpr const char* kLightPassNames[] = {"diffuse",  "specular",   "amb
                                                   "emission", "background", "fog",     "shadow"};
 // The EXR channel names, in order (passes: of a film that keeps them).
 const std::vector<std::string>& exrChannelNames(bool passes = false);
+// The colour channels among them (R, G, B, A and the light passes): 16-bit with halfColour.
+std::vector<std::string> exrColourChannelNames(bool passes = false);
 // The EXR channels of a film, whole (for tests and small images; writeImage streams them).
-std::vector<Channel> exrChannels(const FilmRegion& film, const Display& display);
+std::vector<Channel> exrChannels(const FilmRegion& film, const Display& display,
+                                 float skyDepth = kSkyDepth);
 
 // Writes the film's region as an image: to `path` atomically, or for "-" as PNG to standard
 // output.

@@ -116,10 +116,10 @@ ImageOptions renderImageOptions(const CompiledScene& scene, const RenderStats& s
            " degrees, aperture " + number(scene.camera.aperture) + ", focus distance " +
            number(scene.camera.focusDistance)},
       {"raymarch.channels",
-       std::string(
-           "A: fraction of samples that hit; Z: distance to the first sample's hit "
-           "(+inf: sky); N: world-space normal; steps: mean primary steps; iterations: fractal "
-           "iterations") +
+       std::string("A: fraction of samples that hit; Z: distance to the first sample's hit "
+                   "(the sky: 1e10, or +inf with --depth-sky inf); N: world-space normal; steps: "
+                   "mean primary steps; iterations: fractal "
+                   "iterations") +
            (s.passes ? "; diffuse, specular, ambient, reflection, emission, background, fog: light "
                        "passes that add up to R, G, B; shadow: direct light the shadows took "
                        "away; AO: occlusion factor; materialID: the first sample's material (1.. "

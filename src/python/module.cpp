@@ -172,7 +172,7 @@ struct RenderResult {
   // normal, steps, iterations, and with render.passes the passes.
   nb::dict arrays() const {
     const std::vector<rm::io::Channel> ch =
-        rm::io::exrChannels(film, rm::displayOf(scene->settings));
+        rm::io::exrChannels(film, rm::displayOf(scene->settings), INFINITY);  // sky: +inf
     const size_t w = static_cast<size_t>(film.width()), h = static_cast<size_t>(film.height());
     const size_t n = w * h;
     std::vector<float> rgba(4 * n), normal(3 * n);
