@@ -22,16 +22,20 @@ endif()
 # width is fixed at build time; README, "Building for other machines".
 set(RAYMARCH_ARCH native CACHE STRING "CPU target: native, avx512, avx2 or sse4")
 set_property(CACHE RAYMARCH_ARCH PROPERTY STRINGS native avx512 avx2 sse4)
-# The CUDA renderer: AUTO builds it when nvcc is found (on PATH, CUDACXX or /usr/local/cuda). The
+# The CUDA renderer: AUTO builds it when nvcc is found (on PATH, CUDACXX or /usr/local/cuda) and
+# this machine has an NVIDIA GPU (a /dev/nvidia0 device), for that GPU (nvcc's native
+# architecture), so that nobody waits for device code this machine cannot run; ON builds it
+# wherever nvcc is found, for RAYMARCH_CUDA_ARCHITECTURES (the test script and CI do). The
 # program runs unchanged without a GPU or driver: the CUDA runtime is linked statically and finds
 # the driver when the CUDA backend is first asked for.
 set(RAYMARCH_CUDA AUTO CACHE STRING "Build the CUDA renderer: AUTO, ON or OFF")
 set_property(CACHE RAYMARCH_CUDA PROPERTY STRINGS AUTO ON OFF)
-# Real code for A100 (sm_80) and H100/H200 (sm_90), and PTX that later GPUs compile at load time.
+# With ON (or AUTO where the GPU is not known to nvcc): real code for A100 (sm_80) and H100/H200
+# (sm_90), and PTX that later GPUs compile at load time.
 set(RAYMARCH_MPI AUTO CACHE STRING "Build cluster rendering with MPI: AUTO, ON or OFF")
 set_property(CACHE RAYMARCH_MPI PROPERTY STRINGS AUTO ON OFF)
-set(RAYMARCH_CUDA_ARCHITECTURES "80-real;90-real;90-virtual" CACHE STRING
-    "CUDA architectures of the CUDA renderer")
+set(RAYMARCH_CUDA_ARCHITECTURES "" CACHE STRING
+    "CUDA architectures of the CUDA renderer (empty: this machine's GPU with AUTO, else 80-real;90-real;90-virtual)")
 
 find_package(OpenMP REQUIRED)
 find_package(PNG REQUIRED)
@@ -58,7 +62,20 @@ else()
 endif()
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:${RM_MARCH}>)
 
-if(NOT RAYMARCH_CUDA STREQUAL "OFF")
+# Rebuilds (and a second build tree of the same sources) reuse compiled objects where ccache is
+# installed.
+find_program(RM_CCACHE ccache)
+if(RM_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${RM_CCACHE})
+  set(CMAKE_CUDA_COMPILER_LAUNCHER ${RM_CCACHE})
+endif()
+
+set(RM_CUDA_WHY_NOT "")
+if(RAYMARCH_CUDA STREQUAL "AUTO" AND NOT EXISTS /dev/nvidia0)
+  set(RM_CUDA_WHY_NOT "no NVIDIA GPU here")
+  message(STATUS "raymarch: no NVIDIA GPU here, so the CUDA renderer is not built "
+                 "(-DRAYMARCH_CUDA=ON builds it wherever nvcc is found)")
+elseif(NOT RAYMARCH_CUDA STREQUAL "OFF")
   include(CheckLanguage)
   if(NOT DEFINED CMAKE_CUDA_COMPILER AND NOT DEFINED ENV{CUDACXX}
      AND EXISTS /usr/local/cuda/bin/nvcc)
@@ -66,7 +83,13 @@ if(NOT RAYMARCH_CUDA STREQUAL "OFF")
   endif()
   check_language(CUDA)
   if(CMAKE_CUDA_COMPILER)
-    set(CMAKE_CUDA_ARCHITECTURES ${RAYMARCH_CUDA_ARCHITECTURES})
+    if(RAYMARCH_CUDA_ARCHITECTURES)
+      set(CMAKE_CUDA_ARCHITECTURES ${RAYMARCH_CUDA_ARCHITECTURES})
+    elseif(RAYMARCH_CUDA STREQUAL "AUTO")
+      set(CMAKE_CUDA_ARCHITECTURES native)  # the GPUs of this machine
+    else()
+      set(CMAKE_CUDA_ARCHITECTURES "80-real;90-real;90-virtual")
+    endif()
     set(CMAKE_CUDA_RUNTIME_LIBRARY Static)
     enable_language(CUDA)
     # CMake 3.25 does not know nvcc 12+'s C++20 switch.
@@ -82,7 +105,7 @@ endif()
 if(RM_HAVE_CUDA)
   message(STATUS "raymarch: the CUDA renderer is built (${CMAKE_CUDA_COMPILER}, architectures ${CMAKE_CUDA_ARCHITECTURES})")
 else()
-  message(STATUS "raymarch: the CUDA renderer is not built (RAYMARCH_CUDA=${RAYMARCH_CUDA}; no nvcc or switched off); --backend cuda will say so")
+  message(STATUS "raymarch: the CUDA renderer is not built (RAYMARCH_CUDA=${RAYMARCH_CUDA}); --backend cuda will say why")
 endif()
 
 if(NOT RAYMARCH_MPI STREQUAL "OFF")
@@ -209,6 +232,8 @@ else()
   # Why there is no CUDA renderer, for `raymarch info` and --backend cuda.
   if(RAYMARCH_CUDA STREQUAL "OFF")
     target_compile_definitions(raymarch_cuda PRIVATE RM_CUDA_SWITCHED_OFF=1)
+  elseif(RM_CUDA_WHY_NOT)
+    target_compile_definitions(raymarch_cuda PRIVATE RM_CUDA_NO_GPU=1)
   endif()
 endif()
 

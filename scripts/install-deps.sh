@@ -5,6 +5,7 @@ SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
 packages=(
   build-essential cmake ninja-build pkg-config
+  ccache            # rebuilds reuse what was compiled before
   libyaml-cpp-dev   # scene files
   libcli11-dev      # command line
   libpng-dev        # PNG output

@@ -5,7 +5,13 @@
 # ctest's python test runs pytest on python/tests against it (docs/python.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake --preset release >/dev/null
+# The CUDA renderer is compiled wherever nvcc is (its tests skip without a GPU), also on a machine
+# without a GPU, whose quick-start build leaves it out.
+CUDA=AUTO
+if command -v nvcc >/dev/null || [ -x /usr/local/cuda/bin/nvcc ] || [ -n "${CUDACXX:-}" ]; then
+  CUDA=ON
+fi
+cmake --preset release -DRAYMARCH_CUDA=$CUDA >/dev/null
 cmake --build --preset release
 ctest --preset release -j2 -LE python
 

@@ -240,7 +240,7 @@ set_tests_properties(CliBehaviour.sequence_resume CliBehaviour.video_and_contact
                      CliBehaviour.signals_while_writing PROPERTIES TIMEOUT 240)
 # How CUDA was configured, so that `info`'s reason for its absence can be checked.
 set_property(TEST CliBehaviour.commands APPEND PROPERTY ENVIRONMENT
-             "RM_CUDA_SETTING=${RAYMARCH_CUDA};RM_HAVE_CUDA=${RM_HAVE_CUDA}")
+             "RM_CUDA_SETTING=${RAYMARCH_CUDA};RM_HAVE_CUDA=${RM_HAVE_CUDA};RM_CUDA_NO_GPU=${RM_CUDA_WHY_NOT}")
 
 # Cluster renders under mpirun (tests/mpi_behaviour.sh), when MPI is built and mpirun is there.
 find_program(RM_MPIRUN NAMES mpirun)

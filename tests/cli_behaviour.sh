@@ -394,9 +394,10 @@ commands)
   # --threads 0 is all cores, as threads=0 is in Python.
   expect 0 "" "$R" render "$SCENE" --width 16 --height 16 --spp 1 -q --threads 0 -o t.png --stats-json t.json
   [ "$(json t.json threads)" = "$(nproc)" ] || fail "--threads 0 rendered on $(json t.json threads) threads, not $(nproc)"
-  # Without CUDA, info names the reason: switched off when it was configured, or no nvcc.
+  # Without CUDA, info names the reason: switched off when it was configured, no GPU, or no nvcc.
   if [ -n "${RM_CUDA_SETTING:-}" ] && [ -z "${RM_HAVE_CUDA:-}" ]; then
     want="nvcc was not found when it was configured"
+    [ -n "${RM_CUDA_NO_GPU:-}" ] && want="there was no NVIDIA GPU when it was configured"
     [ "$RM_CUDA_SETTING" = OFF ] && want="it was switched off when it was configured, RAYMARCH_CUDA=OFF"
     "$R" info | grep -q "^CUDA     not built: .*$want" || fail "info does not say '$want': $("$R" info | grep CUDA)"
   fi

@@ -6,7 +6,11 @@ namespace rm::gpu {
 const CudaStatus& cudaStatus() {
   static const CudaStatus status = [] {
     CudaStatus s;
-#ifdef RM_CUDA_SWITCHED_OFF
+#if defined(RM_CUDA_NO_GPU)
+    s.whyNone =
+        "this raymarch was built without CUDA (there was no NVIDIA GPU when it was configured; "
+        "-DRAYMARCH_CUDA=ON builds it wherever nvcc is found; see README, \"GPU rendering\")";
+#elif defined(RM_CUDA_SWITCHED_OFF)
     s.whyNone =
         "this raymarch was built without CUDA (it was switched off when it was configured, "
         "RAYMARCH_CUDA=OFF; see README, \"GPU rendering\")";
