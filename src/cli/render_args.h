@@ -66,6 +66,8 @@ struct RenderArgs {
   bool overwrite = false, resume = false, noCheckpoint = false;
   int contactEvery = 0;
   CLI::App* app = nullptr;
+  // Whether the command line gave this option (not its default).
+  bool given(const char* option) const;
   // The scene file's text, read once (standard input can be read only once, and a sequence reads
   // the scene for every frame).
   mutable std::optional<std::string> sceneText;

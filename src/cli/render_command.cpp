@@ -3,7 +3,6 @@
 // (render_args.h); `raymarch validate`. The options are in render_options.cpp.
 #include "cli/render_command.h"
 
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -173,8 +172,7 @@ RendererChoice chooseRenderer(const RenderArgs& a, Backend backend) {
   c.backend = resolveBackend(backend);
   c.options = defaultOptions(c.backend);
   c.options.threads = a.threads;
-  if (a.app->count("--gpu-schedule") > 0)
-    c.options.gpu.schedule = *gpu::parseGpuSchedule(a.gpuSchedule);
+  if (a.given("--gpu-schedule")) c.options.gpu.schedule = *gpu::parseGpuSchedule(a.gpuSchedule);
   c.options.gpu.streams = a.gpuStreams;
   c.options.device = a.device;
   c.onGpu = rendersOnDevice(c.backend);
@@ -272,29 +270,11 @@ cluster::FrameHandler frameHandler(const RenderArgs& a, Renderer& local,
   };
 }
 
-struct ValidateCommand::Args {
-  std::vector<std::string> files;
-  std::vector<std::string> set;
-};
-
-ValidateCommand::ValidateCommand() : args_(std::make_unique<Args>()) {}
-ValidateCommand::~ValidateCommand() = default;
-
-CLI::App* ValidateCommand::add(CLI::App& parent) {
-  CLI::App* cmd = parent.add_subcommand("validate", "Check scene files without rendering");
-  cmd->add_option("scenes", args_->files, "Scene files ('-': standard input)")->required();
-  cmd->add_option("--set", args_->set, "Change a scene value first, as render --set does")
-      ->type_name("KEY=VALUE")
-      ->allow_extra_args(false);  // one KEY=VALUE each: CLI11 would split a value starting '['
-  cmd->footer(kExitCodesHelp);
-  return cmd;
-}
-
 int ValidateCommand::run() {
   std::vector<SceneEdit> edits;
-  for (const std::string& s : args_->set) edits.push_back(parseSet(s));
+  for (const std::string& s : set_) edits.push_back(parseSet(s));
   int bad = 0;
-  for (const std::string& f : args_->files) {
+  for (const std::string& f : files_) {
     try {
       compileScene(loadScene(f, edits));
       std::printf("%s: ok\n", f.c_str());

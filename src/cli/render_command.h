@@ -3,6 +3,8 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace CLI {
 class App;
@@ -35,14 +37,11 @@ class RenderCommand {
 // `raymarch validate`: reads and compiles scene files (with the same --set changes), one line each.
 class ValidateCommand {
  public:
-  ValidateCommand();
-  ~ValidateCommand();
   CLI::App* add(CLI::App& app);
   int run();
 
  private:
-  struct Args;
-  std::unique_ptr<Args> args_;
+  std::vector<std::string> files_, set_;
 };
 
 }  // namespace rm::cli

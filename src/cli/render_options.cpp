@@ -215,6 +215,18 @@ void addDiagnostics(CLI::App* cmd, RenderArgs& a) {
 
 }  // namespace
 
+bool RenderArgs::given(const char* option) const { return app && app->count(option) > 0; }
+
+CLI::App* ValidateCommand::add(CLI::App& parent) {
+  CLI::App* cmd = parent.add_subcommand("validate", "Check scene files without rendering");
+  cmd->add_option("scenes", files_, "Scene files ('-': standard input)")->required();
+  cmd->add_option("--set", set_, "Change a scene value first, as render --set does")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);  // one KEY=VALUE each: CLI11 would split a value starting '['
+  cmd->footer(kExitCodesHelp);
+  return cmd;
+}
+
 CLI::App* RenderCommand::add(CLI::App& parent) {
   RenderArgs& a = *args_;
   CLI::App* cmd = parent.add_subcommand(

@@ -4,7 +4,6 @@
 // mpirun the frames are dealt to the ranks whole (each writes its own), or each rendered across
 // them all.
 #include <unistd.h>
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -200,7 +199,7 @@ void Sequence::checkOutputFiles() {
 void Sequence::checkOutputsAndFrames(const std::vector<OutputFile>& outputs) {
   checkOutputs(outputs, a.scene);
   for (const char* opt : {"--tile-times", "--show-splits", "--timeline"})
-    if (a.app->count(opt) > 0)
+    if (a.given(opt))
       throw UsageError(std::string(opt) +
                        " is for single images; a sequence's per-frame "
                        "statistics go to --stats-json (one JSON line a frame)");

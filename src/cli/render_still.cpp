@@ -2,7 +2,6 @@
 // and check the memory, render (across the ranks under mpirun, with a checkpoint), write the
 // outputs.
 #include <unistd.h>
-#include <CLI/CLI.hpp>
 #include <atomic>
 #include <cstdio>
 #include <memory>
@@ -44,11 +43,10 @@ struct StillRun {
 };
 
 // Throws UsageError for options that need --frames, and for --frames' own mistakes.
-void checkSequenceOptions(const CLI::App& app, bool sequence) {
+void checkSequenceOptions(const RenderArgs& a, bool sequence) {
   if (sequence) return;
   for (const char* o : {"--video", "--overwrite", "--contact-sheet", "--contact-every", "--chunk"})
-    if (app.count(o) > 0)
-      throw UsageError(std::string(o) + " is for frame sequences; give --frames too");
+    if (a.given(o)) throw UsageError(std::string(o) + " is for frame sequences; give --frames too");
 }
 
 // Throws UsageError for --resume where it cannot be.
@@ -133,7 +131,7 @@ RenderJob stillJob(const RenderArgs& a, const std::shared_ptr<const CompiledScen
   schedule::DecomposeOptions decompose = choice.decompose;
   if (onCluster && a.decompose == "auto") {
     decompose.strategy = schedule::Strategy::Guided;
-    if (a.app->count("--tile") == 0) decompose.tileSize = 128;
+    if (!a.given("--tile")) decompose.tileSize = 128;
   }
   return wholeImageJob(compiled, decompose);
 }
@@ -270,7 +268,7 @@ int writeOutputs(const RenderArgs& a, const CompiledScene& compiled, const FilmR
 
 int RenderCommand::runLocal() {
   const RenderArgs& a = *args_;
-  checkSequenceOptions(*a.app, !a.frames.empty());
+  checkSequenceOptions(a, !a.frames.empty());
   checkResume(a);
   if (!a.frames.empty()) return runSequence();
   // 1. The scene.
