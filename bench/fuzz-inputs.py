@@ -220,6 +220,9 @@ for k in rng.sample(["width", "height", "spp", "backend", "threads", "frame", "p
     kw[k] = rng.choice(vals + (["cpu", "cuda", "cpu-scalar", "nope"] if k == "backend" else []))
 kw.setdefault("width", 8)
 kw.setdefault("spp", 1)
+if kw["width"] is None and kw.get("height") is None:
+    kw["height"] = 8  # width=None (the scene's) stays tested, on a small image
+
 texts = ["object: {sphere: {}}", "object: &a {union: [*a]}", "a: 1\n---\nb: 2", "[1, 2",
          "object: {sphere: {radius: -1}}", "", "42", "x" * 100000]
 try:
