@@ -381,6 +381,9 @@ memory)
 commands)
   expect 2 "^raymarch: unknown command 'frobnicate'; the commands are render, validate, bench and info" "$R" frobnicate
   expect 2 "^raymarch: no command given" "$R"
+  # A mistyped command or option: the nearest one is suggested.
+  expect 2 "^raymarch: unknown command 'rendr' \(did you mean 'render'\?\)" "$R" rendr
+  expect 2 "not expected: --widht \(did you mean '--width'\?\)" "$R" render --widht 3
   expect_text 0 "render .*validate .*bench .*raymarch render --help.*Exit status: 0 success; 1 invalid scene" "$R" --help
   expect 2 "^raymarch: .*--bit-depth" "$R" render --bit-depth 12
   expect 3 "cannot write '.png': the name '.png' has no extension" "$R" render "$SCENE" "${TINY[@]}" -o .png

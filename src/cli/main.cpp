@@ -3,7 +3,9 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include "backends/backends.h"
 #include "cli/exit_codes.h"
@@ -11,6 +13,7 @@
 #include "cli/render_command.h"
 #include "cli/scaling.h"
 #include "cluster/mpi_session.h"
+#include "core/suggest.h"
 #include "io/atomic_file.h"
 #include "scene/scene.h"
 
@@ -25,6 +28,29 @@ constexpr const char* kCommands[] = {"render", "validate", "bench", "info"};
 bool quietRank() {
   const cluster::MpiSession* s = cluster::currentMpiSession();
   return s && s->rank() != 0;
+}
+
+// For an option the command line did not expect: the nearest option of the command it names
+// (argv[1], and bench's own command after it), as " (did you mean '--width'?)", or "".
+std::string optionHint(CLI::App& app, const std::string& message, int argc, char** argv) {
+  const std::string marker = "not expected: ";
+  const size_t at = message.find(marker);
+  if (at == std::string::npos || argc < 2) return "";
+  std::string word = message.substr(at + marker.size());
+  word = word.substr(0, word.find(' '));
+  if (word.rfind("--", 0) != 0) return "";
+  CLI::App* command = nullptr;
+  try {
+    command = app.get_subcommand(argv[1]);
+    if (argc > 2 && !command->get_subcommands({}).empty() && argv[2][0] != '-')
+      command = command->get_subcommand(argv[2]);
+  } catch (const CLI::OptionNotFound&) {
+    return "";
+  }
+  std::vector<std::string> names;
+  for (const CLI::Option* o : command->get_options())
+    for (const std::string& n : o->get_lnames()) names.push_back("--" + n);
+  return didYouMean(word.substr(0, word.find('=')), names);
 }
 
 int fail(int status, const std::string& message) {
@@ -70,9 +96,11 @@ int main(int argc, char** argv) {
     bool known = false;
     for (const char* c : kCommands) known = known || std::strcmp(argv[1], c) == 0;
     if (!known)
-      return fail(kExitUsage, std::string("unknown command '") + argv[1] +
-                                  "'; the commands are render, validate, bench and info (see "
-                                  "raymarch --help)");
+      return fail(kExitUsage,
+                  std::string("unknown command '") + argv[1] + "'" +
+                      didYouMean(argv[1], std::vector<std::string>(std::begin(kCommands),
+                                                                   std::end(kCommands))) +
+                      "; the commands are render, validate, bench and info (see raymarch --help)");
   }
   try {
     app.parse(argc, argv);
@@ -82,6 +110,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const std::string what = e.what();
     return fail(kExitUsage, (what.empty() ? std::string("invalid command line") : what) +
+                                optionHint(app, what, argc, argv) +
                                 " (see raymarch --help, or raymarch COMMAND --help)");
   }
   try {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/suggest.h"
 #include "scene/fractal_library.h"
 #include "scene/parser_internal.h"
 
@@ -38,7 +39,8 @@ YAML::Node SceneParser::withFormula(const ShapeEntry& shape, const YAML::Node& n
     if (std::find(known.begin(), known.end(), key) == known.end()) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      r_.fail(it->first, "unknown key '" + key + "' in " + path + "; expected one of: " + list);
+      r_.fail(it->first, "unknown key '" + key + "' in " + path + didYouMean(key, known) +
+                             "; expected one of: " + list);
     }
     if (key == "bound" || key == "box_bound") {
       merged.remove("bound");

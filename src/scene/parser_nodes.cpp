@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/suggest.h"
 #include "scene/parser_internal.h"
 
 namespace rm::parsing {
@@ -55,9 +56,16 @@ SceneNode SceneParser::node(const YAML::Node& n, const std::string& what) {
   }
   if (kind.empty()) {
     std::string list;
-    for (const auto& e : kShapeTable) list += std::string(list.empty() ? "" : ", ") + e.name;
-    for (const auto& c : kCombinations) list += ", " + c.first;
-    r_.fail(n, what + ": expected a node kind, one of: " + list);
+    std::vector<std::string> kinds;
+    for (const auto& e : kShapeTable) kinds.emplace_back(e.name);
+    for (const auto& c : kCombinations) kinds.push_back(c.first);
+    for (const std::string& k : kinds) list += (list.empty() ? "" : ", ") + k;
+    // A mistyped kind is one of the node's keys.
+    std::string hint;
+    if (n.IsMap())
+      for (auto it = n.begin(); it != n.end() && hint.empty(); ++it)
+        if (it->first.IsScalar()) hint = didYouMean(it->first.Scalar(), kinds);
+    r_.fail(n, what + ": expected a node kind, one of: " + list + hint);
   }
   m.get(kind);
   SceneNode out;

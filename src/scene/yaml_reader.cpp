@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/suggest.h"
 #include "scene/parser_internal.h"
 
 namespace rm {
@@ -234,7 +235,7 @@ void MapReader::finish() {
     std::string list;
     for (size_t i = 0; i < asked_.size(); ++i) list += (i ? ", " : "") + asked_[i];
     r_.failAtKey(entry.second, entry.first,
-                 "unknown key '" + key + "' in " + what_ +
+                 "unknown key '" + key + "' in " + what_ + didYouMean(key, asked_) +
                      (list.empty() ? "" : "; expected one of: " + list));
   }
 }

@@ -1,0 +1,2 @@
+# expect 2:9 subtraction (did you mean 'sphere'?)
+object: {sphre: {radius: 1}}
