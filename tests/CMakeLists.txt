@@ -73,7 +73,7 @@ set_tests_properties(CliHelpListsCommands PROPERTIES PASS_REGULAR_EXPRESSION
 add_test(NAME CliRenderHelp COMMAND raymarch render --help)
 add_test(NAME CliRenderHelpListsOptions COMMAND raymarch render --help)
 set_tests_properties(CliRenderHelpListsOptions PROPERTIES PASS_REGULAR_EXPRESSION
-  "scene.*--output.*\\.png.*\\.exr.*--width.*--height.*--spp.*--max-steps.*--seed.*--exposure.*--threads.*--bit-depth.*--quiet.*--stats.*--stats-json")
+  "Scene and output:.*--output PATH.*\\.png.*\\.exr.*Size and quality:.*--width N.*--height N.*--spp N.*--max-steps N.*--seed N.*--exposure FLOAT.*Image contents:.*--bit-depth.*Animation:.*--frames SPEC.*Backends and parallelism:.*--threads N.*Diagnostics:.*--quiet.*--stats.*--stats-json PATH")
 add_test(NAME CliNoSubcommand COMMAND raymarch)
 set_tests_properties(CliNoSubcommand PROPERTIES WILL_FAIL TRUE)
 

@@ -387,6 +387,9 @@ commands)
   expect_text 0 "render .*validate .*bench .*raymarch render --help.*Exit status: 0 success; 1 invalid scene" "$R" --help
   expect 2 "^raymarch: .*--bit-depth" "$R" render --bit-depth 12
   expect 3 "cannot write '.png': the name '.png' has no extension" "$R" render "$SCENE" "${TINY[@]}" -o .png
+  # The help fits a 100-column terminal.
+  wide=$("$R" render --help | awk 'length($0) > 100' | head -3)
+  [ -z "$wide" ] || fail "render --help has lines wider than 100 columns: $wide"
   # The default backend is auto (the GPU where there is one, else the CPU), as the docs say: the
   # help shows it, and a render without --backend runs on what 'info' says auto picks here.
   "$R" render --help | grep -q -- "--backend [A-Z]*.*=auto$" || fail "render --help: the default backend is not auto"

@@ -32,12 +32,13 @@ struct Shorthand {
   const char* option;
   const char* key;
   const char* help;
+  const char* type;  // what --help shows as its value
 };
 inline constexpr Shorthand kShorthands[] = {
-    {"--spp", "render.spp", "Samples per pixel, for anti-aliasing and depth of field"},
-    {"--max-steps", "render.max_steps", "Maximum marching steps per ray"},
-    {"--seed", "render.seed", "Random seed (a decimal integer)"},
-    {"--exposure", "render.exposure", "Exposure multiplier (greater than 0, at most 1e6)"},
+    {"--spp", "render.spp", "Samples per pixel, for anti-aliasing and depth of field", "N"},
+    {"--max-steps", "render.max_steps", "Maximum marching steps per ray", "N"},
+    {"--seed", "render.seed", "Random seed (a decimal integer)", "N"},
+    {"--exposure", "render.exposure", "Exposure multiplier (greater than 0, at most 1e6)", "FLOAT"},
 };
 
 struct RenderArgs {

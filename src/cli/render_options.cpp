@@ -2,6 +2,8 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,13 +16,51 @@
 namespace rm::cli {
 namespace {
 
+// Each line of `text` wrapped at `width` columns (words kept whole).
+std::string wrapText(const std::string& text, size_t width) {
+  std::string out;
+  std::istringstream lines(text);
+  for (std::string paragraph; std::getline(lines, paragraph);) {
+    std::string line;
+    std::istringstream words(paragraph);
+    for (std::string w; words >> w;) {
+      if (!line.empty() && line.size() + 1 + w.size() > width) {
+        out += line + "\n";
+        line.clear();
+      }
+      line += (line.empty() ? "" : " ") + w;
+    }
+    out += line + "\n";
+  }
+  if (!out.empty()) out.pop_back();
+  return out;
+}
+
+// --help for a terminal: wrapped at 100 columns, each option's later lines indented under its
+// first.
+class WrappingFormatter : public CLI::Formatter {
+ public:
+  WrappingFormatter() { column_width(32); }
+  std::string make_option_desc(const CLI::Option* opt) const override {
+    return wrapText(CLI::Formatter::make_option_desc(opt), 100 - get_column_width());
+  }
+  std::string make_description(const CLI::App* app) const override {
+    return wrapText(CLI::Formatter::make_description(app), 100) + "\n";
+  }
+  std::string make_footer(const CLI::App* app) const override {
+    return wrapText(CLI::Formatter::make_footer(app), 100) + "\n";
+  }
+};
+
 // The scene file and the output image.
 void addSceneAndOutput(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("scene", a.scene,
-                  "Scene file (YAML); '-' reads standard input; omitted: the built-in Mandelbulb");
+                  "Scene file (YAML); '-' reads standard input; omitted: the built-in Mandelbulb")
+      ->type_name("PATH");
   cmd->add_option("-o,--output", a.output,
                   "Output image: NAME.png, NAME.exr (float, with depth, normal, steps and "
                   "iteration channels and metadata) or '-' (PNG to standard output)")
+      ->type_name("PATH")
       ->capture_default_str();
 }
 
@@ -67,7 +107,8 @@ void addAnimation(CLI::App* cmd, RenderArgs& a) {
       ->type_name("FILE");
   cmd->add_option("--contact-every", a.contactEvery,
                   "Contact sheet: every Nth frame (default: at most 16 thumbnails)")
-      ->check(CLI::Range(1, 1000000));
+      ->type_name("N")
+      ->check(CLI::Range(1, 1000000).description(""));
 }
 
 // Scene values: --set, the image size and the shorthands of --set.
@@ -80,16 +121,21 @@ void addSceneValues(CLI::App* cmd, RenderArgs& a) {
       ->allow_extra_args(false);  // one KEY=VALUE each: CLI11 would split a value starting '['
   cmd->add_option("--width", a.width,
                   "Image width in pixels (render.width); alone, the height follows the scene's "
-                  "aspect ratio");
+                  "aspect ratio")
+      ->type_name("N");
   cmd->add_option("--height", a.height,
-                  "Image height in pixels (render.height); alone, the width follows the aspect");
+                  "Image height in pixels (render.height); alone, the width follows the aspect")
+      ->type_name("N");
   cmd->add_option(
          "--scale", a.scale,
-         "Multiply the image size by this (after --width/--height), e.g. 0.25 for a preview")
-      ->check(CLI::Range(1e-4, 64.0));
+         "Multiply the image size by this (after --width/--height), e.g. 0.25 for a preview; "
+         "from 0.0001 to 64")
+      ->type_name("FACTOR")
+      ->check(CLI::Range(1e-4, 64.0).description(""));
   for (size_t i = 0; i < std::size(kShorthands); ++i)
     cmd->add_option(kShorthands[i].option, a.shorthand[i],
-                    std::string(kShorthands[i].help) + " (" + kShorthands[i].key + ")");
+                    std::string(kShorthands[i].help) + " (" + kShorthands[i].key + ")")
+        ->type_name(kShorthands[i].type);
   cmd->add_flag("--preview", a.preview,
                 "Quick look: half the scene's width and height (unless a size is given) and 1 "
                 "sample per pixel, with "
@@ -99,14 +145,14 @@ void addSceneValues(CLI::App* cmd, RenderArgs& a) {
 // The threads and the renderer.
 void addBackend(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--threads", a.threads, "Worker threads; 0 (the default): all cores")
-      ->check(CLI::Range(0, 1024));
+      ->type_name("N")
+      ->check(CLI::Range(0, 1024).description(""));
   std::vector<std::string> backendNames;
-  std::string backendHelp = "Renderer:";
-  for (const BackendInfo& b : backends()) {
-    backendNames.push_back(b.name);
-    backendHelp += std::string(" ") + b.name + " (" + b.description + ")";
-  }
-  cmd->add_option("--backend", a.backend, backendHelp)
+  for (const BackendInfo& b : backends()) backendNames.push_back(b.name);
+  cmd->add_option("--backend", a.backend,
+                  "Renderer: auto (the GPU where there is one, else cpu), cpu, cuda, hybrid (CPU "
+                  "and GPU together), ...; 'raymarch info' says what each is and which can run "
+                  "here")
       ->check(CLI::IsMember(backendNames))
       ->capture_default_str();
 }
@@ -134,7 +180,8 @@ void addImageAndQuality(CLI::App* cmd, RenderArgs& a) {
               return "expected a positive depth such as 1e10, or inf; got '" + v + "'";
             return "";
           },
-          "DEPTH|inf"))
+          ""))
+      ->type_name("DEPTH|inf")
       ->capture_default_str();
   cmd->add_flag("--alpha", a.alpha,
                 "Transparency: the sky is left out (rendered black); PNG gets an alpha channel "
@@ -163,7 +210,8 @@ void addParallelism(CLI::App* cmd, RenderArgs& a) {
       ->check(CLI::IsMember({"auto", "uniform", "recursive", "dynamic", "guided"}))
       ->capture_default_str();
   cmd->add_option("--grid", a.grid, "Uniform decomposition: N x N sub-domains")
-      ->check(CLI::Range(1, 256))
+      ->type_name("N")
+      ->check(CLI::Range(1, 256).description(""))
       ->capture_default_str();
   cmd->add_option("--gpu-schedule", a.gpuSchedule,
                   "How the GPU renderer launches its work: streams (one launch per "
@@ -173,26 +221,32 @@ void addParallelism(CLI::App* cmd, RenderArgs& a) {
       ->check(CLI::IsMember({"streams", "persistent", "whole"}))
       ->capture_default_str();
   cmd->add_option("--gpu-streams", a.gpuStreams, "Streams of the streams schedule")
-      ->check(CLI::Range(1, 64))
+      ->type_name("N")
+      ->check(CLI::Range(1, 64).description(""))
       ->capture_default_str();
   cmd->add_option("--device", a.device, "The CUDA device to render on (see raymarch info)")
-      ->check(CLI::Range(0, 63))
+      ->type_name("N")
+      ->check(CLI::Range(0, 63).description(""))
       ->capture_default_str();
   cmd->add_option("--split", a.split, "Recursive decomposition: split into 2 or 4")
       ->check(CLI::IsMember({2, 4}))
       ->capture_default_str();
   cmd->add_option("--tile", a.tile, "Tile edge in pixels for the dynamic and guided strategies")
-      ->check(CLI::Range(1, 4096))
+      ->type_name("N")
+      ->check(CLI::Range(1, 4096).description(""))
       ->capture_default_str();
 }
 
 // Pictures and tables of the decomposition, progress, statistics, exit status and memory.
 void addDiagnostics(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--show-splits", a.showSplits,
-                  "Also write the image with the task borders drawn over it (PNG)");
+                  "Also write the image with the task borders drawn over it (PNG)")
+      ->type_name("PATH");
   cmd->add_option("--tile-times", a.tileTimes,
-                  "Write each task's rectangle, estimate, time, start, end and worker (CSV)");
-  cmd->add_option("--timeline", a.timeline, "Write a timeline of the workers' tasks (PNG)");
+                  "Write each task's rectangle, estimate, time, start, end and worker (CSV)")
+      ->type_name("PATH");
+  cmd->add_option("--timeline", a.timeline, "Write a timeline of the workers' tasks (PNG)")
+      ->type_name("PATH");
   cmd->add_option("--progress", a.progress,
                   "Progress: bar, json (one JSON line per update: fraction, elapsed, eta, "
                   "pixels_per_second, samples), none, or auto (a bar on a terminal), on stderr; "
@@ -204,13 +258,15 @@ void addDiagnostics(CLI::App* cmd, RenderArgs& a) {
   cmd->add_flag("--stats", a.stats,
                 "Print render time, pixels/s, rays, estimator evaluations and steps per pixel");
   cmd->add_option("--stats-json", a.statsJson,
-                  "Write the statistics as JSON to this file ('-': standard output)");
+                  "Write the statistics as JSON to this file ('-': standard output)")
+      ->type_name("PATH");
   cmd->add_flag("--allow-non-finite", a.allowNonFinite,
                 "Exit with 0 even if some samples were not finite (they are drawn black either "
                 "way; without this flag the exit status is 4)");
   cmd->add_option("--max-memory", a.maxMemory,
                   "Refuse renders that need more memory than this (e.g. 8G, 512M; default: what "
-                  "the system has available)");
+                  "the system has available)")
+      ->type_name("SIZE");
 }
 
 }  // namespace
@@ -234,14 +290,27 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
       "Render a scene file (or the built-in default) to a PNG or OpenEXR image, or its animation "
       "(--frames) to numbered images and a video");
   a.app = cmd;
-  // The order of these is the order --help lists the options in.
+  // The order of these is the order --help lists the groups in.
+  cmd->formatter(std::make_shared<WrappingFormatter>());
+  cmd->option_defaults()->group("Scene and output");
   addSceneAndOutput(cmd, a);
-  addAnimation(cmd, a);
+  cmd->option_defaults()->group("Size and quality");
   addSceneValues(cmd, a);
-  addBackend(cmd, a);
+  cmd->option_defaults()->group("Image contents");
   addImageAndQuality(cmd, a);
+  cmd->option_defaults()->group("Animation");
+  addAnimation(cmd, a);
+  cmd->option_defaults()->group("Backends and parallelism");
+  addBackend(cmd, a);
   addParallelism(cmd, a);
+  cmd->option_defaults()->group("Diagnostics");
   addDiagnostics(cmd, a);
+  // Value types in words: NAME for a choice of words, N for a choice of numbers.
+  for (CLI::Option* o : cmd->get_options()) {
+    const std::string t = o->get_type_name();
+    if (t.rfind("TEXT:{", 0) == 0) o->type_name("NAME");
+    if (t.rfind("INT:{", 0) == 0) o->type_name("N");
+  }
   cmd->footer(std::string("Options that set scene values (--width, --spp, ...) are shorthands of "
                           "--set and follow the scene file's rules (docs/scene-format.md).\n") +
               kExitCodesHelp);
