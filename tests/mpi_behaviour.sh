@@ -185,11 +185,13 @@ signals)
   # stop their tasks), writes no image, says where the finished tasks are, and its checkpoint is
   # sound (no torn or damaged record): --resume gives the bytes of an uninterrupted run.
   S=$SRC/examples/mandelbulb.yaml
-  ARGS=(--width 480 --spp 32 --threads 1 --tile 32)
+  # Long enough that mpirun, which passes a signal on to the ranks after about 2 s, finds the
+  # render still running.
+  ARGS=(--width 480 --spp 64 --threads 1 --tile 32)
   "${MPIRUN[@]}" -np 2 "$R" render "$S" "${ARGS[@]}" -q -o full.png || fail "uninterrupted render"
   for how in INT:mpirun TERM:all TERM:0 TERM:1; do
     sig=${how%%:*} who=${how#*:}
-    start_still 1000000 log.txt "$S" "${ARGS[@]}"
+    start_still 300000 log.txt "$S" "${ARGS[@]}"
     pids=$(rank_pids "$who")
     [ "$who" = mpirun ] && pids=$job
     [ -n "$pids" ] || fail "$how: no process to signal (did the render finish first?)"
