@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "io/image_io.h"
+#include "io/pixel_font.h"
 
 namespace rm::cli {
 
@@ -19,7 +20,21 @@ ContactSheet::ContactSheet(int count, int frameWidth, int frameHeight, int maxTh
   rgb_.assign(static_cast<size_t>(width_) * height_ * 3, 0.12f);
 }
 
-void ContactSheet::add(int slot, const std::vector<float>& rgb, int w, int h) {
+ContactSheet::Label ContactSheet::label(int slot, int frame) const {
+  // Digits 7 font pixels high, at 1/12 of the thumbnail's height or more (2 pixels a font pixel
+  // from 168-pixel thumbnails), in a box with a margin of one font pixel.
+  const int scale = std::max(1, thumbH_ / (12 * io::kGlyphHeight));
+  const std::string text = std::to_string(frame);
+  Label l;
+  l.scale = scale;
+  l.width = io::textWidth(text, scale) + 2 * scale;
+  l.height = io::kGlyphHeight * scale + 2 * scale;
+  l.x = kGap + (slot % cols_) * (thumbW_ + kGap);
+  l.y = kGap + (slot / cols_) * (thumbH_ + kGap) + thumbH_ - l.height;
+  return l;
+}
+
+void ContactSheet::add(int slot, const std::vector<float>& rgb, int w, int h, int frame) {
   if (slot < 0 || slot >= count_) return;
   const int x0 = kGap + (slot % cols_) * (thumbW_ + kGap);
   const int y0 = kGap + (slot / cols_) * (thumbH_ + kGap);
@@ -37,6 +52,15 @@ void ContactSheet::add(int slot, const std::vector<float>& rgb, int w, int h) {
       for (int c = 0; c < 3; ++c) out[c] = sum[c] / n;
     }
   }
+  // The frame number, where it fits.
+  const Label l = label(slot, frame);
+  if (l.width > thumbW_ || l.height > thumbH_) return;
+  for (int y = l.y; y < l.y + l.height; ++y)
+    for (int x = l.x; x < l.x + l.width; ++x)
+      for (int c = 0; c < 3; ++c) rgb_[(static_cast<size_t>(y) * width_ + x) * 3 + c] = 0.05f;
+  const float white[3] = {1.0f, 1.0f, 1.0f};
+  io::drawText(rgb_, width_, height_, l.x + l.scale, l.y + l.scale, std::to_string(frame), l.scale,
+               white);
 }
 
 void ContactSheet::write(const std::string& path, const std::atomic<bool>* cancel) const {

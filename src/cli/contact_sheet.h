@@ -12,8 +12,14 @@ class ContactSheet {
  public:
   // count thumbnails of frames frameWidth x frameHeight, each at most maxThumbWidth wide.
   ContactSheet(int count, int frameWidth, int frameHeight, int maxThumbWidth = 320);
-  // Thumbnail `slot` (0 .. count - 1) from an image's display RGB (interleaved, [0, 1]).
-  void add(int slot, const std::vector<float>& rgb, int width, int height);
+  // Thumbnail `slot` (0 .. count - 1) from an image's display RGB (interleaved, [0, 1]), with
+  // its frame number in its bottom-left corner (white on a dark box).
+  void add(int slot, const std::vector<float>& rgb, int width, int height, int frame);
+  // The number's box in thumbnail `slot`: x, y, width, height in sheet pixels, and the scale.
+  struct Label {
+    int x, y, width, height, scale;
+  };
+  Label label(int slot, int frame) const;
   void write(const std::string& path, const std::atomic<bool>* cancel) const;
   int width() const { return width_; }
   int height() const { return height_; }

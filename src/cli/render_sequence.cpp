@@ -374,7 +374,7 @@ void Sequence::onFrame(const FrameStats& fs, const FilmRegion& film) {
   const RenderSettings& s = scene->settings;
   if (sheet && sheetSlot.count(fs.frame))
     sheet->add(static_cast<int>(sheetSlot[fs.frame]), film.displayRgb(displayOf(s)), film.width(),
-               film.height());
+               film.height(), fs.frame);
   if (!sheetOnly)
     io::writeImage(pathOf(fs.frame), film, imageOptions(a, *scene, fs.render, fs.frame));
   ++done;
@@ -403,7 +403,7 @@ int Sequence::writeSheetAndVideo() {
           if ((frameParallel || std::find(todo.begin(), todo.end(), f) == todo.end()) &&
               io::imageFormatOf(pathOf(f)) == io::ImageFormat::Png) {
             const io::Image img = io::readPng(pathOf(f));
-            sheet->add(static_cast<int>(slot), img.rgb, img.width, img.height);
+            sheet->add(static_cast<int>(slot), img.rgb, img.width, img.height, f);
           }
       const std::string path = sheetOnly ? a.output : a.contactSheet;
       sheet->write(path, cancel);
