@@ -408,6 +408,25 @@ commands)
     "$R" info | grep -q "^CUDA     not built: .*$want" || fail "info does not say '$want': $("$R" info | grep CUDA)"
   fi
   ;;
+timeline_axes)
+  # The timeline numbers its workers down the left (scale 2, a row of 71 pixels each in the
+  # 1200 x 180 picture of two threads) and marks the time in seconds along the bottom.
+  expect 0 "" "$R" render "$SCENE" --width 64 --height 64 --spp 1 --threads 2 -q -o t.png --timeline tl.png
+  for w in 0 1; do
+    got=$(python3 "$SRC/tests/png_text.py" tl.png 4 $((4 + w * 75 + 28)) 2 2)
+    [ "$got" = $w ] || fail "the timeline's row $w is labelled '$got'"
+  done
+  # The unit after the last tick's time, within the bottom margin.
+  python3 - tl.png "$SRC/tests" <<'EOF2' || fail "the timeline's axis has no times in seconds"
+import sys
+sys.path.insert(0, sys.argv[2])
+import png_text
+rows = png_text.read_rgb(sys.argv[1])
+found = {png_text.read_text(rows, x, 154 + 8, 2) for x in range(0, 1200)}
+assert any(t.endswith(" s") and t[0].isdigit() for t in found), sorted(found)[:20]
+assert any(t.startswith("0") for t in found), sorted(found)[:20]
+EOF2
+  ;;
 exr_info_half_depth)
   # info FILE.exr lists the channels by layer with their types; --half makes the colour 16-bit;
   # --depth-sky takes a positive depth or inf, and names itself when refused.
@@ -654,48 +673,12 @@ import struct
 d=open('sheet.png','rb').read(); w,h=struct.unpack('>II',d[16:24])
 assert (w,h)==(4*48+5*4,4*48+5*4),(w,h)" || fail "contact sheet size"
   # Each thumbnail carries its frame number (0, 6, 12, ... 90: every 6th of 96) in its bottom-left
-  # corner: read back here with the 5 x 7 digit shapes written out anew.
-  python3 - sheet.png <<'EOF2' || fail "contact sheet frame numbers"
-import sys, zlib, struct
-d = open(sys.argv[1], 'rb').read()
-w, h = struct.unpack('>II', d[16:24]); depth, ctype = d[24], d[25]
-assert depth == 8 and ctype == 2, (depth, ctype)
-pos, idat = 8, b''
-while pos < len(d):
-    n = struct.unpack('>I', d[pos:pos + 4])[0]
-    if d[pos + 4:pos + 8] == b'IDAT': idat += d[pos + 8:pos + 8 + n]
-    pos += 12 + n
-raw, rows, prev, i = zlib.decompress(idat), [], bytearray(w * 3), 0
-for y in range(h):
-    f, line = raw[i], bytearray(raw[i + 1:i + 1 + w * 3]); i += 1 + w * 3
-    for x in range(len(line)):
-        a = line[x - 3] if x >= 3 else 0; b = prev[x]; c = prev[x - 3] if x >= 3 else 0
-        if f == 1: line[x] = (line[x] + a) & 255
-        elif f == 2: line[x] = (line[x] + b) & 255
-        elif f == 3: line[x] = (line[x] + (a + b) // 2) & 255
-        elif f == 4:
-            p = a + b - c; pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-            line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-    rows.append(line); prev = line
-glyphs = {'0': '01110 10001 10011 10101 11001 10001 01110', '1': '00100 01100 00100 00100 00100 00100 01110',
-          '2': '01110 10001 00001 00010 00100 01000 11111', '3': '11110 00001 00001 01110 00001 00001 11110',
-          '4': '00010 00110 01010 10010 11111 00010 00010', '5': '11111 10000 11110 00001 00001 10001 01110',
-          '6': '00110 01000 10000 11110 10001 10001 01110', '7': '11111 00001 00010 00100 01000 01000 01000',
-          '8': '01110 10001 10001 01110 10001 10001 01110', '9': '01110 10001 10001 01111 00001 00010 01100'}
-white = lambda x, y: rows[y][3 * x] > 250 and rows[y][3 * x + 1] > 250 and rows[y][3 * x + 2] > 250
-found = []
-for slot in range(16):
-    x0, y0 = 4 + (slot % 4) * 52, 4 + (slot // 4) * 52 + 48 - 9  # the label box, scale 1
-    text = ''
-    for k in range(3):
-        cell = ' '.join(''.join('1' if white(x0 + 1 + 6 * k + c, y0 + 1 + r) else '0'
-                                for c in range(5)) for r in range(7))
-        digit = [g for g, bits in glyphs.items() if bits == cell]
-        if not digit: break
-        text += digit[0]
-    found.append(text)
-assert found == [str(6 * i) for i in range(16)], found
-EOF2
+  # corner (at scale 1 on 48-pixel thumbnails, in a 9-pixel box), read back here.
+  for slot in $(seq 0 15); do
+    x=$((4 + slot % 4 * 52 + 1)) y=$((4 + slot / 4 * 52 + 48 - 9 + 1))
+    got=$(python3 "$SRC/tests/png_text.py" sheet.png $x $y 1 3)
+    [ "$got" = $((6 * slot)) ] || fail "contact sheet slot $slot: the frame number reads '$got', not $((6 * slot))"
+  done
   # Beside a sequence: every 2nd of 6 frames, those already on disk read back.
   expect 0 "" "$R" render "$O" --frames 0-5 --width 16 --spp 1 -o g_%02d.png -q
   expect 0 "a contact sheet of 3 frames" "$R" render "$O" --frames 0-5 --width 16 --spp 1 -o g_%02d.png \

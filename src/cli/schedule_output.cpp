@@ -1,7 +1,11 @@
 #include "cli/schedule_output.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <string>
+
+#include "io/pixel_font.h"
 
 namespace rm::cli {
 
@@ -33,29 +37,75 @@ std::string taskTimesCsv(const std::vector<TaskRecord>& tasks) {
   return out;
 }
 
+namespace {
+
+// A step of 1, 2 or 5 times a power of ten that cuts [0, end] into about 5 to 10 pieces.
+double tickStep(double end) {
+  const double raw = end / 6.0;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw) return m * p;
+  return 10.0 * p;
+}
+
+std::string tickLabel(double v, double step) {
+  char buf[32];
+  const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+void fill(std::vector<float>& rgb, int width, int x0, int y0, int x1, int y1, float r, float g,
+          float b) {
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      float* p = &rgb[(static_cast<size_t>(y) * width + x) * 3];
+      p[0] = r, p[1] = g, p[2] = b;
+    }
+}
+
+}  // namespace
+
 std::vector<float> timelineImage(const std::vector<TaskRecord>& tasks, int workers, int width,
                                  int height) {
   std::vector<float> rgb(static_cast<size_t>(width) * height * 3, 0.12f);
   double end = 0.0;
   for (const TaskRecord& t : tasks) end = std::max(end, t.end);
   if (end <= 0.0 || workers < 1) return rgb;
-  const int margin = 4;
-  const int rowHeight = std::max(1, (height - margin * (workers + 1)) / workers);
+  // The plot: a row per worker, numbered on the left; time in seconds along the bottom axis.
+  const float grey[3] = {0.75f, 0.75f, 0.75f};
+  const int margin = 4, scale = 2;
+  const int left = io::textWidth(std::to_string(workers - 1), scale) + 3 * margin;
+  const int bottom = io::kGlyphHeight * scale + 3 * margin;
+  const int plotW = std::max(1, width - left - margin), plotH = std::max(1, height - bottom);
+  const int rowHeight = std::max(1, (plotH - margin * (workers + 1)) / workers);
+  auto xOf = [&](double t) { return left + static_cast<int>(t / end * (plotW - 1)); };
   for (size_t i = 0; i < tasks.size(); ++i) {
     const TaskRecord& t = tasks[i];
-    const int x0 = static_cast<int>(t.start / end * (width - 1));
-    const int x1 = std::max(x0 + 1, static_cast<int>(t.end / end * (width - 1)));
+    const int x0 = xOf(t.start), x1 = std::max(x0 + 1, xOf(t.end));
     const int y0 = margin + t.worker * (rowHeight + margin);
-    // Alternate two hues so that neighbouring tasks are told apart; the edge is darker.
+    const int y1 = std::min(plotH, y0 + rowHeight);
+    // Alternate two shades so that neighbouring tasks are told apart; the edge is darker.
     const float shade = (i % 2) ? 0.55f : 0.85f;
-    for (int y = y0; y < std::min(height, y0 + rowHeight); ++y)
-      for (int x = x0; x < std::min(width, x1); ++x) {
-        float* p = &rgb[(static_cast<size_t>(y) * width + x) * 3];
-        const bool edge = x == x0;
-        p[0] = edge ? 0.05f : 0.2f * shade;
-        p[1] = edge ? 0.05f : 0.6f * shade;
-        p[2] = edge ? 0.05f : 0.95f * shade;
-      }
+    fill(rgb, width, x0, y0, std::min(width, x1), y1, 0.2f * shade, 0.6f * shade, 0.95f * shade);
+    fill(rgb, width, x0, y0, std::min(width, x0 + 1), y1, 0.05f, 0.05f, 0.05f);
+  }
+  for (int w = 0; w < workers; ++w) {
+    const int y = margin + w * (rowHeight + margin) + (rowHeight - io::kGlyphHeight * scale) / 2;
+    if (rowHeight >= io::kGlyphHeight * scale)
+      io::drawText(rgb, width, height, margin, y, std::to_string(w), scale, grey);
+  }
+  // The axis, a tick at every step and its time, the unit after the last.
+  fill(rgb, width, left, plotH, left + plotW, plotH + 1, grey[0], grey[1], grey[2]);
+  const double step = tickStep(end);
+  for (int k = 0; k * step <= end * (1 + 1e-9); ++k) {
+    const int x = xOf(k * step);
+    fill(rgb, width, x, plotH, x + 1, std::min(height, plotH + margin), grey[0], grey[1], grey[2]);
+    std::string label = tickLabel(k * step, step);
+    if ((k + 1) * step > end * (1 + 1e-9)) label += " s";
+    const int tx = std::min(width - io::textWidth(label, scale) - 1,
+                            std::max(0, x - io::textWidth(tickLabel(k * step, step), scale) / 2));
+    io::drawText(rgb, width, height, tx, plotH + 2 * margin, label, scale, grey);
   }
   return rgb;
 }

@@ -1,5 +1,6 @@
-// A 5 x 7 pixel font for the numbers stamped on pictures (the frame numbers of a contact sheet):
-// the digits, '.', '-' and ' '. Plain data and one drawing function, no font files.
+// A 5 x 7 pixel font for the numbers stamped on pictures (the frame numbers of a contact sheet,
+// the axes of a timeline):
+// the digits, '.', '-', ' ' and 's' (seconds). Plain data and one drawing function, no font files.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +23,8 @@ inline const uint8_t* glyphRows(char c) {
   static const uint8_t dot[kGlyphHeight] = {0, 0, 0, 0, 0, 0x0C, 0x0C};
   static const uint8_t dash[kGlyphHeight] = {0, 0, 0, 0x1F, 0, 0, 0};
   static const uint8_t space[kGlyphHeight] = {0, 0, 0, 0, 0, 0, 0};
+  static const uint8_t s[kGlyphHeight] = {0, 0, 0x0E, 0x10, 0x0E, 0x01, 0x1E};
+  if (c == 's') return s;
   if (c >= '0' && c <= '9') return digits[c - '0'];
   if (c == '.') return dot;
   if (c == '-') return dash;
