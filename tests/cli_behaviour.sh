@@ -397,6 +397,9 @@ commands)
   [ -n "$auto" ] || fail "info does not say what auto picks: $("$R" info)"
   expect 0 "" "$R" render "$SCENE" "${TINY[@]}" -o d.png --stats-json d.json
   [ "$(json d.json backend)" = "$auto" ] || fail "a render without --backend ran on $(json d.json backend), not $auto"
+  # bench scaling shows each run as it ends, then the median.
+  expect_text 0 "dynamic +1 threads +16 x 16 +runs: \(warm-up [0-9.e-]+ s\) [0-9.e-]+; median [0-9.]+ s" \
+    "$R" bench scaling --width 16 --height 16 --threads-max 1 --repeat 1 --strategies dynamic
   # --threads 0 is all cores, as threads=0 is in Python.
   expect 0 "" "$R" render "$SCENE" --width 16 --height 16 --spp 1 -q --threads 0 -o t.png --stats-json t.json
   [ "$(json t.json threads)" = "$(nproc)" ] || fail "--threads 0 rendered on $(json t.json threads) threads, not $(nproc)"
@@ -709,7 +712,8 @@ assert (w,h)==(4*48+5*4,4*48+5*4),(w,h)" || fail "contact sheet size"
     echo "ffmpeg is not installed: the video checks are skipped"
   else
     for v in v.mp4 v.webm v.gif; do
-      expect 0 "wrote $v \(6 frames at 24 frames a second\)" \
+      # (Progress while it encodes, then the video.)
+      expect_text 0 "encoding $v: 6 of 6 frames \(ffmpeg is finishing the file\) wrote $v \(6 frames at 24 frames a second\)" \
         "$R" render "$O" --frames 0-5 --width 32 --spp 1 --threads 1 -o f_%02d.png --video $v
       frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 $v)
       [ "$frames" = 6 ] || fail "$v has $frames frames, expected 6"

@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -414,7 +415,16 @@ int Sequence::writeSheetAndVideo() {
     if (!a.video.empty()) {
       std::vector<std::string> files;
       for (int f : frames) files.push_back(pathOf(f));
-      io::writeVideo(a.video, files, animator->fps(), cancel);
+      // Progress while ffmpeg encodes: a line a second at most, and one when every frame is in.
+      auto last = std::chrono::steady_clock::now();
+      auto progress = [&](size_t sent, size_t total) {
+        const auto now = std::chrono::steady_clock::now();
+        if (a.quiet || (sent < total && now - last < std::chrono::seconds(1))) return;
+        last = now;
+        std::fprintf(stderr, "encoding %s: %zu of %zu frames%s\n", a.video.c_str(), sent, total,
+                     sent == total ? " (ffmpeg is finishing the file)" : "");
+      };
+      io::writeVideo(a.video, files, animator->fps(), cancel, progress);
       if (!a.quiet)
         std::fprintf(stderr, "wrote %s (%zu frames at %s frames a second)\n", a.video.c_str(),
                      files.size(), sceneNumber(animator->fps()).c_str());

@@ -117,16 +117,26 @@ class Bench {
     d.strategy = strategy;
     const RenderJob job = wholeImageJob(compileScene(scene), d);
     const std::unique_ptr<Renderer> renderer = makeRenderer(backend_, threads);
+    // Each run's time as it ends (a warm-up, then the timed runs), so that a long study shows
+    // progress; the median last.
+    if (!args_.quiet) {
+      std::fprintf(stderr, "  %-9s %3d threads %5d x %-5d runs:", schedule::strategyName(strategy),
+                   threads, width, height);
+      std::fflush(stderr);
+    }
     std::vector<double> t;
     for (int i = 0; i <= args_.repeat; ++i) {
       FilmRegion film = filmFor(job);
       const RenderStats s = renderer->render(job, film);
-      if (i > 0) t.push_back(s.seconds + s.decomposeSeconds);
+      const double seconds = s.seconds + s.decomposeSeconds;
+      if (i > 0) t.push_back(seconds);
+      if (!args_.quiet) {
+        std::fprintf(stderr, i == 0 ? " (warm-up %.3g s)" : " %.3g", seconds);
+        std::fflush(stderr);
+      }
     }
     const double m = median(t);
-    if (!args_.quiet)
-      std::fprintf(stderr, "  %-9s %3d threads %5d x %-5d %.4f s\n",
-                   schedule::strategyName(strategy), threads, width, height, m);
+    if (!args_.quiet) std::fprintf(stderr, "; median %.4f s\n", m);
     return m;
   }
 

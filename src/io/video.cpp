@@ -78,7 +78,8 @@ void checkVideoOutput(const std::string& path) {
 }
 
 void writeVideo(const std::string& path, const std::vector<std::string>& frames, double rate,
-                const std::atomic<bool>* cancel) {
+                const std::atomic<bool>* cancel,
+                const std::function<void(size_t, size_t)>& progress) {
   const std::optional<VideoFormat> format = videoFormatOf(path);
   const std::optional<std::string> ffmpeg = findFfmpeg();
   if (!format || !ffmpeg) checkVideoOutput(path);
@@ -206,6 +207,7 @@ void writeVideo(const std::string& path, const std::vector<std::string>& frames,
           ::close(src);
           if (pipeClosed) break;
           ++sent;
+          if (progress) progress(sent, frames.size());
         }
         closeAll();  // ffmpeg sees the end of its input
         if (interrupted || !unreadable.empty()) ::kill(pid, SIGTERM);

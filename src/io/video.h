@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,7 +25,9 @@ void checkVideoOutput(const std::string& path);
 
 // Encodes the PNG files, in order, at fps frames a second. Throws FileError with ffmpeg's own
 // message when it fails, Interrupted when `cancel` is raised (ffmpeg is stopped).
+// `progress(sent, total)` is called as each frame has gone to ffmpeg.
 void writeVideo(const std::string& path, const std::vector<std::string>& pngFrames, double fps,
-                const std::atomic<bool>* cancel = nullptr);
+                const std::atomic<bool>* cancel = nullptr,
+                const std::function<void(size_t, size_t)>& progress = {});
 
 }  // namespace rm::io
