@@ -297,24 +297,31 @@ disk_full_each_output)
   ;;
 signals_while_reading)
   # A signal while the scene is still being read (from a pipe that has not ended): the run stops
-  # at once with 128 + the signal, and writes nothing. (Not SIGINT here: a background job of a
-  # script starts with SIGINT ignored, and the handler comes once the scene is read; in a
-  # terminal Ctrl-C ends the run as SIGTERM does.)
-  for sig in TERM KILL; do
+  # at once with 128 + the signal, says that nothing was written (SIGKILL cannot be caught), and
+  # writes nothing. (A background job of a script starts with SIGINT ignored: the signal goes
+  # once the program handles it.)
+  for sig in INT TERM KILL; do
     mkfifo in.fifo
     (echo "object: {sphere: {}}"; sleep 8) >in.fifo &
     feeder=$!
-    "$R" render - -o sig.png "${TINY[@]}" <in.fifo &
+    "$R" render - -o sig.png "${TINY[@]}" <in.fifo 2>err.txt &
     pid=$!
-    sleep 0.5
+    for _ in $(seq 100); do
+      cgt=$(awk '/^SigCgt/ {print $2}' /proc/$pid/status 2>/dev/null)
+      [ -n "$cgt" ] && (( (0x$cgt & 2) != 0 )) && break
+      sleep 0.02
+    done
+    sleep 0.2
     kill -$sig $pid
     wait $pid
     rc=$?
     want=$(case $sig in INT) echo 130 ;; TERM) echo 143 ;; KILL) echo 137 ;; esac)
     [ "$rc" = "$want" ] || fail "SIG$sig while reading the scene: exit status $rc, expected $want"
+    [ $sig = KILL ] || grep -q "interrupted before rendering began; nothing was written" err.txt ||
+      fail "SIG$sig while reading the scene: the message: $(cat err.txt)"
     kill $feeder 2>/dev/null
     wait $feeder 2>/dev/null
-    rm -f in.fifo
+    rm -f in.fifo err.txt
     [ -z "$(ls -A)" ] || fail "SIG$sig while reading the scene left files: $(ls -A)"
   done
   ;;

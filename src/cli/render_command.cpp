@@ -113,6 +113,7 @@ Backend backendAndDisabled(const RenderArgs& a, SceneOverrides& o) {
 }
 
 int RenderCommand::run() {
+  installEarlySignalHandlers();
   cluster::MpiSession* mpi = cluster::currentMpiSession();
   const bool onCluster = mpi && mpi->size() > 1;
   if (onCluster && mpi->rank() != 0) return serveCluster();

@@ -1,6 +1,7 @@
 #include "cli/signals.h"
 
 #include <signal.h>
+#include <unistd.h>
 
 namespace rm::cli {
 namespace {
@@ -18,7 +19,24 @@ extern "C" void onSignal(int sig) {
   gInterrupted.store(true);
 }
 
+extern "C" void onEarlySignal(int sig) {
+  static const char kMessage[] =
+      "raymarch: interrupted before rendering began; nothing was written\n";
+  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
 }  // namespace
+
+void installEarlySignalHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = onEarlySignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 void installSignalHandlers() {
   struct sigaction sa {};

@@ -8,6 +8,9 @@
 namespace rm::cli {
 
 void installSignalHandlers();
+// Before the render begins (the scene read and compiled): SIGINT and SIGTERM say that nothing was
+// written and end the process with 128 + the signal, as they would by default.
+void installEarlySignalHandlers();
 // Raised by SIGINT or SIGTERM.
 const std::atomic<bool>& interruptFlag();
 // The signal that raised it (0: none).
