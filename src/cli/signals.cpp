@@ -27,25 +27,21 @@ extern "C" void onEarlySignal(int sig) {
   ::raise(sig);
 }
 
+// `handler` for SIGINT and SIGTERM.
+void handleInterrupts(void (*handler)(int)) {
+  struct sigaction sa {};
+  sa.sa_handler = handler;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
 }  // namespace
 
-void installEarlySignalHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = onEarlySignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
+void installEarlySignalHandlers() { handleInterrupts(onEarlySignal); }
 
-void installSignalHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
+void installSignalHandlers() { handleInterrupts(onSignal); }
 
 const std::atomic<bool>& interruptFlag() { return gInterrupted; }
 int interruptSignal() { return gSignal; }
