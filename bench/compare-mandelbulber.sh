@@ -13,8 +13,8 @@
 #              peer-raymarch.png, peer-difference.png); needs ImageMagick
 #   --out DIR  where the images, logs and results go (default bench/out, git-ignored)
 #
-# Environment: RAYMARCH (default build-peer/raymarch; build it with
-#   cmake -S . -B build-peer -G Ninja -DCMAKE_BUILD_TYPE=Release && cmake --build build-peer -j2),
+# Environment: RAYMARCH (default build/raymarch, the README's release build:
+#   cmake --preset release && cmake --build --preset release --target raymarch),
 #   RAYMARCH_COMMIT (the commit it was built from, for the report; default this checkout's HEAD),
 #   MANDELBULBER (default mandelbulber2), THREADS (default nproc).
 #
@@ -45,7 +45,7 @@ while [ $# -gt 0 ]; do
 done
 case "$repeats" in ''|*[!0-9]*|0) echo "-n needs a positive integer" >&2; exit 2 ;; esac
 
-raymarch=${RAYMARCH:-build-peer/raymarch}
+raymarch=${RAYMARCH:-build/raymarch}
 mandelbulber=${MANDELBULBER:-mandelbulber2}
 threads=${THREADS:-$(nproc)}
 scene=bench/headline.yaml
@@ -53,7 +53,7 @@ fract=bench/headline.fract
 
 if [ ! -x "$raymarch" ]; then
   echo "no raymarch binary at $raymarch; build it with" >&2
-  echo "  cmake -S . -B build-peer -G Ninja -DCMAKE_BUILD_TYPE=Release && cmake --build build-peer -j2" >&2
+  echo "  cmake --preset release && cmake --build --preset release --target raymarch" >&2
   exit 1
 fi
 command -v "$mandelbulber" > /dev/null || { echo "no $mandelbulber on PATH" >&2; exit 1; }

@@ -76,7 +76,7 @@ def known_features(raymarch):
                              timeout=30).stdout
     except (OSError, subprocess.TimeoutExpired):
         return None
-    m = re.search(r"--disable\s+TEXT:\{([^}]*)\}", out)
+    m = re.search(r"--disable\s+[A-Z]+:\{([^}]*)\}", out)
     if m:
         return [n.strip() for n in m.group(1).split(",") if n.strip()]
     return [] if "--disable" in out else None

@@ -273,14 +273,35 @@ add_test(NAME Python.pytest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_test
 set_tests_properties(Python.pytest PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 900
                      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 
-# The labels of the tests above: mpi (CliMpi.*), format (FormatCheck), python (set above) and cli
-# (the rest). The GoogleTest cases have theirs from gtest_discover_tests.
+# Every shell command of README.md and docs/*.md, run as written in a scratch copy of the
+# repository (tests/doc_commands.py says how a block may ask for small sizes and the like). The
+# blocks that use the Python package run with the python label, after scripts/test.sh has
+# installed it. Not in the sanitizer build, whose binary has no MPI and renders at -O0.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME DocCommands COMMAND ${Python3_EXECUTABLE}
+             ${CMAKE_CURRENT_SOURCE_DIR}/doc_commands.py --source ${CMAKE_SOURCE_DIR}
+             --build ${CMAKE_BINARY_DIR} --raymarch $<TARGET_FILE:raymarch> --no-python)
+    set_tests_properties(DocCommands PROPERTIES TIMEOUT 900)
+    add_test(NAME Python.docCommands COMMAND ${Python3_EXECUTABLE}
+             ${CMAKE_CURRENT_SOURCE_DIR}/doc_commands.py --source ${CMAKE_SOURCE_DIR}
+             --build ${CMAKE_BINARY_DIR} --raymarch $<TARGET_FILE:raymarch> --python-only)
+    set_tests_properties(Python.docCommands PROPERTIES LABELS python SKIP_RETURN_CODE 77
+                         TIMEOUT 300)
+  endif()
+endif()
+
+# The labels of the tests above: mpi (CliMpi.*), format (FormatCheck), docs (DocCommands), python
+# (set above) and cli (the rest). The GoogleTest cases have theirs from gtest_discover_tests.
 get_property(RM_TESTS DIRECTORY PROPERTY TESTS)
 foreach(test ${RM_TESTS})
   if(test MATCHES "^CliMpi\\.")
     set_tests_properties(${test} PROPERTIES LABELS mpi)
   elseif(test STREQUAL "FormatCheck")
     set_tests_properties(${test} PROPERTIES LABELS format)
+  elseif(test STREQUAL "DocCommands")
+    set_tests_properties(${test} PROPERTIES LABELS docs)
   elseif(NOT test MATCHES "^Python\\.")
     set_tests_properties(${test} PROPERTIES LABELS cli)
   endif()
