@@ -419,22 +419,26 @@ commands)
   fi
   ;;
 timeline_axes)
-  # The timeline numbers its workers down the left (scale 2, a row of 71 pixels each in the
-  # 1200 x 180 picture of two threads) and marks the time in seconds along the bottom.
+  # The timeline names its rows down the left ("thread N", scale 2), marks the time in seconds
+  # along the bottom axis, and has a caption and a legend under it.
   expect 0 "" "$R" render "$SCENE" --width 64 --height 64 --spp 1 --threads 2 -q -o t.png --timeline tl.png
-  for w in 0 1; do
-    got=$(python3 "$SRC/tests/png_text.py" tl.png 4 $((4 + w * 75 + 28)) 2 2)
-    [ "$got" = $w ] || fail "the timeline's row $w is labelled '$got'"
-  done
-  # The unit after the last tick's time, within the bottom margin.
-  python3 - tl.png "$SRC/tests" <<'EOF2' || fail "the timeline's axis has no times in seconds"
+  python3 - tl.png "$SRC/tests" <<'EOF2' || fail "the timeline's labels, axis or legend are missing"
 import sys
 sys.path.insert(0, sys.argv[2])
 import png_text
 rows = png_text.read_rgb(sys.argv[1])
-found = {png_text.read_text(rows, x, 154 + 8, 2) for x in range(0, 1200)}
+height, width = len(rows), len(rows[0]) // 3
+left = {png_text.read_text(rows, 4, y, 2, 12) for y in range(height)}
+assert {"thread 0", "thread 1"} <= left, sorted(left)
+# The row names in order, thread 0 above thread 1.
+ys = {t: min(y for y in range(height) if png_text.read_text(rows, 4, y, 2, 12) == t)
+      for t in ("thread 0", "thread 1")}
+assert ys["thread 0"] < ys["thread 1"], ys
+found = {png_text.read_text(rows, x, y, 2, 40) for x in range(width) for y in range(height - 50, height - 10, 1)}
 assert any(t.endswith(" s") and t[0].isdigit() for t in found), sorted(found)[:20]
-assert any(t.startswith("0") for t in found), sorted(found)[:20]
+assert any(t.startswith("0.0") for t in found), sorted(found)[:20]
+assert "time since the render began" in found, sorted(found)[:40]
+assert "a box per task, shades alternate" in found, sorted(found)[:40]
 EOF2
   ;;
 exr_info_half_depth)

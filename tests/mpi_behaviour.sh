@@ -79,9 +79,14 @@ maps_and_passes)
   ;;
 stats)
   "${MPIRUN[@]}" -np 2 "$R" render "$SCENE" --width 96 --threads 1 -q -o s.png --tile 24 \
-    --stats-json s.json --tile-times t.csv || fail "render"
-  python3 - <<'PY' || fail "stats"
-import csv, json
+    --stats-json s.json --tile-times t.csv --timeline tl.png || fail "render"
+  python3 - "$SRC/tests" <<'PY' || fail "stats"
+import csv, json, sys
+sys.path.insert(0, sys.argv[1])
+import png_text
+tl = png_text.read_rgb("tl.png")
+names = {png_text.read_text(tl, 4, y, 2, 12) for y in range(len(tl))}
+assert {"rank 0", "rank 1"} <= names, names  # the timeline's rows are the ranks
 s = json.load(open("s.json"))
 assert s["backend"] == "mpi+cpu", s["backend"]
 ranks = s["ranks"]

@@ -223,8 +223,9 @@ void writeSideOutputs(const RenderArgs& a, const CompiledScene& compiled, const 
     io::writePng(a.showSplits, film.width(), film.height(), rgb, 8, cancel);
   }
   if (!a.timeline.empty()) {
-    const int w = 1200, h = 60 + 60 * stats.threads;
-    io::writePng(a.timeline, w, h, timelineImage(stats.tasks, stats.threads, w, h), 8, cancel);
+    const int w = 1200, h = 80 + 60 * stats.threads;
+    const std::vector<std::string> rows = timelineRowNames(stats, !run.rankStats.empty());
+    io::writePng(a.timeline, w, h, timelineImage(stats.tasks, rows, w, h), 8, cancel);
   }
   if (!a.tileTimes.empty()) io::writeTextFile(a.tileTimes, taskTimesCsv(stats.tasks), cancel);
   if (a.stats) printStats(stats, compiled);

@@ -66,17 +66,39 @@ void fill(std::vector<float>& rgb, int width, int x0, int y0, int x1, int y1, fl
 
 }  // namespace
 
-std::vector<float> timelineImage(const std::vector<TaskRecord>& tasks, int workers, int width,
-                                 int height) {
+std::vector<std::string> timelineRowNames(const RenderStats& stats, bool ranks) {
+  std::vector<std::string> names;
+  const bool cuda = stats.backend.rfind("cuda", 0) == 0;
+  for (int w = 0; w < stats.threads; ++w) {
+    if (ranks)
+      names.push_back("rank " + std::to_string(w));
+    else if (stats.backend == "hybrid" && w == stats.threads - 1)
+      names.push_back("gpu");
+    else if (cuda && stats.threads == 1)
+      names.push_back("gpu");
+    else if (cuda)
+      names.push_back("stream " + std::to_string(w));
+    else
+      names.push_back("thread " + std::to_string(w));
+  }
+  return names;
+}
+
+std::vector<float> timelineImage(const std::vector<TaskRecord>& tasks,
+                                 const std::vector<std::string>& rows, int width, int height) {
   std::vector<float> rgb(static_cast<size_t>(width) * height * 3, 0.12f);
   double end = 0.0;
   for (const TaskRecord& t : tasks) end = std::max(end, t.end);
+  const int workers = static_cast<int>(rows.size());
   if (end <= 0.0 || workers < 1) return rgb;
-  // The plot: a row per worker, numbered on the left; time in seconds along the bottom axis.
+  // The plot: a row per worker, named on the left; time in seconds along the bottom axis, its
+  // caption and the legend under it.
   const float grey[3] = {0.75f, 0.75f, 0.75f};
-  const int margin = 4, scale = 2;
-  const int left = io::textWidth(std::to_string(workers - 1), scale) + 3 * margin;
-  const int bottom = io::kGlyphHeight * scale + 3 * margin;
+  const int margin = 4, scale = 2, line = io::kGlyphHeight * scale;
+  int left = 0;
+  for (const std::string& name : rows) left = std::max(left, io::textWidth(name, scale));
+  left += 3 * margin;
+  const int bottom = 2 * line + 5 * margin;
   const int plotW = std::max(1, width - left - margin), plotH = std::max(1, height - bottom);
   const int rowHeight = std::max(1, (plotH - margin * (workers + 1)) / workers);
   auto xOf = [&](double t) { return left + static_cast<int>(t / end * (plotW - 1)); };
@@ -91,9 +113,8 @@ std::vector<float> timelineImage(const std::vector<TaskRecord>& tasks, int worke
     fill(rgb, width, x0, y0, std::min(width, x0 + 1), y1, 0.05f, 0.05f, 0.05f);
   }
   for (int w = 0; w < workers; ++w) {
-    const int y = margin + w * (rowHeight + margin) + (rowHeight - io::kGlyphHeight * scale) / 2;
-    if (rowHeight >= io::kGlyphHeight * scale)
-      io::drawText(rgb, width, height, margin, y, std::to_string(w), scale, grey);
+    const int y = margin + w * (rowHeight + margin) + (rowHeight - line) / 2;
+    if (rowHeight >= line) io::drawText(rgb, width, height, margin, y, rows[w], scale, grey);
   }
   // The axis, a tick at every step and its time, the unit after the last.
   fill(rgb, width, left, plotH, left + plotW, plotH + 1, grey[0], grey[1], grey[2]);
@@ -107,6 +128,11 @@ std::vector<float> timelineImage(const std::vector<TaskRecord>& tasks, int worke
                             std::max(0, x - io::textWidth(tickLabel(k * step, step), scale) / 2));
     io::drawText(rgb, width, height, tx, plotH + 2 * margin, label, scale, grey);
   }
+  const int captionY = plotH + 3 * margin + line;
+  io::drawText(rgb, width, height, left, captionY, "time since the render began", scale, grey);
+  const std::string legend = "a box per task, shades alternate";
+  io::drawText(rgb, width, height, width - margin - io::textWidth(legend, scale), captionY, legend,
+               scale, grey);
   return rgb;
 }
 

@@ -17,9 +17,15 @@ void drawSplits(std::vector<float>& rgb, int width, int height,
 // task,x0,y0,x1,y1,pixels,estimate,seconds,start,end,worker,evaluations
 std::string taskTimesCsv(const std::vector<TaskRecord>& tasks);
 
-// A Gantt chart: one row per worker, one bar per task (shaded by task), time to the right.
-// Returns interleaved RGB of width x height.
-std::vector<float> timelineImage(const std::vector<TaskRecord>& tasks, int workers, int width,
-                                 int height);
+// The names of a timeline's rows, a row per worker: "thread N" for the CPU renderers, "gpu" for
+// the hybrid renderer's GPU row and a one-stream CUDA render, "stream N" for CUDA streams, "rank N"
+// for the ranks of a cluster (`ranks`).
+std::vector<std::string> timelineRowNames(const RenderStats& stats, bool ranks);
+
+// A Gantt chart: one row per worker (the task's `worker`, named by `rows`), one box per task
+// (neighbours in alternate shades), time to the right along an axis in seconds, a caption and a
+// legend under it. Returns interleaved RGB of width x height.
+std::vector<float> timelineImage(const std::vector<TaskRecord>& tasks,
+                                 const std::vector<std::string>& rows, int width, int height);
 
 }  // namespace rm::cli
