@@ -285,6 +285,7 @@ add_executable(raymarch
   src/cli/progress.cpp
   src/cli/render_command.cpp
   src/cli/render_options.cpp
+  src/cli/help_format.cpp
   src/cli/render_sequence.cpp
   src/cli/render_still.cpp
   src/cli/resources.cpp

@@ -394,9 +394,14 @@ commands)
   expect_text 0 "render .*validate .*bench .*raymarch render --help.*Exit status: 0 success; 1 invalid scene" "$R" --help
   expect 2 "^raymarch: .*--bit-depth" "$R" render --bit-depth 12
   expect 3 "cannot write '.png': the name '.png' has no extension" "$R" render "$SCENE" "${TINY[@]}" -o .png
-  # The help fits a 100-column terminal.
-  wide=$("$R" render --help | awk 'length($0) > 100' | head -3)
-  [ -z "$wide" ] || fail "render --help has lines wider than 100 columns: $wide"
+  # Every command's help fits a 100-column terminal, and names its values' types (no CLI11 TEXT).
+  for c in "" render validate bench "bench scaling" info; do
+    # shellcheck disable=SC2086  # $c is the words of a command
+    wide=$("$R" $c --help | awk 'length($0) > 100' | head -3)
+    [ -z "$wide" ] || fail "'raymarch $c --help' has lines wider than 100 columns: $wide"
+    # shellcheck disable=SC2086
+    ! "$R" $c --help | grep -E " (TEXT|INT|UINT)( |:|=|$)" || fail "'raymarch $c --help' names a type TEXT/INT"
+  done
   # The default backend is auto (the GPU where there is one, else the CPU), as the docs say: the
   # help shows it, and a render without --backend runs on what 'info' says auto picks here.
   "$R" render --help | grep -q -- "--backend [A-Z]*.*=auto$" || fail "render --help: the default backend is not auto"

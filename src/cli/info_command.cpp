@@ -26,7 +26,8 @@ CLI::App* InfoCommand::add(CLI::App& app) {
                  "List the named fractal formulas (fractal: {formula: NAME}) instead");
   app_->add_option("file", file_,
                    "An OpenEXR image: list its channels (by layer, with their types) and its "
-                   "metadata instead");
+                   "metadata instead")
+      ->type_name("FILE");
   return app_;
 }
 

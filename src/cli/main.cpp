@@ -9,6 +9,7 @@
 
 #include "backends/backends.h"
 #include "cli/exit_codes.h"
+#include "cli/help_format.h"
 #include "cli/info_command.h"
 #include "cli/render_command.h"
 #include "cli/scaling.h"
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
   }
   CLI::App app{"raymarch: a fast ray-marching renderer for distance fields and 3D fractals"};
   app.require_subcommand(1);
+  app.formatter(wrappingHelpFormatter());  // the commands added below inherit it
   app.set_version_flag("--version", "raymarch " RAYMARCH_VERSION);
   app.footer(std::string("Run 'raymarch COMMAND --help' for a command's options, e.g. "
                          "'raymarch render --help'.\n") +

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/exit_codes.h"
+#include "cli/help_format.h"
 #include "cli/render_args.h"
 #include "cli/render_command.h"
 #include "io/render_report.h"
@@ -15,42 +16,6 @@
 
 namespace rm::cli {
 namespace {
-
-// Each line of `text` wrapped at `width` columns (words kept whole).
-std::string wrapText(const std::string& text, size_t width) {
-  std::string out;
-  std::istringstream lines(text);
-  for (std::string paragraph; std::getline(lines, paragraph);) {
-    std::string line;
-    std::istringstream words(paragraph);
-    for (std::string w; words >> w;) {
-      if (!line.empty() && line.size() + 1 + w.size() > width) {
-        out += line + "\n";
-        line.clear();
-      }
-      line += (line.empty() ? "" : " ") + w;
-    }
-    out += line + "\n";
-  }
-  if (!out.empty()) out.pop_back();
-  return out;
-}
-
-// --help for a terminal: wrapped at 100 columns, each option's later lines indented under its
-// first.
-class WrappingFormatter : public CLI::Formatter {
- public:
-  WrappingFormatter() { column_width(32); }
-  std::string make_option_desc(const CLI::Option* opt) const override {
-    return wrapText(CLI::Formatter::make_option_desc(opt), 100 - get_column_width());
-  }
-  std::string make_description(const CLI::App* app) const override {
-    return wrapText(CLI::Formatter::make_description(app), 100) + "\n";
-  }
-  std::string make_footer(const CLI::App* app) const override {
-    return wrapText(CLI::Formatter::make_footer(app), 100) + "\n";
-  }
-};
 
 // The scene file and the output image.
 void addSceneAndOutput(CLI::App* cmd, RenderArgs& a) {
@@ -275,7 +240,9 @@ bool RenderArgs::given(const char* option) const { return app && app->count(opti
 
 CLI::App* ValidateCommand::add(CLI::App& parent) {
   CLI::App* cmd = parent.add_subcommand("validate", "Check scene files without rendering");
-  cmd->add_option("scenes", files_, "Scene files ('-': standard input)")->required();
+  cmd->add_option("scenes", files_, "Scene files ('-': standard input)")
+      ->type_name("FILE")
+      ->required();
   cmd->add_option("--set", set_, "Change a scene value first, as render --set does")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);  // one KEY=VALUE each: CLI11 would split a value starting '['
@@ -291,7 +258,7 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
       "(--frames) to numbered images and a video");
   a.app = cmd;
   // The order of these is the order --help lists the groups in.
-  cmd->formatter(std::make_shared<WrappingFormatter>());
+  cmd->formatter(wrappingHelpFormatter());
   cmd->option_defaults()->group("Scene and output");
   addSceneAndOutput(cmd, a);
   cmd->option_defaults()->group("Size and quality");

@@ -297,39 +297,51 @@ CLI::App* ScalingCommand::add(CLI::App& bench) {
       "Strong and weak scaling of every decomposition strategy: times, speed-up, efficiency, "
       "Karp-Flatt serial fraction and the Amdahl bound (table, and CSV for bench/plot-scaling.py)");
   cmd->add_option("scene", args->scene, "Scene file (YAML); omitted: the built-in Mandelbulb")
-      ->check(CLI::ExistingFile);
+      ->type_name("FILE")
+      ->check(CLI::ExistingFile.description(""));
   cmd->add_option("--threads-max", args->threadsMax,
-                  "Largest thread count (default: all cores); counts 1..N, or powers of two and N "
-                  "when N > 8")
-      ->check(CLI::Range(1, 1024));
+                  "Largest thread count, 1 to 1024 (default: all cores); counts 1..N, or powers of "
+                  "two and N when N > 8")
+      ->type_name("N")
+      ->check(CLI::Range(1, 1024).description(""));
   cmd->add_option("--strategies", args->strategies,
-                  "Comma-separated decomposition strategies (default: all four)")
+                  "Comma-separated decomposition strategies, from uniform, recursive, dynamic, "
+                  "guided (default: all four)")
+      ->type_name("LIST")
       ->delimiter(',')
-      ->check(CLI::IsMember({"uniform", "recursive", "dynamic", "guided"}));
+      ->check(CLI::IsMember({"uniform", "recursive", "dynamic", "guided"}).description(""));
   cmd->add_option("--repeat", args->repeat,
-                  "Renders per point, after a warm-up; the median is kept")
-      ->check(CLI::Range(1, 1000))
+                  "Renders per point, after a warm-up, 1 to 1000; the median is kept")
+      ->type_name("N")
+      ->check(CLI::Range(1, 1000).description(""))
       ->capture_default_str();
-  cmd->add_option("--width", args->width, "Strong scaling: image width")
-      ->check(CLI::Range(1, 32768))
+  cmd->add_option("--width", args->width, "Strong scaling: image width in pixels")
+      ->type_name("N")
+      ->check(CLI::Range(1, 32768).description(""))
       ->capture_default_str();
-  cmd->add_option("--height", args->height, "Strong scaling: image height")
-      ->check(CLI::Range(1, 32768))
+  cmd->add_option("--height", args->height, "Strong scaling: image height in pixels")
+      ->type_name("N")
+      ->check(CLI::Range(1, 32768).description(""))
       ->capture_default_str();
   cmd->add_option("--pixels-per-thread", args->pixelsPerThread, "Weak scaling: pixels per thread")
-      ->check(CLI::Range(1, 1 << 24))
+      ->type_name("N")
+      ->check(CLI::Range(1, 1 << 24).description(""))
       ->capture_default_str();
-  cmd->add_option("--spp", args->spp, "Samples per pixel (overrides the scene)")
-      ->check(CLI::Range(1, 65536));
+  cmd->add_option("--spp", args->spp, "Samples per pixel, 1 to 65536 (default: the scene's)")
+      ->type_name("N")
+      ->check(CLI::Range(1, 65536).description(""));
   cmd->add_option("--study", args->study, "Which study: strong, weak or both")
-      ->check(CLI::IsMember({"strong", "weak", "both"}))
+      ->type_name("WORD")
+      ->check(CLI::IsMember({"strong", "weak", "both"}).description(""))
       ->capture_default_str();
-  cmd->add_option("--csv", args->csv, "Write the points as CSV (for bench/plot-scaling.py)");
+  cmd->add_option("--csv", args->csv, "Write the points as CSV (for bench/plot-scaling.py)")
+      ->type_name("PATH");
   // Thread scaling: the CPU renderers.
   const std::vector<std::string> backendNames = {backendName(Backend::Cpu),
                                                  backendName(Backend::CpuScalar)};
   cmd->add_option("--backend", args->backend, "CPU renderer: cpu or cpu-scalar")
-      ->check(CLI::IsMember(backendNames))
+      ->type_name("NAME")
+      ->check(CLI::IsMember(backendNames).description(""))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress messages (the tables are still printed)");
   return cmd;
