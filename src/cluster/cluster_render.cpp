@@ -60,6 +60,17 @@ bool interruptedHere(const Transport& t, int rank, const std::atomic<bool>* canc
                      ": was stopped by a signal");
 }
 
+// The rank a message to rank 0 came from, after the checks both of rank 0's loops make: a rank of
+// the job, and a worker's error report raised as the error naming its rank and host.
+int senderOf(const Transport& t, const Message& m, int ranks) {
+  const int r = m.source;
+  if (r < 0 || r >= ranks) throw ClusterError("a message from rank " + std::to_string(r));
+  if (m.tag == kTagError)
+    throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) + ": " +
+                       std::string(m.data.begin(), m.data.end()));
+  return r;
+}
+
 }  // namespace
 
 bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic<bool>* cancel,
@@ -302,16 +313,12 @@ ClusterStats renderOnCluster(Transport& t, Renderer& local, const RenderJob& job
         checkForLostRanks(t, workers, outstanding, lastHeard, o.timeoutSeconds, "rendering");
         continue;
       }
-      const int r = m->source;
-      if (r < 0 || r >= n) throw ClusterError("a message from rank " + std::to_string(r));
+      const int r = senderOf(t, *m, n);
       lastHeard[static_cast<size_t>(r)] = Clock::now();
       RankStats& rs = out.ranks[static_cast<size_t>(r)];
       rs.bytesSent += m->data.size();
       ++rs.messagesSent;
       if (m->tag == kTagHeartbeat) continue;
-      if (m->tag == kTagError)
-        throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) + ": " +
-                           std::string(m->data.begin(), m->data.end()));
       if (m->tag == kTagInterrupted && interruptedHere(t, r, control.cancel)) {
         stats.cancelled = true;
         break;
@@ -383,13 +390,9 @@ void dealFrames(Transport& t, const std::vector<int>& frames,
         checkForLostRanks(t, ranks, outstanding, lastHeard, o.timeoutSeconds, "rendering a frame");
         continue;
       }
-      const int r = m->source;
-      if (r < 0 || r >= n) throw ClusterError("a message from rank " + std::to_string(r));
+      const int r = senderOf(t, *m, n);
       lastHeard[static_cast<size_t>(r)] = Clock::now();
       if (m->tag == kTagHeartbeat) continue;
-      if (m->tag == kTagError)
-        throw ClusterError("rank " + std::to_string(r) + " on " + t.host(r) + ": " +
-                           std::string(m->data.begin(), m->data.end()));
       if (m->tag == kTagInterrupted && interruptedHere(t, r, cancel)) break;
       const FrameReport report = decodeFrameReport(m->data);
       --outstanding[static_cast<size_t>(r)];
