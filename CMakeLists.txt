@@ -268,12 +268,15 @@ endif()
 add_library(raymarch_io STATIC
   src/io/atomic_file.cpp
   src/io/image_io.cpp
+  src/io/png_deflate.cpp
   src/io/exr_info.cpp
   src/io/image_output.cpp
   src/io/render_report.cpp
   src/io/video.cpp
 )
-target_link_libraries(raymarch_io PUBLIC raymarch_engine PRIVATE PNG::PNG OpenEXR::OpenEXR)
+find_package(ZLIB REQUIRED)
+target_link_libraries(raymarch_io PUBLIC raymarch_engine PRIVATE PNG::PNG ZLIB::ZLIB OpenEXR::OpenEXR
+                                                          Threads::Threads)
 target_compile_definitions(raymarch_io PRIVATE RAYMARCH_VERSION="${PROJECT_VERSION}")
 
 add_executable(raymarch

@@ -44,3 +44,7 @@ target_link_libraries(raymarch_gpu_bench PRIVATE raymarch_scene raymarch_backend
 # Predicted cluster scaling with the simulator's network model (docs/cluster.md).
 add_executable(raymarch_cluster_sim cluster_sim.cpp)
 target_link_libraries(raymarch_cluster_sim PRIVATE raymarch_scene raymarch_backends raymarch_io)
+
+# The PNG encode: raymarch's writer against libpng's defaults on the same pixels.
+add_executable(raymarch_png_bench png_bench.cpp)
+target_link_libraries(raymarch_png_bench PRIVATE raymarch_io PNG::PNG)

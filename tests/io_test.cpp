@@ -12,17 +12,20 @@
 #include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
+#include <zlib.h>
 #include <cmath>
 
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "engine/film.h"
 #include "io/image_io.h"
 #include "io/image_output.h"
+#include "io/png_deflate.h"
 
 namespace fs = std::filesystem;
 
@@ -64,6 +67,63 @@ TEST(ImageIo, Png8RoundTripWithinQuantisation) {
   ASSERT_EQ(img.height, 9);
   for (size_t i = 0; i < rgb.size(); ++i) EXPECT_NEAR(img.rgb[i], rgb[i], 0.5f / 255.0f + 1e-6f);
   fs::remove_all(d);
+}
+
+// The vectorisable rounding of pngSample against std::lround (half away from zero) on the
+// product it rounds: at every boundary k + 0.5 and the floats next to it, and on a sweep of
+// [0, 1] in steps of 1e-6, for both bit depths.
+TEST(ImageIo, PngSampleRoundsAsLround) {
+  for (int bits : {8, 16}) {
+    const float scale = bits == 16 ? 65535.0f : 255.0f;
+    auto reference = [&](float v) {
+      return static_cast<unsigned>(std::lround(std::min(std::max(v, 0.0f), 1.0f) * scale));
+    };
+    std::vector<float> values;
+    for (int k = 0; k <= static_cast<int>(scale); ++k) {
+      float v = (static_cast<float>(k) + 0.5f) / scale;
+      for (int n = 0; n < 4; ++n) v = std::nextafter(v, 0.0f);
+      for (int n = 0; n < 9; ++n, v = std::nextafter(v, 2.0f)) values.push_back(v);
+    }
+    for (int i = 0; i <= 1000000; ++i) values.push_back(static_cast<float>(i) * 1e-6f);
+    values.push_back(0.49999997f / scale);
+    for (float v : values) ASSERT_EQ(rm::io::pngSample(v, bits), reference(v)) << v << " " << bits;
+  }
+}
+
+// The band-parallel PNG deflate: one valid zlib stream whose content is every row with the Sub
+// filter, across band boundaries (heights of one band, several, a partial last one), 8- and
+// 16-bit pixels, the same bytes on 1 and 4 threads.
+TEST(ImageIo, PngRowsDeflateToTheSubFilteredRows) {
+  for (int height : {1, 17, 700, 1500}) {
+    for (int bpp : {3, 8}) {
+      const size_t rowBytes = static_cast<size_t>(bpp) * 1021;
+      auto sample = [](int y, size_t i) {
+        return static_cast<unsigned char>((y * 7 + i * i) % 251);
+      };
+      const rm::io::PngRowBytes rows = [&](int y, unsigned char* out) {
+        for (size_t i = 0; i < rowBytes; ++i) out[i] = sample(y, i);
+      };
+      const auto one = rm::io::deflatePngRows(height, rowBytes, bpp, rows, nullptr, 1);
+      const auto four = rm::io::deflatePngRows(height, rowBytes, bpp, rows, nullptr, 4);
+      EXPECT_EQ(one, four);
+      std::vector<unsigned char> back((rowBytes + 1) * height + 1);
+      uLongf size = back.size();
+      ASSERT_EQ(uncompress(back.data(), &size, four.data(), four.size()), Z_OK) << height;
+      ASSERT_EQ(size, (rowBytes + 1) * height);
+      for (int y = 0; y < height; ++y) {
+        const unsigned char* r = &back[(rowBytes + 1) * y];
+        ASSERT_EQ(r[0], 1);
+        for (size_t i = 0; i < rowBytes; ++i) {
+          const unsigned char left = i >= static_cast<size_t>(bpp) ? sample(y, i - bpp) : 0;
+          ASSERT_EQ(static_cast<unsigned char>(r[1 + i] + left), sample(y, i)) << y << " " << i;
+        }
+      }
+    }
+  }
+  std::atomic<bool> stop{true};
+  EXPECT_TRUE(rm::io::deflatePngRows(
+                  64, 30, 3, [](int, unsigned char* out) { std::memset(out, 0, 30); }, &stop)
+                  .empty());
 }
 
 TEST(ImageIo, Png16KeepsSixteenBits) {

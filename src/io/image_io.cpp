@@ -20,6 +20,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "io/png_deflate.h"
+
 namespace rm::io {
 namespace {
 
@@ -44,6 +46,27 @@ void writePngTo(int fd, const PngSpec& spec, const RowSource& rows,
                 const std::atomic<bool>* cancel) {
   if (spec.bitDepth != 8 && spec.bitDepth != 16) throw FileError("PNG bit depth must be 8 or 16");
   if (spec.channels != 3 && spec.channels != 4) throw FileError("PNG has 3 or 4 channels");
+  // The image data first, on all cores (io/png_deflate.h); libpng writes the chunks around it.
+  const size_t rowValues = static_cast<size_t>(spec.width) * spec.channels;
+  const int bytes = spec.bitDepth / 8;
+  const std::vector<unsigned char> idat = deflatePngRows(
+      spec.height, rowValues * bytes, spec.channels * bytes,
+      [&](int y, unsigned char* out) {
+        std::vector<float> values(rowValues);
+        rows(y, values.data());
+        if (bytes == 1) {
+          for (size_t i = 0; i < rowValues; ++i)
+            out[i] = static_cast<unsigned char>(pngSample(values[i], 8));
+        } else {
+          for (size_t i = 0; i < rowValues; ++i) {
+            const unsigned q = pngSample(values[i], 16);
+            out[2 * i] = static_cast<unsigned char>(q >> 8);
+            out[2 * i + 1] = static_cast<unsigned char>(q & 0xff);
+          }
+        }
+      },
+      cancel);
+  if (idat.empty()) throw Interrupted();
   const int dupFd = ::dup(fd);
   FILE* fp = dupFd >= 0 ? ::fdopen(dupFd, "wb") : nullptr;
   if (!fp) {
@@ -53,15 +76,10 @@ void writePngTo(int fd, const PngSpec& spec, const RowSource& rows,
   PngError err;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, onPngError, onPngWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
-  const size_t rowValues = static_cast<size_t>(spec.width) * spec.channels;
-  std::vector<float> values(rowValues);
-  std::vector<unsigned char> row(rowValues * (spec.bitDepth / 8));
   std::vector<png_text> text(spec.text.size());  // before the setjmp, as every object here
-  volatile bool cancelled = false;               // read after a longjmp
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
     std::fclose(fp);
-    if (cancelled) throw Interrupted();
     // A failed write (a full disk) shows as libpng's "Write Error": say why it failed.
     throw FileError(err.savedErrno ? std::string(std::strerror(err.savedErrno))
                                    : std::string(err.message));
@@ -79,25 +97,12 @@ void writePngTo(int fd, const PngSpec& spec, const RowSource& rows,
     text[i].text_length = spec.text[i].second.size();
   }
   if (!text.empty()) png_set_text(png, info, text.data(), static_cast<int>(text.size()));
-  png_write_info(png, info);
-  for (int y = 0; y < spec.height; ++y) {
-    if (cancel && cancel->load(std::memory_order_relaxed)) {
-      cancelled = true;
-      png_longjmp(png, 1);
-    }
-    rows(y, values.data());
-    for (size_t i = 0; i < rowValues; ++i) {
-      const unsigned q = pngSample(values[i], spec.bitDepth);
-      if (spec.bitDepth == 8) {
-        row[i] = static_cast<unsigned char>(q);
-      } else {
-        row[2 * i] = static_cast<unsigned char>(q >> 8);
-        row[2 * i + 1] = static_cast<unsigned char>(q & 0xff);
-      }
-    }
-    png_write_row(png, row.data());
-  }
-  png_write_end(png, nullptr);
+  png_write_info(png, info);  // the signature, IHDR, sRGB, tEXt
+  const size_t kChunk = size_t(1) << 22;
+  for (size_t at = 0; at < idat.size(); at += kChunk)
+    png_write_chunk(png, reinterpret_cast<png_const_bytep>("IDAT"), idat.data() + at,
+                    std::min(kChunk, idat.size() - at));
+  png_write_chunk(png, reinterpret_cast<png_const_bytep>("IEND"), nullptr, 0);
   png_destroy_write_struct(&png, &info);
   errno = 0;
   if (std::fclose(fp) != 0) throw FileError(std::strerror(errno ? errno : EIO));

@@ -29,10 +29,12 @@ struct PngSpec {
 };
 
 // A display value as a PNG sample of bitDepth bits: clamped to [0, 1] (NaN to 0), rounded.
+// (Rounding half away from zero, as std::lround; the sum is exact in double, and the form
+// vectorises: the PNG writer converts whole rows with it.)
 inline unsigned pngSample(float v, int bitDepth) {
-  if (!(v >= 0.0f)) v = 0.0f;  // also NaN
-  return static_cast<unsigned>(
-      std::lround(std::min(v, 1.0f) * (bitDepth == 16 ? 65535.0f : 255.0f)));
+  v = v >= 0.0f ? std::min(v, 1.0f) : 0.0f;  // NaN to 0
+  const float scaled = v * (bitDepth == 16 ? 65535.0f : 255.0f);
+  return static_cast<unsigned>(static_cast<double>(scaled) + 0.5);
 }
 
 // To `path` atomically, or to the open descriptor `fd` (not closed). `cancel`: checked each row.
