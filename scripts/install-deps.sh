@@ -14,6 +14,7 @@ packages=(
   libbenchmark-dev  # kernel benchmarks
   libxsimd-dev      # SIMD packets
   python3-matplotlib  # bench/plot-scaling.py
+  valgrind          # the tests' instruction-count check (bench/icount.py)
   ffmpeg            # --video (the program runs without it; the video tests need it)
   libopenmpi-dev openmpi-bin  # cluster rendering under mpirun (optional at build time)
   python3-dev python3-venv python3-pip  # the Python package (pip install .; docs/python.md)

@@ -24,3 +24,10 @@ build/venv/bin/pip install -q --disable-pip-version-check nanobind scikit-build-
 build/venv/bin/pip install -q --disable-pip-version-check --no-build-isolation \
   --config-settings=cmake.define.RAYMARCH_CUDA=OFF .
 ctest --preset release -L python
+
+# The instruction-count guard: the program built with AVX2 code (valgrind cannot run AVX-512)
+# renders four examples under callgrind; more than 3 % above bench/icount-baseline.json fails
+# (docs/PERFORMANCE.md, "The instruction-count guard").
+cmake --preset icount >/dev/null
+cmake --build --preset icount
+python3 bench/icount.py

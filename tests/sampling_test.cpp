@@ -36,6 +36,29 @@ TEST(Sampling, SobolIsTheSobolSequence) {
   for (int k = 0; k < 5; ++k) EXPECT_DOUBLE_EQ(sobol1(1u << k) / 4294967296.0, dir[k]) << k;
 }
 
+// The five-step form of the second dimension against its definition (a loop XOR-ing the
+// direction numbers of i's set bits), and sobol2 against its definition through owenScramble,
+// on every index below 2^16 and a sweep of hashed 32-bit indices.
+TEST(Sampling, FastSobolEqualsItsDefinition) {
+  auto loop = [](uint32_t i) {
+    uint32_t r = 0, v = 1u << 31;
+    for (; i != 0; i >>= 1, v ^= v >> 1)
+      if (i & 1u) r ^= v;
+    return r;
+  };
+  for (uint32_t k = 0; k < (1u << 17); ++k) {
+    const uint32_t i = k < (1u << 16) ? k : rm::hash32(k);
+    ASSERT_EQ(sobol1(i), loop(i)) << i;
+    const uint32_t key = rm::hash32(k * 7u + 1u), pattern = k % 5u;
+    float u, v;
+    sobol2(key, pattern, i, u, v);
+    const uint32_t s = rm::hash32(key ^ rm::hash32(pattern + 0x3c6ef372u));
+    const uint32_t index = owenScramble(i, rm::hash32(s ^ 0xa511e9b3u));
+    ASSERT_EQ(u, toUnit(owenScramble(reverseBits(index), rm::hash32(s ^ 0x63d83595u)))) << i;
+    ASSERT_EQ(v, toUnit(owenScramble(loop(index), rm::hash32(s ^ 0x9e3779b9u)))) << i;
+  }
+}
+
 TEST(Sampling, OwenScramblingIsAPermutationThatKeepsPrefixes) {
   // A nested uniform scramble permutes the 2^k-point blocks of its argument among themselves: the
   // top k bits of the output depend only on the top k bits of the input.

@@ -41,13 +41,20 @@ RM_HD inline uint32_t reverseBits(uint32_t x) {
 // Sobol's first dimension (the van der Corput sequence in base 2) and second (the primitive
 // polynomial x + 1: direction numbers v_k = v_{k-1} ^ (v_{k-1} >> 1) from v_0 = 2^31), as
 // 32-bit fractions.
-RM_HD inline uint32_t sobol0(uint32_t i) { return reverseBits(i); }
-RM_HD inline uint32_t sobol1(uint32_t i) {
-  uint32_t r = 0, v = 1u << 31;
-  for (; i != 0; i >>= 1, v ^= v >> 1)
-    if (i & 1u) r ^= v;
-  return r;
+// Bit-reversed, v_k is (1 + x)^k over GF(2): bit j of reverseBits(sobol1(i)) is the XOR of the
+// bits i_k with C(k, j) odd, that is (Lucas) with j's bits a subset of k's. That sum over
+// supersets takes five shift-and-XOR steps, one for each bit of the bit position, in place of a
+// loop over the 32 bits of i (the same values: tests/sampling_test.cpp).
+RM_HD inline uint32_t sobol1Reversed(uint32_t i) {
+  i ^= (i >> 1) & 0x55555555u;
+  i ^= (i >> 2) & 0x33333333u;
+  i ^= (i >> 4) & 0x0f0f0f0fu;
+  i ^= (i >> 8) & 0x00ff00ffu;
+  i ^= (i >> 16) & 0x0000ffffu;
+  return i;
 }
+RM_HD inline uint32_t sobol0(uint32_t i) { return reverseBits(i); }
+RM_HD inline uint32_t sobol1(uint32_t i) { return reverseBits(sobol1Reversed(i)); }
 
 // Laine and Karras's hash, a permutation of 32-bit integers in which each bit depends only on the
 // bits below it; between two bit reversals it is a nested uniform (Owen) scramble.
@@ -68,11 +75,13 @@ RM_HD inline float toUnit(uint32_t x) {
 }
 
 // Sample i of the 2D pattern `pattern` of a pixel keyed by `key`, in [0, 1)^2.
+// (owenScramble(sobol0(index)) and owenScramble(sobol1(index)) written with the bit reversals
+// that cancel left out: the same values.)
 RM_HD inline void sobol2(uint32_t key, uint32_t pattern, uint32_t i, float& u, float& v) {
   const uint32_t s = hash32(key ^ hash32(pattern + 0x3c6ef372u));
   const uint32_t index = owenScramble(i, hash32(s ^ 0xa511e9b3u));
-  u = toUnit(owenScramble(sobol0(index), hash32(s ^ 0x63d83595u)));
-  v = toUnit(owenScramble(sobol1(index), hash32(s ^ 0x9e3779b9u)));
+  u = toUnit(reverseBits(laineKarras(index, hash32(s ^ 0x63d83595u))));
+  v = toUnit(reverseBits(laineKarras(sobol1Reversed(index), hash32(s ^ 0x9e3779b9u))));
 }
 
 // The filters' inverse CDFs on [0, 1) -> offsets in [-radius, radius] (pixels).

@@ -48,7 +48,11 @@ RM_HD inline SamplePosition samplePosition(const CompiledScene& scene, int px, i
     // Three 2D patterns of the pixel (core/sampling.h): position, lens, shutter.
     const uint32_t key = hash32(hash32(s.seed) ^ pixelIndex);
     if (s.spp > 1) sampling::sobol2(key, 0, sample, jx, jy);
-    sampling::sobol2(key, 1, sample, lu, lv);
+    // The lens pattern only where there is a lens (the patterns are independent of each other).
+    if (scene.camera.aperture > 0.0f)
+      sampling::sobol2(key, 1, sample, lu, lv);
+    else
+      lu = lv = 0.0f;
     if (scene.motionBlur) {
       float unused;
       sampling::sobol2(key, 2, sample, shutter, unused);
