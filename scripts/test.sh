@@ -7,11 +7,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # The CUDA renderer is compiled wherever nvcc is (its tests skip without a GPU), also on a machine
 # without a GPU, whose quick-start build leaves it out.
-CUDA=AUTO
+# Without a GPU it is compiled to PTX alone (compute_80): the whole CUDA source still goes through
+# nvcc and is linked, but ptxas, which takes minutes a GPU architecture, has nothing to do.
+CUDA=(-DRAYMARCH_CUDA=AUTO)
 if command -v nvcc >/dev/null || [ -x /usr/local/cuda/bin/nvcc ] || [ -n "${CUDACXX:-}" ]; then
-  CUDA=ON
+  CUDA=(-DRAYMARCH_CUDA=ON)
+  if [ -e /dev/nvidia0 ]; then CUDA+=(-DRAYMARCH_CUDA_ARCHITECTURES=); else CUDA+=(-DRAYMARCH_CUDA_ARCHITECTURES=80-virtual); fi
 fi
-cmake --preset release -DRAYMARCH_CUDA=$CUDA >/dev/null
+cmake --preset release "${CUDA[@]}" >/dev/null
 cmake --build --preset release
 ctest --preset release -j2 -LE python
 
