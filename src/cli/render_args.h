@@ -49,6 +49,7 @@ struct RenderArgs {
   std::string shorthand[std::size(kShorthands)];
   double scale = 0.0;
   bool preview = false, alpha = false, quiet = false, stats = false, allowNonFinite = false;
+  bool reference = false;  // --reference: every approximating optimisation off
   bool passes = false;
   bool half = false;              // EXR colour channels as 16-bit floats
   std::string depthSky = "1e10";  // EXR: the Z of the sky, a depth or "inf"

@@ -104,6 +104,7 @@ std::unique_ptr<Renderer> clusterOr(std::unique_ptr<Renderer> local, const std::
 // go into the overrides.
 Backend backendAndDisabled(const RenderArgs& a, SceneOverrides& o) {
   Backend backend = *parseBackend(a.backend);
+  if (a.reference) o.disabledFeatures |= kFeatureAll;
   for (const std::string& name : a.disable) {
     if (name == kDisableSimd) backend = Backend::CpuScalar;
     for (const auto& f : kFeatureNames)

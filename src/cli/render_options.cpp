@@ -105,6 +105,10 @@ void addSceneValues(CLI::App* cmd, RenderArgs& a) {
                 "Quick look: half the scene's width and height (unless a size is given) and 1 "
                 "sample per pixel, with "
                 "the full render's surface threshold, so that it shows the same structures");
+  cmd->add_flag("--reference", a.reference,
+                "Reference mode: every optimisation that approximates off (bounds, polynomial, "
+                "relaxation, tetra-normals, shadow-exit, prepass: central-difference normals, "
+                "plain sphere tracing), the picture the fast default is measured against; slower");
 }
 
 // The threads and the renderer.

@@ -199,10 +199,14 @@ RM_HD inline Vec3<F> surfaceNormal(const Program& prog, const Vec3<F>& p, F h) {
         distanceAt(prog, Vec3<F>(p.x, p.y, p.z + h)) - distanceAt(prog, Vec3<F>(p.x, p.y, p.z - h));
     return normalize(Vec3<F>(dx, dy, dz));
   }
-  const F a = distanceAt(prog, Vec3<F>(p.x + h, p.y - h, p.z - h));
-  const F b = distanceAt(prog, Vec3<F>(p.x - h, p.y - h, p.z + h));
-  const F c = distanceAt(prog, Vec3<F>(p.x - h, p.y + h, p.z - h));
-  const F d = distanceAt(prog, Vec3<F>(p.x + h, p.y + h, p.z + h));
+  // The corners of a cube of half-side h / sqrt(3): each sample h from p, as the central
+  // differences' are, so that both see the field at the same scale (with the corners at
+  // (+-h, +-h, +-h) they were sqrt(3) h away: smoother normals, 2x the pixels that moved).
+  const F k = h * F(0.57735027f);
+  const F a = distanceAt(prog, Vec3<F>(p.x + k, p.y - k, p.z - k));
+  const F b = distanceAt(prog, Vec3<F>(p.x - k, p.y - k, p.z + k));
+  const F c = distanceAt(prog, Vec3<F>(p.x - k, p.y + k, p.z - k));
+  const F d = distanceAt(prog, Vec3<F>(p.x + k, p.y + k, p.z + k));
   return normalize(Vec3<F>(a - b - c + d, -a - b + c + d, -a + b - c + d));
 }
 
