@@ -118,7 +118,11 @@ RM_HD inline void marchBegin(const CompiledScene& scene, MarchState<F>& st, cons
 // last step may have passed a surface, so step back and continue unrelaxed. A relaxed step that
 // lands inside (d < 0) counts as failed too: fractal estimators are not exact distances, so the
 // overlap test alone lets relaxed steps tunnel into lobes.
-template <class F>
+// Glow: kGlowAsScene tests the scene at each step; a renderer that has chosen once for a batch of
+// rays passes kGlowOn or kGlowOff, and the step has no test.
+enum GlowChoice { kGlowAsScene, kGlowOn, kGlowOff };
+
+template <class F, GlowChoice Glow = kGlowAsScene>
 RM_HD inline void marchStep(const CompiledScene& scene, float pixelAngle, MarchState<F>& st,
                             uint64_t& evals) {
   const RenderSettings& s = scene.settings;
@@ -131,7 +135,7 @@ RM_HD inline void marchStep(const CompiledScene& scene, float pixelAngle, MarchS
   const F step = select(fail, st.stepLen * (F(1.0f) - st.omega), d * st.omega * F(s.stepFactor));
   st.omega = select(fail, F(1.0f), st.omega);
   st.prevD = select(st.active, ad, st.prevD);
-  if (scene.env.glowIntensity > 0.0f) {
+  if (Glow == kGlowOn || (Glow == kGlowAsScene && scene.env.glowIntensity > 0.0f)) {
     const F near = ad / max(st.t, F(1e-6f));
     st.closest = select(st.active, min(st.closest, near), st.closest);
     st.glow = select(st.active, st.glow + exp(near * F(-1.0f / scene.env.glowRadius)), st.glow);

@@ -30,18 +30,18 @@ inline M firstLanes(int count) {
 }
 
 // The lane-resident states of a refill queue: moved by their zip lists (render/march.h) between
-// the per-ray float state and the packet state; a step moves only what it changes.
-template <template <class> class State>
+// the per-ray float state and the packet state; a step moves only what it changes, and the
+// members of State::zipGlow only with Glow (a compile-time choice: no test per move).
+template <template <class> class State, bool Glow>
 struct alignas(64) Lanes {
   State<LaneArray> s;
   int32_t ray[W];
-  bool glow;  // the members of State::zipGlow change (glow is on)
 
   void put(int i, const State<float>& x, int32_t r) {
     auto set = [i](auto& lanes, const auto& v) { lanes::setLane(lanes, i, v); };
     State<float>::zipFixed(s, x, set);
     State<float>::zipChanging(s, x, set);
-    if (glow) State<float>::zipGlow(s, x, set);
+    if constexpr (Glow) State<float>::zipGlow(s, x, set);
     ray[i] = r;
   }
   State<float> lane(int i) const {
@@ -49,7 +49,7 @@ struct alignas(64) Lanes {
     auto get = [i](auto& v, const auto& lanes) { lanes::getLane(v, lanes, i); };
     State<float>::zipFixed(x, s, get);
     State<float>::zipChanging(x, s, get);
-    if (glow) {
+    if constexpr (Glow) {
       State<float>::zipGlow(x, s, get);
     } else {
       State<float>::zipGlow(x, x, [](auto& v, const auto&) { v = {}; });
@@ -61,13 +61,13 @@ struct alignas(64) Lanes {
     auto load = [](auto& v, const auto& lanes) { lanes::loadFrom(v, lanes); };
     State<P>::zipFixed(x, s, load);
     State<P>::zipChanging(x, s, load);
-    if (glow) State<P>::zipGlow(x, s, load);
+    if constexpr (Glow) State<P>::zipGlow(x, s, load);
     return x;
   }
   void store(const State<P>& x) {
     const auto store = [](auto& lanes, const auto& v) { lanes::storeTo(lanes, v); };
     State<P>::zipChanging(s, x, store);
-    if (glow) State<P>::zipGlow(s, x, store);
+    if constexpr (Glow) State<P>::zipGlow(s, x, store);
   }
   bool active(int i) const { return s.active.v[i] != 0.0f; }
 };
@@ -75,10 +75,9 @@ struct alignas(64) Lanes {
 // Marches rays 0..n-1 through lane groups with refill: begin(r, state) starts ray r (false: it
 // finished without a step, begin has recorded it), step(packet state) advances every lane once,
 // finish(state, r) records the state of ray r, which has just finished.
-template <template <class> class State, class Begin, class Step, class Finish>
-void marchQueue(int n, bool glow, RayCounters& c, Begin begin, Step step, Finish finish) {
-  Lanes<State> L;
-  L.glow = glow;
+template <template <class> class State, bool Glow, class Begin, class Step, class Finish>
+void marchQueue(int n, RayCounters& c, Begin begin, Step step, Finish finish) {
+  Lanes<State, Glow> L;
   int next = 0, busy = 0;
   for (int i = 0; i < W; ++i) L.ray[i] = -1, L.s.active.v[i] = 0.0f;
   for (;;) {
@@ -114,14 +113,21 @@ void marchQueue(int n, bool glow, RayCounters& c, Begin begin, Step step, Finish
 void marchRays(const CompiledScene& scene, float angle, PacketWorkspace& ws, int n, RayCounters& c,
                uint64_t& evals) {
   auto record = [&ws](const MarchState<float>& s, int r) { ws.marches.set(r, s); };
-  marchQueue<MarchState>(
-      n, scene.env.glowIntensity > 0.0f, c,
-      [&](int r, MarchState<float>& s) {
-        beginSegment(scene, s, ws.rays.get(r));
-        if (!s.active) record(s, r);
-        return s.active;
-      },
-      [&](MarchState<P>& s) { marchStep(scene, angle, s, evals); }, record);
+  auto begin = [&](int r, MarchState<float>& s) {
+    beginSegment(scene, s, ws.rays.get(r));
+    if (!s.active) record(s, r);
+    return s.active;
+  };
+  // The marching loop specialised on glow, chosen once for the rays: without it, no glow
+  // accumulators move and the step has no glow test.
+  if (scene.env.glowIntensity > 0.0f)
+    marchQueue<MarchState, true>(
+        n, c, begin, [&](MarchState<P>& s) { marchStep<P, kGlowOn>(scene, angle, s, evals); },
+        record);
+  else
+    marchQueue<MarchState, false>(
+        n, c, begin, [&](MarchState<P>& s) { marchStep<P, kGlowOff>(scene, angle, s, evals); },
+        record);
 }
 
 // Stage 5's shadow rays of one light, from the hits ws.queued[0..n-1]; leaves their visibility in
@@ -134,8 +140,8 @@ void marchShadows(const CompiledScene& scene, int li, float angle, PacketWorkspa
     const int h = ws.queued[static_cast<size_t>(j)];
     vis[static_cast<size_t>(h / W)].v[h % W] = shadowVisibility(s);
   };
-  marchQueue<ShadowState>(
-      n, false, c,
+  marchQueue<ShadowState, false>(
+      n, c,
       [&](int j, ShadowState<float>& s) {
         shadowBegin(scene, light, s,
                     ws.shadowRays[static_cast<size_t>(li)].get(ws.queued[static_cast<size_t>(j)]));
