@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
   }
   CLI::App app{"raymarch: a fast ray-marching renderer for distance fields and 3D fractals"};
   app.require_subcommand(1);
-  app.formatter(wrappingHelpFormatter());  // the commands added below inherit it
+  app.formatter(wrappingHelpFormatter());  // every command added below inherits it
   app.set_version_flag("--version", "raymarch " RAYMARCH_VERSION);
   app.footer(std::string("Run 'raymarch COMMAND --help' for a command's options, e.g. "
                          "'raymarch render --help'.\n") +

@@ -2,13 +2,10 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdlib>
-#include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/exit_codes.h"
-#include "cli/help_format.h"
 #include "cli/render_args.h"
 #include "cli/render_command.h"
 #include "io/render_report.h"
@@ -262,7 +259,6 @@ CLI::App* RenderCommand::add(CLI::App& parent) {
       "(--frames) to numbered images and a video");
   a.app = cmd;
   // The order of these is the order --help lists the groups in.
-  cmd->formatter(wrappingHelpFormatter());
   cmd->option_defaults()->group("Scene and output");
   addSceneAndOutput(cmd, a);
   cmd->option_defaults()->group("Size and quality");

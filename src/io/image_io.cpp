@@ -52,7 +52,8 @@ void writePngTo(int fd, const PngSpec& spec, const RowSource& rows,
   const std::vector<unsigned char> idat = deflatePngRows(
       spec.height, rowValues * bytes, spec.channels * bytes,
       [&](int y, unsigned char* out) {
-        std::vector<float> values(rowValues);
+        thread_local std::vector<float> values;  // each compressing thread's row of floats
+        values.resize(rowValues);
         rows(y, values.data());
         if (bytes == 1) {
           for (size_t i = 0; i < rowValues; ++i)

@@ -17,7 +17,6 @@ struct Band {
   int y0 = 0, y1 = 0;
   std::vector<unsigned char> deflated;
   uLong adler = 1;  // of the band's filtered bytes
-  size_t length = 0;
   bool failed = false;
 };
 
@@ -35,7 +34,6 @@ void deflateBand(Band& band, bool last, size_t rowBytes, int bpp, const PngRowBy
     for (size_t i = b; i < rowBytes; ++i)
       out[1 + i] = static_cast<unsigned char>(raw[i] - raw[i - b]);
   }
-  band.length = filtered.size();
   band.adler = adler32(1L, filtered.data(), static_cast<uInt>(filtered.size()));
   z_stream zs{};
   if (deflateInit2(&zs, kLevel, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
@@ -83,7 +81,8 @@ std::vector<unsigned char> deflatePngRows(int height, size_t rowBytes, int bytes
   for (const Band& b : bands) {
     if (b.failed) throw FileError("the PNG compression (zlib) failed");
     out.insert(out.end(), b.deflated.begin(), b.deflated.end());
-    adler = adler32_combine(adler, b.adler, static_cast<z_off_t>(b.length));
+    const size_t length = (rowBytes + 1) * static_cast<size_t>(b.y1 - b.y0);
+    adler = adler32_combine(adler, b.adler, static_cast<z_off_t>(length));
   }
   for (int shift = 24; shift >= 0; shift -= 8)
     out.push_back(static_cast<unsigned char>((adler >> shift) & 0xff));
