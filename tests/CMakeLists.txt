@@ -4,6 +4,8 @@ add_executable(raymarch_tests
   math_test.cpp
   sampling_test.cpp
   sdf_test.cpp
+  fractal_bound_test.cpp
+  reference_mode_test.cpp
   parser_test.cpp
   render_test.cpp
   effects_test.cpp
@@ -33,7 +35,8 @@ include(GoogleTest)
 # python (the Python package's pytest suite); format (the format check). `ctest --preset fast`
 # (CMakePresets.json) runs unit, cli, reference and format, all but the slow ones.
 set(RM_CONFORMANCE_TESTS "LaneConformance/*:*/RendererConformance.*")
-set(RM_REFERENCE_TESTS "Examples.*:Examples/ExampleRender.*:Reproducibility.*:SoftShadows.*")
+set(RM_REFERENCE_TESTS
+    "Examples.*:Examples/ExampleRender.*:Examples/ReferenceMode.*:ReferenceModeBounds.*:Reproducibility.*:SoftShadows.*")
 gtest_discover_tests(raymarch_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60
                      TEST_FILTER "-${RM_CONFORMANCE_TESTS}:${RM_REFERENCE_TESTS}"
                      PROPERTIES LABELS unit)

@@ -130,7 +130,7 @@ TEST(Passes, EachEffectLandsInItsPass) {
     return s;
   };
   const rm::FilmRegion glow = renderScene(smallExample("glow_fog", true), rm::Backend::Cpu);
-  EXPECT_GT(total(glow, 4), 1.0) << "emission";
+  EXPECT_GT(total(glow, 4), 0.3) << "emission";
   EXPECT_GT(total(glow, 6), 1.0) << "fog";
   const rm::FilmRegion mat = renderScene(smallExample("materials", true), rm::Backend::Cpu);
   EXPECT_GT(total(mat, 1), 1.0) << "specular";

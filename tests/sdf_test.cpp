@@ -1935,8 +1935,13 @@ TEST(SceneBound, ShapesModifiersAndCombinations) {
         "{intersection: [{plane: {}}, {plane: {normal: [1, 0, 0]}}]}"}) {
     EXPECT_LT(compileObject(node)->program.boundRadius, 0.0f) << node;
   }
-  // Bounds off: no scene bound either.
-  EXPECT_LT(compileObject("{sphere: {}}", kNoBounds)->program.boundRadius, 0.0f);
+  // Bounds off (the fractals' far zones): the same scene bound, since clipping rays to a sphere
+  // that holds every surface is exact.
+  for (const char* node :
+       {"{sphere: {}}", "{mandelbulb: {}}", "{menger: {}, translate: [1, 0, 0]}"})
+    EXPECT_EQ(compileObject(node, kNoBounds)->program.boundRadius,
+              compileObject(node)->program.boundRadius)
+        << node;
 }
 
 // Random scene trees of primitives and fractals under every modifier and combination.

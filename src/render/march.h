@@ -18,14 +18,17 @@ RM_HD inline F surfaceEpsilon(const RenderSettings& s, float pixelAngle, F t) {
   return max(t * F(s.epsilon * pixelAngle), F(1e-6f));
 }
 
-// Clips [tStart, tEnd] to the scene's bounding sphere (when known and enabled); lanes whose ray
-// misses it are deactivated before any evaluation.
+// Clips [tStart, tEnd] to the scene's bounding sphere (when known: it holds every surface, so this
+// is exact, and always on); lanes whose ray misses it are deactivated before any evaluation.
+// `grow`: how far outside the scene the ray still sees it (a surface threshold, absolute);
+// `softness`: the same per unit of t (a soft shadow's penumbra, or a relative threshold).
 template <class F>
 RM_HD inline void clipToBound(const Program& prog, const Vec3<F>& ro, const Vec3<F>& rd, F& tStart,
-                              F& tEnd, MaskOf<F>& active, float softness = 0.0f) {
-  if (!(prog.features & kFeatureBounds) || prog.boundRadius < 0.0f) return;
+                              F& tEnd, MaskOf<F>& active, float softness = 0.0f,
+                              float grow = 0.0f) {
+  if (prog.boundRadius < 0.0f) return;
   const Vec3<F> oc = ro - Vec3<F>::load(prog.boundCenter);
-  const float r0 = prog.boundRadius * 1.001f + 1e-4f;
+  const float r0 = prog.boundRadius * 1.001f + 1e-4f + grow;
   F radius(r0);
   if (softness > 0.0f) {
     // A soft shadow ray sees the scene up to t / softness away (its penumbra): the bound grows by
@@ -52,6 +55,7 @@ struct MarchState {
   F prevD;    // |distance| of the previous step
   F stepLen;  // length of the previous step
   F omega;    // over-relaxation factor; drops to 1 after the first failed relaxed step
+  F dist;     // the signed distance estimate at the last step (at the hit, once hit)
   F closest;  // with glow: the smallest |d| / t the ray has seen, how close it passed to a surface
   F glow;     // with glow: its steps, each weighted by how close it was, exp(-(|d| / t) / radius)
   MaskOf<F> active, hit;
@@ -66,7 +70,8 @@ struct MarchState {
   template <class A, class B, class Fn>
   static void zipChanging(A& a, B& b, Fn&& fn) {
     fn(a.t, b.t), fn(a.steps, b.steps), fn(a.eps, b.eps), fn(a.prevD, b.prevD);
-    fn(a.stepLen, b.stepLen), fn(a.omega, b.omega), fn(a.active, b.active), fn(a.hit, b.hit);
+    fn(a.dist, b.dist), fn(a.stepLen, b.stepLen), fn(a.omega, b.omega);
+    fn(a.active, b.active), fn(a.hit, b.hit);
   }
   // Those a step changes only with glow on (scene.env.glowIntensity > 0).
   template <class A, class B, class Fn>
@@ -78,7 +83,7 @@ struct MarchState {
   // what only glow reads.
   template <class A, class B, class Fn>
   static void zip(A& a, B& b, Fn&& fn) {
-    fn(a.t, b.t), fn(a.eps, b.eps), fn(a.steps, b.steps), fn(a.hit, b.hit);
+    fn(a.t, b.t), fn(a.eps, b.eps), fn(a.dist, b.dist), fn(a.steps, b.steps), fn(a.hit, b.hit);
   }
   template <class A, class B, class Fn>
   static void zipOptional(A& a, B& b, Fn&& fn) {
@@ -93,6 +98,19 @@ RM_HD inline float initialOmega(const CompiledScene& scene) {
   return (scene.program.features & kFeatureOverRelaxation) ? kOverRelaxation : 1.0f;
 }
 
+// How far from the scene a march still sees it, per unit of t and in absolute units: its surface
+// threshold (a ray that passes a silhouette within it stops there) and, with glow, the distance
+// at which a step's glow has fallen below 1e-3 of a step's at the surface. The scene bound, grown
+// by these, clips no ray whose picture it would change.
+RM_HD inline void marchReach(const CompiledScene& scene, float& perT, float& absolute) {
+  const RenderSettings& s = scene.settings;
+  const bool pixel = s.epsilonMode == EpsilonMode::Pixel;
+  const float angle = 2.0f * scene.camera.tanHalfFov / static_cast<float>(s.height);
+  perT = pixel ? s.epsilon * angle * 1.01f : 0.0f;
+  absolute = pixel ? 1e-6f : s.epsilon * 1.01f;
+  if (scene.env.glowIntensity > 0.0f) perT = fmaxf(perT, 6.91f * scene.env.glowRadius);
+}
+
 template <class F>
 RM_HD inline void marchBegin(const CompiledScene& scene, MarchState<F>& st, const Vec3<F>& ro,
                              const Vec3<F>& rd, MaskOf<F> active, F tMin = F(0.0f)) {
@@ -100,11 +118,16 @@ RM_HD inline void marchBegin(const CompiledScene& scene, MarchState<F>& st, cons
   st.rd = rd;
   st.t = F(0.0f);
   st.tEnd = F(scene.settings.maxDistance);
-  clipToBound(scene.program, ro, rd, st.t, st.tEnd, active);
+  float perT, absolute;
+  marchReach(scene, perT, absolute);
+  // (softness 1 / perT: no clip at all when it is 1 or more.)
+  clipToBound(scene.program, ro, rd, st.t, st.tEnd, active, perT > 0.0f ? 1.0f / perT : 0.0f,
+              absolute);
   st.t = max(st.t, tMin);
   st.steps = F(0.0f);
   st.eps = F(0.0f);
   st.prevD = F(0.0f);
+  st.dist = F(0.0f);
   st.stepLen = F(0.0f);
   st.omega = F(initialOmega(scene));
   st.closest = F(1e30f);
@@ -133,13 +156,18 @@ RM_HD inline void marchStep(const CompiledScene& scene, float pixelAngle, MarchS
   const F ad = abs(d);
   const MaskOf<F> fail = (st.omega > F(1.0f)) & ((ad + st.prevD < st.stepLen) | (d < F(0.0f)));
   const F step = select(fail, st.stepLen * (F(1.0f) - st.omega), d * st.omega * F(s.stepFactor));
+  if (Glow == kGlowOn || (Glow == kGlowAsScene && scene.env.glowIntensity > 0.0f)) {
+    // A step's glow counts as many plain steps as it is long: a relaxed one omega of them, a
+    // failed one (taken back) none, so that relaxation leaves the glow as it was.
+    const F near = ad / max(st.t, F(1e-6f));
+    const F weight = select(fail, F(0.0f), st.omega);
+    st.closest = select(st.active, min(st.closest, near), st.closest);
+    st.glow =
+        select(st.active, st.glow + exp(near * F(-1.0f / scene.env.glowRadius)) * weight, st.glow);
+  }
   st.omega = select(fail, F(1.0f), st.omega);
   st.prevD = select(st.active, ad, st.prevD);
-  if (Glow == kGlowOn || (Glow == kGlowAsScene && scene.env.glowIntensity > 0.0f)) {
-    const F near = ad / max(st.t, F(1e-6f));
-    st.closest = select(st.active, min(st.closest, near), st.closest);
-    st.glow = select(st.active, st.glow + exp(near * F(-1.0f / scene.env.glowRadius)), st.glow);
-  }
+  st.dist = select(st.active, d, st.dist);
   const MaskOf<F> arrived = st.active & !fail & (d < eps);
   st.hit = st.hit | arrived;
   st.eps = select(st.active, eps, st.eps);
@@ -147,6 +175,28 @@ RM_HD inline void marchStep(const CompiledScene& scene, float pixelAngle, MarchS
   st.stepLen = select(st.active, step, st.stepLen);
   st.t = select(st.active, st.t + step, st.t);
   st.active = st.active & (st.t < st.tEnd) & (st.steps < F(static_cast<float>(s.maxSteps)));
+}
+
+// The end of a march that hit: where it stopped is anywhere in the band the threshold allows
+// (d < eps), wherever its steps (relaxed or not, from the bound or the pre-pass) happened to land.
+// One more evaluation moves it onto the level d = eps / 2: a plain step to that level, then the
+// secant through the two estimates, so that marches that stepped differently stop at nearly the
+// same point (the picture does not depend on the path the steps took). Where the field is not
+// falling along the ray (grazing rays, or a step back inside), the plain step is kept.
+template <class F>
+RM_HD inline void refineHit(const CompiledScene& scene, float pixelAngle, const Vec3<F>& ro,
+                            const Vec3<F>& rd, MarchState<F>& st, uint64_t& evals) {
+  const F level = st.eps * F(0.5f);
+  const F x1 = st.dist - level;
+  const F d1 = distanceAt(scene.program, fma(rd, st.t + x1, ro));
+  evals += static_cast<uint64_t>(countActive(st.hit));
+  const MaskOf<F> far = abs(x1) > st.eps * F(1e-3f);
+  const F slope = (st.dist - d1) / select(far, x1, F(1.0f));
+  // (Never back by half the way the ray came: a ray that starts inside a solid stays put.)
+  const F x = max(select(far & (slope > F(0.25f)), x1 / slope, x1), st.t * F(-0.5f));
+  st.t = select(st.hit, st.t + x, st.t);
+  st.eps = select(st.hit, surfaceEpsilon(scene.settings, pixelAngle, st.t), st.eps);
+  st.dist = select(st.hit, level, st.dist);
 }
 
 // Cone marching (Amanatides 1984; as a depth pre-pass, e.g. "Cone marching" by Mercury, 2012):
@@ -289,9 +339,13 @@ RM_HD inline void shadowBegin(const CompiledScene& scene, const Light& light, Sh
   st.rd = rd;
   st.t = tStart;
   st.tEnd = tEnd;
-  // A ray that leaves the scene bound (grown by a soft shadow's reach) is unobstructed from there.
+  // A ray that leaves the scene bound (grown by a soft shadow's reach, or a hard one's threshold,
+  // half the march's) is unobstructed from there.
+  float perT, absolute;
+  marchReach(scene, perT, absolute);
+  const bool soft = light.shadows == ShadowMode::Soft;
   clipToBound(scene.program, ro, rd, st.t, st.tEnd, active,
-              light.shadows == ShadowMode::Soft ? light.softness : 0.0f);
+              soft ? light.softness : (perT > 0.0f ? 2.0f / perT : 0.0f), absolute * 0.5f);
   st.t = max(st.t, tStart);
   st.steps = F(0.0f);
   st.vis = F(1.0f);

@@ -421,6 +421,7 @@ RM_HD inline void traceSegment(const CompiledScene& scene, const PathRay<F>& ray
   while (any(m.active)) marchStep(scene, pixelAngle, m, evals);
   sp = emptySurfacePoint<F>();
   if (none(m.hit)) return;
+  refineHit(scene, pixelAngle, ray.origin, ray.dir, m, evals);
   F u, v;
   jitter(bounce, u, v);
   sp = shadeHit(scene, hitPoint(ray.origin, ray.dir, m.t), ray.dir, m.eps, m.hit, u, v, bounce,

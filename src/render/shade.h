@@ -212,7 +212,11 @@ RM_HD inline SurfacePoint<F> surfaceAt(const CompiledScene& scene, const Vec3<F>
                                        RayCounters& counters) {
   SurfacePoint<F> sp;
   const SdfSample<F> sample = evaluate<true>(scene.program, p);
-  sp.normal = surfaceNormal(scene.program, p, max(eps, F(scene.settings.normalEpsilon)));
+  // The hit lies on the level d = eps / 2 (refineHit): a stencil of h = eps / 8 keeps every sample
+  // outside the surface, and at that scale the tetrahedral and the central differences agree
+  // (they differ in terms of order h^2; at h = eps they moved 3-30 % of a fractal's pixels).
+  sp.normal =
+      surfaceNormal(scene.program, p, max(eps * F(0.125f), F(scene.settings.normalEpsilon)));
   counters.normalEvals +=
       static_cast<uint64_t>((1 + normalEvaluations(scene.program)) * countActive(hit));
   sp.material = materialAt(scene.program, sample.material, sample.info);

@@ -1,7 +1,7 @@
 // Scene tree -> flat Program: a postfix walk that emits point transforms around each subtree and
 // folds n-ary combinations left to right. Shapes get their extra parameters (sdf/shape.h) filled
 // by their prepare() hook, and the walk computes a sphere containing the whole scene (the scene
-// bound, kFeatureBounds).
+// bound: rays start where they enter it, whatever the features).
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -218,7 +218,7 @@ std::unique_ptr<CompiledScene> compileScene(const Scene& scene) {
   for (size_t i = 0; i < scene.materials.size(); ++i) prog.materials[i] = scene.materials[i];
   Ball bound;
   Compiler(scene, prog).node(scene.root, 0, 0, bound);
-  if ((prog.features & kFeatureBounds) && bound.bounded) {
+  if (bound.bounded) {
     // A little slack for float rounding of the points the estimate sees.
     const double slack =
         1e-5 * (bound.r + std::abs(bound.c[0]) + std::abs(bound.c[1]) + std::abs(bound.c[2])) +

@@ -18,7 +18,9 @@ const std::vector<FractalFormula>& fractalFormulas() {
        "the Mandelbox with a rotation in every iteration (Mandelbulber's Amazing Box with "
        "rotation): the cubic symmetry broken into spirals",
        "Tom Lowe (Tglad), 2010; the rotation as in Mandelbulber 2 (Krzysztof Marczak)",
-       "{iterations: 16, bound: 8, estimate: linear, steps: [{box_fold: {limit: 1}}, "
+       // The Mandelbox's cube of half-width 6, turned by the rotations: within the sphere about
+       // it, of radius 6 sqrt(3) (tests/fractal_bound_test.cpp finds it reaching 10.25).
+       "{iterations: 16, bound: 10.4, estimate: linear, steps: [{box_fold: {limit: 1}}, "
        "{sphere_fold: {min_radius: 0.5, fixed_radius: 1}}, {rotate: {angles: [0, 0, 8]}}, "
        "{scale: {factor: 2}}, {add_c: {}}]}"},
       {"menger",

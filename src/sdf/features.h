@@ -10,8 +10,9 @@ namespace rm {
 
 // Optimisations, each switchable (raymarch render --disable ...) so its gain can be measured.
 enum Feature : uint32_t {
-  kFeatureBounds = 1u << 0,           // bounding spheres: fractals skip iterating far away, and
-                                      // rays start at the scene bound's analytic entry
+  kFeatureBounds = 1u << 0,           // bounding regions: fractals skip iterating far away (the
+                                      // distance to the region instead). Rays start at the scene
+                                      // bound's entry either way: that is exact
   kFeaturePolynomialBulb = 1u << 1,   // trig-free form of the integer-power Mandelbulb
   kFeatureOverRelaxation = 1u << 2,   // over-relaxed sphere tracing with a safe fallback
   kFeatureTetraNormals = 1u << 3,     // 4-sample tetrahedral normals (else 6-sample central)

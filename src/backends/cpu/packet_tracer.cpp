@@ -213,6 +213,8 @@ void shadeHits(const CompiledScene& scene, float angle, PacketWorkspace& ws, int
     const PathRay<P> ray = ws.rays.gather(slot);
     MarchState<P> m = ws.marches.gather(slot);
     m.hit = firstLanes(nh - g * W);
+    refineHit(scene, angle, ray.origin, ray.dir, m, bounce == 0 ? c.primaryEvals : c.bounceEvals);
+    c.laneSlots += static_cast<uint64_t>(W);
     alignas(64) float u[W], v[W];
     for (int i = 0; i < W; ++i) jitter(slot[i], u[i], v[i]);
     SurfacePoint<P> sp = shadeSurface(scene, hitPoint(ray.origin, ray.dir, m.t), ray.dir, m.eps,

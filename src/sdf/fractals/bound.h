@@ -38,9 +38,13 @@ constexpr int kBoundParams = 2;
 
 // extent: the fractal's proven radius R (kBoxBound = false) or cube half width B (true); negative
 // or not finite: none.
+// With kFeatureBounds off the estimate is iterated everywhere (bound[0] = -1), but the scene
+// bound still needs the sphere: bound[1] then holds its radius, the same as with the feature on,
+// so that rays start at the same place either way (clipping a ray to a sphere that holds every
+// surface is exact; only the estimate's far zone approximates).
 template <bool kBoxBound>
 inline void setBound(float* bound, float extent, uint32_t features) {
-  if (!(features & kFeatureBounds) || !(extent >= 0.0f) || !(extent < 1e30f)) {
+  if (!(extent >= 0.0f) || !(extent < 1e30f)) {
     bound[0] = -1.0f;
     bound[1] = 0.0f;
     return;
@@ -48,14 +52,20 @@ inline void setBound(float* bound, float extent, uint32_t features) {
   // Rounded up by a few ulps so that float rounding of the proof's constants cannot shrink it.
   const float e = extent * (1.0f + 4e-7f) + 1e-30f;
   const float t = e + e * 0.25f + 1e-3f;
+  if (!(features & kFeatureBounds)) {
+    bound[0] = -1.0f;
+    bound[1] = kBoxBound ? 1.7320508f * (1.0f + 1e-6f) * t : t;
+    return;
+  }
   bound[0] = e;
   bound[1] = kBoxBound ? t : t * t;
 }
 
-// Radius of the sphere outside which the estimate is at least the distance to it (negative: none).
+// Radius of the sphere outside which the estimate is at least the distance to it, which holds the
+// whole set (negative: none).
 template <bool kBoxBound>
 inline float boundRadius(const float* bound) {
-  if (bound[0] < 0.0f) return -1.0f;
+  if (bound[0] < 0.0f) return bound[1] > 0.0f ? bound[1] : -1.0f;
   return kBoxBound ? 1.7320508f * (1.0f + 1e-6f) * bound[1] : ::sqrtf(bound[1]);
 }
 
