@@ -67,6 +67,7 @@ BENCHMARK_MAIN();
 // Names: BM_Fractal/<shape>/<form>/<bounds|nobounds>/<scalar|packet>.
 #include <algorithm>
 
+#include "core/counting_lanes.h"
 #include "core/simd_lanes.h"
 
 namespace {
@@ -93,6 +94,39 @@ std::vector<rm::Vec3f> coherent(std::vector<rm::Vec3f> pts, float radius) {
   std::stable_sort(pts.begin(), pts.end(),
                    [&](const rm::Vec3f& a, const rm::Vec3f& b) { return key(a) < key(b); });
   return pts;
+}
+
+// The useful work over a point set, counted once before timing (src/core/counting_lanes.h): the
+// flops each point's scalar evaluation executes (what its lane does until it finishes; a packet's
+// idle lanes count nothing) and its iterations (the surface info's count). Reported as rates,
+// GFLOP (per second) and lane iterations per second (Glane-it), and per evaluation; for packets
+// also the lane occupancy: useful lane iterations over those the packets run, each packet as long
+// as its slowest lane.
+void reportWork(benchmark::State& state, const rm::Program& prog, const float* x, const float* y,
+                const float* z, size_t n, bool packet) {
+  const rm::FlopCounts before = rm::flopCounts;
+  double iterations = 0.0, packetIterations = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    const rm::Vec3f p(x[i], y[i], z[i]);
+    (void)rm::distanceAt(prog, rm::Vec3<rm::CountedFloat>::from(p));
+    iterations += rm::evaluate<true>(prog, p).info.iterations;
+  }
+  for (size_t i = 0; packet && i < n; i += rm::kPackWidth) {
+    float most = 0.0f;
+    for (int k = 0; k < rm::kPackWidth; ++k)
+      most = std::max(
+          most, rm::evaluate<true>(prog, rm::Vec3f(x[i + k], y[i + k], z[i + k])).info.iterations);
+    packetIterations += most * rm::kPackWidth;
+  }
+  const double flops = static_cast<double>((rm::flopCounts - before).flops());
+  const double passes = static_cast<double>(state.iterations());
+  using C = benchmark::Counter;
+  state.counters["GFLOP"] = C(flops * passes * 1e-9, C::kIsRate);
+  state.counters["Glane-it"] = C(iterations * passes * 1e-9, C::kIsRate);
+  state.counters["flops/eval"] = C(flops / static_cast<double>(n));
+  state.counters["it/eval"] = C(iterations / static_cast<double>(n));
+  if (packet && packetIterations > 0.0)
+    state.counters["lane_occ"] = C(iterations / packetIterations);
 }
 
 void BM_Fractal(benchmark::State& state, const std::string& object, float radius, bool poly,
@@ -124,6 +158,7 @@ void BM_Fractal(benchmark::State& state, const std::string& object, float radius
     }
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(n));
+  reportWork(state, frame->program, x.data(), y.data(), z.data(), n, packet);
 }
 
 }  // namespace
