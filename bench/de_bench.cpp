@@ -9,6 +9,7 @@
 #endif
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -66,6 +67,7 @@ BENCHMARK_MAIN();
 // vs off, scalar floats vs SIMD packets (rm::FloatPack), over the same points as the cases above.
 // Names: BM_Fractal/<shape>/<form>/<bounds|nobounds>/<scalar|packet>.
 #include <algorithm>
+#include <bit>
 
 #include "core/counting_lanes.h"
 #include "core/simd_lanes.h"
@@ -96,6 +98,12 @@ std::vector<rm::Vec3f> coherent(std::vector<rm::Vec3f> pts, float radius) {
   return pts;
 }
 
+// The iterations an evaluation runs: the surface info's count, less the fraction the Mandelbulb
+// adds to an escaped orbit's (its smooth count).
+float iterationsAt(const rm::Program& prog, const rm::Vec3f& p) {
+  return std::floor(rm::evaluate<true>(prog, p).info.iterations);
+}
+
 // The useful work over a point set, counted once before timing (src/core/counting_lanes.h): the
 // flops each point's scalar evaluation executes (what its lane does until it finishes; a packet's
 // idle lanes count nothing) and its iterations (the surface info's count). Reported as rates,
@@ -109,13 +117,12 @@ void reportWork(benchmark::State& state, const rm::Program& prog, const float* x
   for (size_t i = 0; i < n; ++i) {
     const rm::Vec3f p(x[i], y[i], z[i]);
     (void)rm::distanceAt(prog, rm::Vec3<rm::CountedFloat>::from(p));
-    iterations += rm::evaluate<true>(prog, p).info.iterations;
+    iterations += iterationsAt(prog, p);
   }
   for (size_t i = 0; packet && i < n; i += rm::kPackWidth) {
     float most = 0.0f;
     for (int k = 0; k < rm::kPackWidth; ++k)
-      most = std::max(
-          most, rm::evaluate<true>(prog, rm::Vec3f(x[i + k], y[i + k], z[i + k])).info.iterations);
+      most = std::max(most, iterationsAt(prog, rm::Vec3f(x[i + k], y[i + k], z[i + k])));
     packetIterations += most * rm::kPackWidth;
   }
   const double flops = static_cast<double>((rm::flopCounts - before).flops());
@@ -216,3 +223,163 @@ RM_PROGRAM_BENCH(
     "{fractal: {iterations: 12, bailout: 4, estimate: log, steps: [{quaternion_square: "
     "{}}, {julia_c: {c: [-0.291, -0.399, 0.339, 0.437]}}]}}",
     1.2f);
+// The named formulas not written out above, on the same kind of points (bounds off).
+#define RM_FORMULA_BENCH(name, radius)                              \
+  BENCHMARK_CAPTURE(BM_Fractal, formula / name / nobounds / packet, \
+                    "{fractal: {formula: " #name "}}", radius, true, false, true)
+RM_FORMULA_BENCH(amazing_box, 4.0f);
+RM_FORMULA_BENCH(menger_kifs, 1.5f);
+RM_FORMULA_BENCH(sierpinski_tetrahedron, 1.5f);
+RM_FORMULA_BENCH(octahedral_kifs, 1.2f);
+RM_FORMULA_BENCH(icosahedral_kifs, 1.2f);
+RM_FORMULA_BENCH(pseudo_kleinian, 2.0f);
+RM_FORMULA_BENCH(apollonian, 2.0f);
+RM_FORMULA_BENCH(quaternion_mandelbrot, 1.5f);
+
+// --- Experiment: the polynomial Mandelbulb streamed (AVX-512 only). K packets of orbits are in
+// flight; a lane whose orbit ends waits, frozen, until T lanes of its packet have ended; then their
+// estimates are scattered to their points and the next points expanded into those lanes. So the
+// lanes stay occupied after divergence (the packet loop above waits for a packet's slowest lane),
+// and the K packets' iterations are K independent dependency chains. Each lane computes what the
+// scalar evaluation computes for its point (the same functions of mandelbulb.h), checked bit for
+// bit before timing. Names: BM_BulbStream/<K>/<T>.
+#if defined(__AVX512F__) && defined(__BMI2__)
+#include <immintrin.h>
+
+#include "sdf/fractals/mandelbulb.h"
+
+namespace {
+
+using P = rm::FloatPack;
+
+template <int K>
+struct BulbStream {
+  float power;
+  int n, iterations, threshold;
+  P px[K], py[K], pz[K], zx[K], zy[K], zz[K], dr[K], r[K], it[K];
+  __m512i idx[K];
+  __mmask16 active[K], pending[K];
+  const float *x, *y, *z;
+  float* out;
+  int count, next;
+
+  // The lanes `lanes` of packet k take the next points (as many as are left); the others of them
+  // stay empty (orbit 0, a fixed point).
+  void refill(int k, __mmask16 lanes) {
+    const int take = std::min(__builtin_popcount(lanes), count - next);
+    const __mmask16 load = static_cast<__mmask16>(_pdep_u32((1u << take) - 1u, lanes));
+    const P zero(0.0f);
+    px[k] = _mm512_mask_expandloadu_ps(_mm512_mask_mov_ps(px[k], lanes, zero), load, x + next);
+    py[k] = _mm512_mask_expandloadu_ps(_mm512_mask_mov_ps(py[k], lanes, zero), load, y + next);
+    pz[k] = _mm512_mask_expandloadu_ps(_mm512_mask_mov_ps(pz[k], lanes, zero), load, z + next);
+    zx[k] = _mm512_mask_mov_ps(zx[k], lanes, px[k]);
+    zy[k] = _mm512_mask_mov_ps(zy[k], lanes, py[k]);
+    zz[k] = _mm512_mask_mov_ps(zz[k], lanes, pz[k]);
+    dr[k] = _mm512_mask_mov_ps(dr[k], lanes, P(1.0f));
+    it[k] = _mm512_mask_mov_ps(it[k], lanes, zero);
+    const __m512i iota = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+    idx[k] =
+        _mm512_mask_expand_epi32(idx[k], load, _mm512_add_epi32(_mm512_set1_epi32(next), iota));
+    active[k] = static_cast<__mmask16>((active[k] & ~lanes) | load);
+    next += take;
+  }
+
+  // The top of an iteration in packet k: the bailout test of the lanes that go on; the ended
+  // ones out and new points in once T have ended (or none goes on).
+  void top(int k, const P& bailout) {
+    for (;;) {
+      const __mmask16 atMax =
+          _mm512_cmp_ps_mask(it[k], P(static_cast<float>(iterations)), _CMP_GE_OQ);
+      const __mmask16 test = static_cast<__mmask16>(active[k] & ~atMax);
+      r[k] = _mm512_mask_mov_ps(r[k], test, rm::length(rm::Vec3<P>(zx[k], zy[k], zz[k])));
+      const __mmask16 escaped = _mm512_mask_cmp_ps_mask(test, r[k], bailout, _CMP_NLE_UQ);
+      const __mmask16 ended = static_cast<__mmask16>(active[k] & (atMax | escaped));
+      active[k] = static_cast<__mmask16>(active[k] & ~ended);
+      pending[k] = static_cast<__mmask16>(pending[k] | ended);
+      const bool flush = __builtin_popcount(pending[k]) >= threshold || (!active[k] && pending[k]);
+      if (!flush) return;
+      const P de = rm::Mandelbulb::logEstimate(r[k], dr[k]);
+      _mm512_mask_i32scatter_ps(out, pending[k], idx[k], de, 4);
+      const __mmask16 lanes = pending[k];
+      pending[k] = 0;
+      if (next == count) return;
+      refill(k, lanes);
+    }
+  }
+
+  void run(const P& bailout) {
+    next = 0;
+    for (int k = 0; k < K; ++k) {
+      active[k] = pending[k] = 0;
+      refill(k, 0xffff);
+    }
+    for (;;) {
+      bool any = false;
+      for (int k = 0; k < K; ++k) {
+        top(k, bailout);
+        any = any || active[k] || pending[k];
+      }
+      if (!any) return;
+      for (int k = 0; k < K; ++k) {
+        P rpm1;
+        const rm::Vec3<P> zn = rm::Mandelbulb::polynomialMap<rm::Mandelbulb::kPower8>(
+            rm::Vec3<P>(zx[k], zy[k], zz[k]), r[k], n, rm::Vec3<P>(px[k], py[k], pz[k]), rpm1);
+        const __mmask16 a = active[k];
+        dr[k] = _mm512_mask_mov_ps(dr[k], a, rm::Mandelbulb::derivative(rpm1, power, dr[k]));
+        zx[k] = _mm512_mask_mov_ps(zx[k], a, zn.x);
+        zy[k] = _mm512_mask_mov_ps(zy[k], a, zn.y);
+        zz[k] = _mm512_mask_mov_ps(zz[k], a, zn.z);
+        it[k] = _mm512_mask_add_ps(it[k], a, it[k], P(1.0f));
+      }
+    }
+  }
+};
+
+template <int K>
+void streamBulb(benchmark::State& state, int threshold) {
+  const auto frame = compileWith("{mandelbulb: {}}", rm::kFeatureAll & ~rm::kFeatureBounds);
+  const rm::Program& prog = frame->program;
+  const float* prm = prog.params + prog.code[0].param;
+  const auto pts = points(1.2f);
+  const size_t n = pts.size();
+  std::vector<float> x(n), y(n), z(n), out(n);
+  for (size_t i = 0; i < n; ++i) x[i] = pts[i].x, y[i] = pts[i].y, z[i] = pts[i].z;
+  BulbStream<K> s;
+  s.power = prm[0], s.n = static_cast<int>(prm[0]), s.iterations = static_cast<int>(prm[1]);
+  s.threshold = threshold;
+  s.x = x.data(), s.y = y.data(), s.z = z.data(), s.out = out.data();
+  s.count = static_cast<int>(n);
+  const P bailout(prm[2]);
+  s.run(bailout);
+  for (size_t i = 0; i < n; ++i)
+    if (std::bit_cast<uint32_t>(out[i]) != std::bit_cast<uint32_t>(rm::distanceAt(prog, pts[i]))) {
+      state.SkipWithError("a streamed estimate differs from the scalar one");
+      return;
+    }
+  for (auto _ : state) {
+    s.run(bailout);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(n));
+  reportWork(state, prog, x.data(), y.data(), z.data(), n, false);
+}
+
+void BM_BulbStream(benchmark::State& state, int k, int threshold) {
+  if (k == 1) streamBulb<1>(state, threshold);
+  if (k == 2) streamBulb<2>(state, threshold);
+  if (k == 4) streamBulb<4>(state, threshold);
+  if (k == 6) streamBulb<6>(state, threshold);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_BulbStream, K1 / T1, 1, 1);
+BENCHMARK_CAPTURE(BM_BulbStream, K1 / T4, 1, 4);
+BENCHMARK_CAPTURE(BM_BulbStream, K2 / T1, 2, 1);
+BENCHMARK_CAPTURE(BM_BulbStream, K2 / T4, 2, 4);
+BENCHMARK_CAPTURE(BM_BulbStream, K4 / T1, 4, 1);
+BENCHMARK_CAPTURE(BM_BulbStream, K4 / T4, 4, 4);
+BENCHMARK_CAPTURE(BM_BulbStream, K4 / T8, 4, 8);
+BENCHMARK_CAPTURE(BM_BulbStream, K6 / T4, 6, 4);
+#endif

@@ -169,35 +169,13 @@ struct Mandelbulb {
         const F zr = rpm1 * rs;
         zn = Vec3<F>(zr * sinTheta * cos(phi), zr * sin(phi) * sinTheta, zr * cos(theta)) + p;
       } else {
-        const F rho2 = fma(z.x, z.x, z.y * z.y);
-        const MaskOf<F> onAxis = rho2 < F(1e-30f);
-        const F rho =
-            sqrt(select(onAxis, F(1e-30f), rho2));  // select: no fmaxf call in scalar code
-        const F inv = F(1.0f) / rho;
-        F br = select(onAxis, F(1.0f), z.x * inv), bi = select(onAxis, F(0.0f), z.y * inv);
-        F ar = z.z, ai = select(onAxis, F(0.0f), rho);
-        if constexpr (kForm == kPower8) {
-          bulb::csquare(br, bi);
-          bulb::csquare(br, bi);
-          bulb::csquare(br, bi);
-          bulb::csquare(ar, ai);
-          bulb::csquare(ar, ai);
-          bulb::csquare(ar, ai);
-          const F r2 = r * r;
-          rpm1 = r2 * r2 * r2 * r;
-        } else {
-          bulb::cpow(br, bi, n);
-          bulb::cpow(ar, ai, n);
-          rpm1 = bulb::ipow(r * r, (n - 1) / 2);
-          if (!(n & 1)) rpm1 = rpm1 * r;
-        }
-        zn = Vec3<F>(fma(ai, br, p.x), fma(ai, bi, p.y), ar + p.z);
+        zn = polynomialMap<kForm>(z, r, n, p, rpm1);
       }
-      dr = select(active, fma(rpm1 * F(power), dr, F(1.0f)), dr);
+      dr = select(active, derivative(rpm1, power, dr), dr);
       z = select(active, zn, z);
     }
-    const F rs = max(r, F(1e-20f));
     if (kInfo) {
+      const F rs = max(r, F(1e-20f));
       info.trap = trap;
       // Smooth (fractional) iteration count for escaped orbits, n + 1 - log(log r / log B) / log p
       // (the continuous escape time of Linas Vepstas' "Renormalizing the Mandelbrot escape"):
@@ -208,6 +186,45 @@ struct Mandelbulb {
       const F frac = clamp(F(1.0f) - log(ratio) * F(1.0f / log(power)), F(0.0f), F(1.0f));
       info.iterations = select(r > bailout, count + frac, count);
     }
+    return logEstimate(r, dr);
+  }
+
+  // The polynomial form's map z^n + p (kPower8, or kIntegerPower n), for |z| = r, and r^(n-1).
+  template <int kForm, class F>
+  RM_HD RM_INLINE static Vec3<F> polynomialMap(const Vec3<F>& z, const F& r, int n,
+                                               const Vec3<F>& p, F& rpm1) {
+    const F rho2 = fma(z.x, z.x, z.y * z.y);
+    const MaskOf<F> onAxis = rho2 < F(1e-30f);
+    const F rho = sqrt(select(onAxis, F(1e-30f), rho2));  // select: no fmaxf call in scalar code
+    const F inv = F(1.0f) / rho;
+    F br = select(onAxis, F(1.0f), z.x * inv), bi = select(onAxis, F(0.0f), z.y * inv);
+    F ar = z.z, ai = select(onAxis, F(0.0f), rho);
+    if constexpr (kForm == kPower8) {
+      bulb::csquare(br, bi);
+      bulb::csquare(br, bi);
+      bulb::csquare(br, bi);
+      bulb::csquare(ar, ai);
+      bulb::csquare(ar, ai);
+      bulb::csquare(ar, ai);
+      const F r2 = r * r;
+      rpm1 = r2 * r2 * r2 * r;
+    } else {
+      bulb::cpow(br, bi, n);
+      bulb::cpow(ar, ai, n);
+      rpm1 = bulb::ipow(r * r, (n - 1) / 2);
+      if (!(n & 1)) rpm1 = rpm1 * r;
+    }
+    return Vec3<F>(fma(ai, br, p.x), fma(ai, bi, p.y), ar + p.z);
+  }
+  // The running derivative's step, power r^(power-1) dr + 1.
+  template <class F>
+  RM_HD RM_INLINE static F derivative(const F& rpm1, float power, const F& dr) {
+    return fma(rpm1 * F(power), dr, F(1.0f));
+  }
+  // The estimate from the last |z| and derivative, 0.5 log(r) r / dr.
+  template <class F>
+  RM_HD RM_INLINE static F logEstimate(const F& r, const F& dr) {
+    const F rs = max(r, F(1e-20f));
     return F(0.5f) * log(rs) * rs / dr;
   }
 };
