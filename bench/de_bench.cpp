@@ -68,6 +68,7 @@ BENCHMARK_MAIN();
 // Names: BM_Fractal/<shape>/<form>/<bounds|nobounds>/<scalar|packet>.
 #include <algorithm>
 #include <bit>
+#include <type_traits>
 
 #include "core/counting_lanes.h"
 #include "core/simd_lanes.h"
@@ -111,7 +112,7 @@ float iterationsAt(const rm::Program& prog, const rm::Vec3f& p) {
 // also the lane occupancy: useful lane iterations over those the packets run, each packet as long
 // as its slowest lane.
 void reportWork(benchmark::State& state, const rm::Program& prog, const float* x, const float* y,
-                const float* z, size_t n, bool packet) {
+                const float* z, size_t n, bool packet, double extraPerIteration = 0.0) {
   const rm::FlopCounts before = rm::flopCounts;
   double iterations = 0.0, packetIterations = 0.0;
   for (size_t i = 0; i < n; ++i) {
@@ -125,7 +126,8 @@ void reportWork(benchmark::State& state, const rm::Program& prog, const float* x
       most = std::max(most, iterationsAt(prog, rm::Vec3f(x[i + k], y[i + k], z[i + k])));
     packetIterations += most * rm::kPackWidth;
   }
-  const double flops = static_cast<double>((rm::flopCounts - before).flops());
+  const double flops =
+      static_cast<double>((rm::flopCounts - before).flops()) + extraPerIteration * iterations;
   const double passes = static_cast<double>(state.iterations());
   using C = benchmark::Counter;
   state.counters["GFLOP"] = C(flops * passes * 1e-9, C::kIsRate);
@@ -252,7 +254,17 @@ namespace {
 
 using P = rm::FloatPack;
 
-template <int K>
+// rho and 1 / rho without the divider: rsqrt14 and one Newton step (about 2 ulp; not the
+// estimator's bits), rho = rho2 / rho.
+struct FastRho {
+  void operator()(const P& rho2, P& rho, P& inv) const {
+    const P y = _mm512_rsqrt14_ps(rho2);
+    inv = y * rm::fnma(rho2 * P(0.5f), y * y, P(1.5f));
+    rho = rho2 * inv;
+  }
+};
+
+template <int K, class Rho = rm::Mandelbulb::ExactRho>
 struct BulbStream {
   float power;
   int n, iterations, threshold;
@@ -262,6 +274,10 @@ struct BulbStream {
   const float *x, *y, *z;
   float* out;
   int count, next;
+  int64_t steps = 0;    // packet iterations run
+  float *endR, *endDr;  // the ended orbits' r and dr, count of them, in the order they ended
+  int* endIdx;          // and their points
+  int ended;
 
   // The lanes `lanes` of packet k take the next points (as many as are left); the others of them
   // stay empty (orbit 0, a fixed point).
@@ -293,22 +309,37 @@ struct BulbStream {
       const __mmask16 test = static_cast<__mmask16>(active[k] & ~atMax);
       r[k] = _mm512_mask_mov_ps(r[k], test, rm::length(rm::Vec3<P>(zx[k], zy[k], zz[k])));
       const __mmask16 escaped = _mm512_mask_cmp_ps_mask(test, r[k], bailout, _CMP_NLE_UQ);
-      const __mmask16 ended = static_cast<__mmask16>(active[k] & (atMax | escaped));
-      active[k] = static_cast<__mmask16>(active[k] & ~ended);
-      pending[k] = static_cast<__mmask16>(pending[k] | ended);
+      const __mmask16 stopped = static_cast<__mmask16>(active[k] & (atMax | escaped));
+      active[k] = static_cast<__mmask16>(active[k] & ~stopped);
+      pending[k] = static_cast<__mmask16>(pending[k] | stopped);
       const bool flush = __builtin_popcount(pending[k]) >= threshold || (!active[k] && pending[k]);
       if (!flush) return;
-      const P de = rm::Mandelbulb::logEstimate(r[k], dr[k]);
-      _mm512_mask_i32scatter_ps(out, pending[k], idx[k], de, 4);
+      // The ended orbits' r and dr kept in order; their estimates are taken at the end (finish).
       const __mmask16 lanes = pending[k];
+      _mm512_mask_compressstoreu_ps(endR + ended, lanes, r[k]);
+      _mm512_mask_compressstoreu_ps(endDr + ended, lanes, dr[k]);
+      _mm512_mask_compressstoreu_epi32(endIdx + ended, lanes, idx[k]);
+      ended += __builtin_popcount(lanes);
       pending[k] = 0;
       if (next == count) return;
       refill(k, lanes);
     }
   }
 
+  // The estimates of the ended orbits, whole packets at a time, to their points.
+  void finish() {
+    for (int j = 0; j < ended; j += rm::kPackWidth) {
+      const __mmask16 m =
+          static_cast<__mmask16>(ended - j >= 16 ? 0xffff : (1u << (ended - j)) - 1u);
+      const P de = rm::Mandelbulb::logEstimate(P(_mm512_maskz_loadu_ps(m, endR + j)),
+                                               P(_mm512_maskz_loadu_ps(m, endDr + j)));
+      _mm512_mask_i32scatter_ps(out, m, _mm512_maskz_loadu_epi32(m, endIdx + j), de, 4);
+    }
+  }
+
   void run(const P& bailout) {
     next = 0;
+    ended = 0;
     for (int k = 0; k < K; ++k) {
       active[k] = pending[k] = 0;
       refill(k, 0xffff);
@@ -319,11 +350,13 @@ struct BulbStream {
         top(k, bailout);
         any = any || active[k] || pending[k];
       }
-      if (!any) return;
+      if (!any) return finish();
+      steps += K;
       for (int k = 0; k < K; ++k) {
         P rpm1;
         const rm::Vec3<P> zn = rm::Mandelbulb::polynomialMap<rm::Mandelbulb::kPower8>(
-            rm::Vec3<P>(zx[k], zy[k], zz[k]), r[k], n, rm::Vec3<P>(px[k], py[k], pz[k]), rpm1);
+            rm::Vec3<P>(zx[k], zy[k], zz[k]), r[k], n, rm::Vec3<P>(px[k], py[k], pz[k]), rpm1,
+            Rho());
         const __mmask16 a = active[k];
         dr[k] = _mm512_mask_mov_ps(dr[k], a, rm::Mandelbulb::derivative(rpm1, power, dr[k]));
         zx[k] = _mm512_mask_mov_ps(zx[k], a, zn.x);
@@ -335,51 +368,82 @@ struct BulbStream {
   }
 };
 
-template <int K>
+// Exact (fast = false): every estimate the scalar one's bits. Fast (FastRho): all but 1 % within
+// 1e-3 relative or 1e-5 absolute of it (chaotic boundary points differ more; counted as `off`), and
+// 5 more flops an iteration (rsqrt14 as 1, the Newton step 5, rho 1, for the square root and the
+// division).
+template <int K, bool kFast>
 void streamBulb(benchmark::State& state, int threshold) {
   const auto frame = compileWith("{mandelbulb: {}}", rm::kFeatureAll & ~rm::kFeatureBounds);
   const rm::Program& prog = frame->program;
   const float* prm = prog.params + prog.code[0].param;
   const auto pts = points(1.2f);
   const size_t n = pts.size();
-  std::vector<float> x(n), y(n), z(n), out(n);
+  std::vector<float> x(n), y(n), z(n), out(n), endR(n), endDr(n);
+  std::vector<int> endIdx(n);
   for (size_t i = 0; i < n; ++i) x[i] = pts[i].x, y[i] = pts[i].y, z[i] = pts[i].z;
-  BulbStream<K> s;
+  BulbStream<K, std::conditional_t<kFast, FastRho, rm::Mandelbulb::ExactRho>> s;
   s.power = prm[0], s.n = static_cast<int>(prm[0]), s.iterations = static_cast<int>(prm[1]);
   s.threshold = threshold;
   s.x = x.data(), s.y = y.data(), s.z = z.data(), s.out = out.data();
+  s.endR = endR.data(), s.endDr = endDr.data(), s.endIdx = endIdx.data();
   s.count = static_cast<int>(n);
   const P bailout(prm[2]);
   s.run(bailout);
-  for (size_t i = 0; i < n; ++i)
-    if (std::bit_cast<uint32_t>(out[i]) != std::bit_cast<uint32_t>(rm::distanceAt(prog, pts[i]))) {
-      state.SkipWithError("a streamed estimate differs from the scalar one");
-      return;
-    }
+  int off = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const float d = rm::distanceAt(prog, pts[i]);
+    off += kFast ? !(std::fabs(out[i] - d) <= std::max(1e-3f * std::fabs(d), 1e-5f))
+                 : std::bit_cast<uint32_t>(out[i]) != std::bit_cast<uint32_t>(d);
+  }
+  if (off > (kFast ? static_cast<int>(n) / 100 : 0)) {
+    state.SkipWithError("streamed estimates differ from the scalar ones");
+    return;
+  }
+  const int64_t steps = s.steps;
   for (auto _ : state) {
     s.run(bailout);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
+  // Useful lane iterations over those the packets run, and the packet iterations per second.
+  double iterations = 0.0;
+  for (size_t i = 0; i < n; ++i) iterations += iterationsAt(prog, pts[i]);
+  state.counters["lane_occ"] = iterations / (static_cast<double>(steps) * rm::kPackWidth);
+  state.counters["Gpacket-it"] = benchmark::Counter(
+      static_cast<double>(steps) * static_cast<double>(state.iterations()) * 1e-9,
+      benchmark::Counter::kIsRate);
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(n));
-  reportWork(state, prog, x.data(), y.data(), z.data(), n, false);
+  reportWork(state, prog, x.data(), y.data(), z.data(), n, false, kFast ? 5.0 : 0.0);
+  state.counters["off"] = off;
 }
 
+template <bool kFast>
 void BM_BulbStream(benchmark::State& state, int k, int threshold) {
-  if (k == 1) streamBulb<1>(state, threshold);
-  if (k == 2) streamBulb<2>(state, threshold);
-  if (k == 4) streamBulb<4>(state, threshold);
-  if (k == 6) streamBulb<6>(state, threshold);
+  if (k == 1) streamBulb<1, kFast>(state, threshold);
+  if (k == 2) streamBulb<2, kFast>(state, threshold);
+  if (k == 4) streamBulb<4, kFast>(state, threshold);
+  if (k == 6) streamBulb<6, kFast>(state, threshold);
+}
+void BM_BulbStream(benchmark::State& state, int k, int threshold) {
+  BM_BulbStream<false>(state, k, threshold);
+}
+void BM_BulbStreamFast(benchmark::State& state, int k, int threshold) {
+  BM_BulbStream<true>(state, k, threshold);
 }
 
 }  // namespace
 
 BENCHMARK_CAPTURE(BM_BulbStream, K1 / T1, 1, 1);
-BENCHMARK_CAPTURE(BM_BulbStream, K1 / T4, 1, 4);
+BENCHMARK_CAPTURE(BM_BulbStream, K1 / T8, 1, 8);
 BENCHMARK_CAPTURE(BM_BulbStream, K2 / T1, 2, 1);
-BENCHMARK_CAPTURE(BM_BulbStream, K2 / T4, 2, 4);
+BENCHMARK_CAPTURE(BM_BulbStream, K2 / T8, 2, 8);
 BENCHMARK_CAPTURE(BM_BulbStream, K4 / T1, 4, 1);
 BENCHMARK_CAPTURE(BM_BulbStream, K4 / T4, 4, 4);
+BENCHMARK_CAPTURE(BM_BulbStream, K4 / T6, 4, 6);
 BENCHMARK_CAPTURE(BM_BulbStream, K4 / T8, 4, 8);
-BENCHMARK_CAPTURE(BM_BulbStream, K6 / T4, 6, 4);
+BENCHMARK_CAPTURE(BM_BulbStream, K4 / T10, 4, 10);
+BENCHMARK_CAPTURE(BM_BulbStream, K4 / T12, 4, 12);
+BENCHMARK_CAPTURE(BM_BulbStream, K6 / T8, 6, 8);
+BENCHMARK_CAPTURE(BM_BulbStreamFast, K4 / T8, 4, 8);
 #endif

@@ -189,14 +189,24 @@ struct Mandelbulb {
     return logEstimate(r, dr);
   }
 
+  // rho = sqrt(rho2) and 1 / rho, as the estimator takes them (IEEE square root and division).
+  struct ExactRho {
+    template <class F>
+    RM_HD RM_INLINE void operator()(const F& rho2, F& rho, F& inv) const {
+      rho = sqrt(rho2);
+      inv = F(1.0f) / rho;
+    }
+  };
+
   // The polynomial form's map z^n + p (kPower8, or kIntegerPower n), for |z| = r, and r^(n-1).
-  template <int kForm, class F>
+  // (rhoOf: another way to take rho and 1 / rho, for bench/de_bench.cpp's experiments.)
+  template <int kForm, class F, class Rho = ExactRho>
   RM_HD RM_INLINE static Vec3<F> polynomialMap(const Vec3<F>& z, const F& r, int n,
-                                               const Vec3<F>& p, F& rpm1) {
+                                               const Vec3<F>& p, F& rpm1, const Rho& rhoOf = {}) {
     const F rho2 = fma(z.x, z.x, z.y * z.y);
     const MaskOf<F> onAxis = rho2 < F(1e-30f);
-    const F rho = sqrt(select(onAxis, F(1e-30f), rho2));  // select: no fmaxf call in scalar code
-    const F inv = F(1.0f) / rho;
+    F rho, inv;
+    rhoOf(select(onAxis, F(1e-30f), rho2), rho, inv);  // select: no fmaxf call in scalar code
     F br = select(onAxis, F(1.0f), z.x * inv), bi = select(onAxis, F(0.0f), z.y * inv);
     F ar = z.z, ai = select(onAxis, F(0.0f), rho);
     if constexpr (kForm == kPower8) {
