@@ -72,6 +72,7 @@ BENCHMARK_MAIN();
 
 #include "core/counting_lanes.h"
 #include "core/simd_lanes.h"
+#include "core/twin_lanes.h"
 
 namespace {
 
@@ -112,7 +113,7 @@ float iterationsAt(const rm::Program& prog, const rm::Vec3f& p) {
 // also the lane occupancy: useful lane iterations over those the packets run, each packet as long
 // as its slowest lane.
 void reportWork(benchmark::State& state, const rm::Program& prog, const float* x, const float* y,
-                const float* z, size_t n, bool packet, double extraPerIteration = 0.0) {
+                const float* z, size_t n, int width, double extraPerIteration = 0.0) {
   const rm::FlopCounts before = rm::flopCounts;
   double iterations = 0.0, packetIterations = 0.0;
   for (size_t i = 0; i < n; ++i) {
@@ -120,11 +121,11 @@ void reportWork(benchmark::State& state, const rm::Program& prog, const float* x
     (void)rm::distanceAt(prog, rm::Vec3<rm::CountedFloat>::from(p));
     iterations += iterationsAt(prog, p);
   }
-  for (size_t i = 0; packet && i < n; i += rm::kPackWidth) {
+  for (size_t i = 0; width > 1 && i < n; i += width) {
     float most = 0.0f;
-    for (int k = 0; k < rm::kPackWidth; ++k)
+    for (int k = 0; k < width; ++k)
       most = std::max(most, iterationsAt(prog, rm::Vec3f(x[i + k], y[i + k], z[i + k])));
-    packetIterations += most * rm::kPackWidth;
+    packetIterations += most * width;
   }
   const double flops =
       static_cast<double>((rm::flopCounts - before).flops()) + extraPerIteration * iterations;
@@ -134,40 +135,57 @@ void reportWork(benchmark::State& state, const rm::Program& prog, const float* x
   state.counters["Glane-it"] = C(iterations * passes * 1e-9, C::kIsRate);
   state.counters["flops/eval"] = C(flops / static_cast<double>(n));
   state.counters["it/eval"] = C(iterations / static_cast<double>(n));
-  if (packet && packetIterations > 0.0)
+  if (width > 1 && packetIterations > 0.0)
     state.counters["lane_occ"] = C(iterations / packetIterations);
 }
 
+// The sum of the distances at n points (SoA arrays), a lane group of type F at a time.
+template <class F, int W>
+float sumOver(const rm::Program& prog, const float* x, const float* y, const float* z, size_t n) {
+  F sum(0.0f);
+  alignas(64) float lanes[W];
+  for (size_t i = 0; i < n; i += W) {
+    const auto load = [](const float* p) {
+      if constexpr (W == 1)
+        return *p;
+      else if constexpr (W == rm::kPackWidth)
+        return rm::FloatPack::load_aligned(p);
+      else
+        return rm::TwinPack::load(p);
+    };
+    sum += rm::distanceAt(prog, rm::Vec3<F>(load(x + i), load(y + i), load(z + i)));
+  }
+  if constexpr (W == 1)
+    return sum;
+  else if constexpr (W == rm::kPackWidth)
+    return xsimd::hadd(sum);
+  else {
+    sum.store(lanes);
+    float s = 0.0f;
+    for (float v : lanes) s += v;
+    return s;
+  }
+}
+
+// packet: one FloatPack at a time; twin: a TwinPack (two packets, two dependency chains).
 void BM_Fractal(benchmark::State& state, const std::string& object, float radius, bool poly,
-                bool bounds, bool packet, bool sorted = false) {
+                bool bounds, bool packet, bool sorted = false, bool twin = false) {
   uint32_t features = rm::kFeatureAll;
   if (!poly) features &= ~rm::kFeaturePolynomialBulb;
   if (!bounds) features &= ~rm::kFeatureBounds;
   const auto frame = compileWith(object, features);
   const auto pts = sorted ? coherent(points(radius), radius) : points(radius);
-  constexpr int W = rm::kPackWidth;
-  const size_t n = pts.size() / W * W;
+  const int width = !packet ? 1 : twin ? rm::kTwinWidth : rm::kPackWidth;
+  const size_t n = pts.size() / width * width;
   std::vector<float, xsimd::aligned_allocator<float>> x(n), y(n), z(n);
   for (size_t i = 0; i < n; ++i) x[i] = pts[i].x, y[i] = pts[i].y, z[i] = pts[i].z;
-  for (auto _ : state) {
-    if (packet) {
-      rm::FloatPack sum(0.0f);
-      for (size_t i = 0; i < n; i += W) {
-        const rm::Vec3<rm::FloatPack> p(rm::FloatPack::load_aligned(&x[i]),
-                                        rm::FloatPack::load_aligned(&y[i]),
-                                        rm::FloatPack::load_aligned(&z[i]));
-        sum += rm::distanceAt(frame->program, p);
-      }
-      benchmark::DoNotOptimize(sum);
-    } else {
-      float sum = 0.0f;
-      for (size_t i = 0; i < n; ++i)
-        sum += rm::distanceAt(frame->program, rm::Vec3f(x[i], y[i], z[i]));
-      benchmark::DoNotOptimize(sum);
-    }
-  }
+  const auto sum = width == 1                ? sumOver<float, 1>
+                   : width == rm::kPackWidth ? sumOver<rm::FloatPack, rm::kPackWidth>
+                                             : sumOver<rm::TwinPack, rm::kTwinWidth>;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(sum(frame->program, x.data(), y.data(), z.data(), n));
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(n));
-  reportWork(state, frame->program, x.data(), y.data(), z.data(), n, packet);
+  reportWork(state, frame->program, x.data(), y.data(), z.data(), n, packet ? width : 0);
 }
 
 }  // namespace
@@ -196,6 +214,17 @@ BENCHMARK_CAPTURE(BM_Fractal, julia / - / nobounds / packet - coherent, "{julia:
                   false, true, true);
 BENCHMARK_CAPTURE(BM_Fractal, julia / - / bounds / packet - coherent, "{julia: {}}", 1.2f, true,
                   true, true, true);
+// Two packets as one lane type (TwinPack): two dependency chains, 32 lanes waiting for the slowest.
+BENCHMARK_CAPTURE(BM_Fractal, mandelbulb / poly / nobounds / twin, "{mandelbulb: {}}", 1.2f, true,
+                  false, true, false, true);
+BENCHMARK_CAPTURE(BM_Fractal, mandelbulb / poly / nobounds / twin - coherent, "{mandelbulb: {}}",
+                  1.2f, true, false, true, true, true);
+BENCHMARK_CAPTURE(BM_Fractal, menger / - / nobounds / twin, "{menger: {}}", 1.2f, true, false, true,
+                  false, true);
+BENCHMARK_CAPTURE(BM_Fractal, mandelbox / - / nobounds / twin, "{mandelbox: {}}", 4.0f, true, false,
+                  true, false, true);
+BENCHMARK_CAPTURE(BM_Fractal, julia / - / nobounds / twin, "{julia: {}}", 1.2f, true, false, true,
+                  false, true);
 // Points mostly beyond the bound (a cube of half width 3: 95% of them beyond the Mandelbulb's
 // R + margin = 1.17), as along the first steps of rays that start away from the fractal.
 RM_FRACTAL_BENCH(mandelbulb / poly - wide, "{mandelbulb: {}}", 3.0f, true);
@@ -414,7 +443,7 @@ void streamBulb(benchmark::State& state, int threshold) {
       static_cast<double>(steps) * static_cast<double>(state.iterations()) * 1e-9,
       benchmark::Counter::kIsRate);
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(n));
-  reportWork(state, prog, x.data(), y.data(), z.data(), n, false, kFast ? 5.0 : 0.0);
+  reportWork(state, prog, x.data(), y.data(), z.data(), n, 0, kFast ? 5.0 : 0.0);
   state.counters["off"] = off;
 }
 
