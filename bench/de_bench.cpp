@@ -474,5 +474,10 @@ BENCHMARK_CAPTURE(BM_BulbStream, K4 / T8, 4, 8);
 BENCHMARK_CAPTURE(BM_BulbStream, K4 / T10, 4, 10);
 BENCHMARK_CAPTURE(BM_BulbStream, K4 / T12, 4, 12);
 BENCHMARK_CAPTURE(BM_BulbStream, K6 / T8, 6, 8);
+// T = 16: a packet takes new points only once all its lanes have ended, as the packet loop does;
+// K such packets interleaved are the chains without the refill.
+BENCHMARK_CAPTURE(BM_BulbStream, K1 / T16, 1, 16);
+BENCHMARK_CAPTURE(BM_BulbStream, K2 / T16, 2, 16);
+BENCHMARK_CAPTURE(BM_BulbStream, K4 / T16, 4, 16);
 BENCHMARK_CAPTURE(BM_BulbStreamFast, K4 / T8, 4, 8);
 #endif
