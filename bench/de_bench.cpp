@@ -225,6 +225,12 @@ BENCHMARK_CAPTURE(BM_Fractal, mandelbox / - / nobounds / twin, "{mandelbox: {}}"
                   true, false, true);
 BENCHMARK_CAPTURE(BM_Fractal, julia / - / nobounds / twin, "{julia: {}}", 1.2f, true, false, true,
                   false, true);
+// Points inside the set (a cube of half width 0.3: every lane runs all 22 iterations), so that the
+// packet loop's rate is the iteration's alone, without divergence.
+BENCHMARK_CAPTURE(BM_Fractal, mandelbulb / poly - interior / nobounds / packet, "{mandelbulb: {}}",
+                  0.3f, true, false, true);
+BENCHMARK_CAPTURE(BM_Fractal, mandelbulb / poly - interior / nobounds / twin, "{mandelbulb: {}}",
+                  0.3f, true, false, true, false, true);
 // Points mostly beyond the bound (a cube of half width 3: 95% of them beyond the Mandelbulb's
 // R + margin = 1.17), as along the first steps of rays that start away from the fractal.
 RM_FRACTAL_BENCH(mandelbulb / poly - wide, "{mandelbulb: {}}", 3.0f, true);
@@ -402,11 +408,11 @@ struct BulbStream {
 // 5 more flops an iteration (rsqrt14 as 1, the Newton step 5, rho 1, for the square root and the
 // division).
 template <int K, bool kFast>
-void streamBulb(benchmark::State& state, int threshold) {
+void streamBulb(benchmark::State& state, int threshold, float radius) {
   const auto frame = compileWith("{mandelbulb: {}}", rm::kFeatureAll & ~rm::kFeatureBounds);
   const rm::Program& prog = frame->program;
   const float* prm = prog.params + prog.code[0].param;
-  const auto pts = points(1.2f);
+  const auto pts = points(radius);
   const size_t n = pts.size();
   std::vector<float> x(n), y(n), z(n), out(n), endR(n), endDr(n);
   std::vector<int> endIdx(n);
@@ -448,17 +454,17 @@ void streamBulb(benchmark::State& state, int threshold) {
 }
 
 template <bool kFast>
-void BM_BulbStream(benchmark::State& state, int k, int threshold) {
-  if (k == 1) streamBulb<1, kFast>(state, threshold);
-  if (k == 2) streamBulb<2, kFast>(state, threshold);
-  if (k == 4) streamBulb<4, kFast>(state, threshold);
-  if (k == 6) streamBulb<6, kFast>(state, threshold);
+void BM_BulbStream(benchmark::State& state, int k, int threshold, float radius) {
+  if (k == 1) streamBulb<1, kFast>(state, threshold, radius);
+  if (k == 2) streamBulb<2, kFast>(state, threshold, radius);
+  if (k == 4) streamBulb<4, kFast>(state, threshold, radius);
+  if (k == 6) streamBulb<6, kFast>(state, threshold, radius);
 }
-void BM_BulbStream(benchmark::State& state, int k, int threshold) {
-  BM_BulbStream<false>(state, k, threshold);
+void BM_BulbStream(benchmark::State& state, int k, int threshold, float radius = 1.2f) {
+  BM_BulbStream<false>(state, k, threshold, radius);
 }
-void BM_BulbStreamFast(benchmark::State& state, int k, int threshold) {
-  BM_BulbStream<true>(state, k, threshold);
+void BM_BulbStreamFast(benchmark::State& state, int k, int threshold, float radius = 1.2f) {
+  BM_BulbStream<true>(state, k, threshold, radius);
 }
 
 }  // namespace
@@ -480,4 +486,10 @@ BENCHMARK_CAPTURE(BM_BulbStream, K1 / T16, 1, 16);
 BENCHMARK_CAPTURE(BM_BulbStream, K2 / T16, 2, 16);
 BENCHMARK_CAPTURE(BM_BulbStream, K4 / T16, 4, 16);
 BENCHMARK_CAPTURE(BM_BulbStreamFast, K4 / T8, 4, 8);
+// Inside the set (bench/de_bench.cpp's interior cases): every orbit runs 22 iterations, so the
+// stream's own cost per iteration shows, without divergence to win back.
+BENCHMARK_CAPTURE(BM_BulbStream, interior / K1 / T16, 1, 16, 0.3f);
+BENCHMARK_CAPTURE(BM_BulbStream, interior / K2 / T16, 2, 16, 0.3f);
+BENCHMARK_CAPTURE(BM_BulbStream, interior / K4 / T16, 4, 16, 0.3f);
+BENCHMARK_CAPTURE(BM_BulbStreamFast, interior / K4 / T16, 4, 16, 0.3f);
 #endif
