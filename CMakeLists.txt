@@ -197,6 +197,7 @@ add_library(raymarch_engine STATIC
   src/engine/field.cpp
   src/engine/assets.cpp
   src/engine/still.cpp
+  src/engine/adaptive.cpp
 )
 target_link_libraries(raymarch_engine PUBLIC raymarch_kernel raymarch_schedule raymarch_assets)
 set_source_files_properties(src/engine/field.cpp PROPERTIES

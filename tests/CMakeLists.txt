@@ -13,6 +13,7 @@ add_executable(raymarch_tests
   schedule_test.cpp
   engine_test.cpp
   conformance_test.cpp
+  adaptive_test.cpp
   lane_store_test.cpp
   gpu_test.cpp
   anim_test.cpp

@@ -35,6 +35,7 @@
 #include "backends/hybrid/hybrid_renderer.h"
 #include "core/twin_lanes.h"
 #include "engine/renderer.h"
+#include "engine/still.h"
 #include "engine/tasks.h"
 #include "film_compare.h"
 #include "io/image_output.h"
@@ -560,6 +561,33 @@ TEST_P(RendererConformance, RegionsAndSampleRangesMergeIntoTheWholeImage) {
     }
     // The colour sums are exact, so the order of the ranges does not matter either.
     EXPECT_EQ(differingPixels(ranges, want), 0) << "sample ranges";
+  }
+}
+
+// Adaptive sampling (render.adaptive): the session's rounds of chosen blocks come out of every
+// renderer as out of the per-pixel pipeline, bit for bit, whatever the decomposition, so its
+// decisions are the same too; and some blocks stopped early, so the test is not of uniform films.
+TEST_P(RendererConformance, AdaptiveStillsMatchThePerPixelPipelineBitForBit) {
+  const auto renderer = GetParam().make();
+  for (const auto& [name, noise] : {std::pair{"depth_of_field", 0.02f}, {"path_traced", 0.05f}}) {
+    SCOPED_TRACE(name);
+    const auto scene = rm::test::smallExample(name, 64, 48, 32);
+    scene->settings.adaptive = 1;
+    scene->settings.adaptiveNoise = noise;
+    rm::schedule::DecomposeOptions d;
+    d.tileSize = 12;
+    const rm::RenderJob job = rm::wholeImageJob(scene, d);
+    rm::FilmRegion got = rm::filmFor(job), want = rm::filmFor(job);
+    const rm::StillResult r = rm::renderStill(*renderer, job, got, {});
+    rm::renderStill(reference(), rm::wholeImageJob(scene), want, {});
+    if (GetParam().exact) {
+      EXPECT_EQ(differingPixels(got, want), 0);
+    } else {
+      expectWithinGpuTolerance(got, want, *scene);
+    }
+    EXPECT_EQ(r.stats.adaptive.fewest, 8);
+    EXPECT_GT(r.stats.adaptive.most, 8);
+    EXPECT_LT(r.stats.adaptive.meanSamples, 32.0);
   }
 }
 

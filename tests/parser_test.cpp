@@ -870,3 +870,52 @@ TEST(InputLimits, SetValuesAreHeldToTheFilesLimits) {
   EXPECT_EQ(e.line(), 2);  // the "---" that starts it
   EXPECT_NE(std::string(e.what()).find("holds one YAML document"), std::string::npos);
 }
+
+// ---------------------------------------------------------------------------------------------
+// render.adaptive (src/engine/adaptive.h): true or false, a noise target, or a map.
+
+TEST(AdaptiveScene, TrueANumberOrAMap) {
+  const std::string object = "object: {sphere: {}}\n";
+  rm::RenderSettings s = compile(object)->settings;
+  EXPECT_EQ(s.adaptive, 0);
+  s = compile("render: {adaptive: true}\n" + object)->settings;
+  EXPECT_EQ(s.adaptive, 1);
+  EXPECT_FLOAT_EQ(s.adaptiveNoise, 0.01f);
+  EXPECT_EQ(s.adaptiveMinSamples, 8);
+  s = compile("render: {adaptive: 0.005}\n" + object)->settings;
+  EXPECT_EQ(s.adaptive, 1);
+  EXPECT_FLOAT_EQ(s.adaptiveNoise, 0.005f);
+  s = compile("render: {adaptive: {noise: 0.02, min_samples: 16}}\n" + object)->settings;
+  EXPECT_EQ(s.adaptive, 1);
+  EXPECT_FLOAT_EQ(s.adaptiveNoise, 0.02f);
+  EXPECT_EQ(s.adaptiveMinSamples, 16);
+  EXPECT_EQ(compile("render: {adaptive: false}\n" + object)->settings.adaptive, 0);
+  // --set reaches it like any key.
+  const rm::Scene edited =
+      rm::parseScene(object, "<test>", {{"render.adaptive", "0.03", "--set render.adaptive"}});
+  EXPECT_EQ(edited.settings.adaptive, 1);
+  EXPECT_FLOAT_EQ(edited.settings.adaptiveNoise, 0.03f);
+}
+
+TEST(AdaptiveScene, BadValuesSayWhereAndWhat) {
+  struct Bad {
+    const char* value;
+    int column;
+    const char* says;
+  };
+  for (const Bad& b : {Bad{"yes", 20, "render.adaptive: expected true, false, a noise target"},
+                       Bad{"[0.01]", 20, "render.adaptive: expected true, false"},
+                       Bad{"2", 20, "render.adaptive: expected a number from 0 to 1"},
+                       Bad{"-0.1", 20, "render.adaptive: expected a number from 0 to 1"},
+                       Bad{"{noise: high}", 28, "render.adaptive.noise: expected a number"},
+                       Bad{"{min_samples: 12}", 34, "expected a power of two"},
+                       Bad{"{min_samples: 1}", 34, "render.adaptive.min_samples"},
+                       Bad{"{samples: 8}", 21, "unknown key 'samples' in render.adaptive"}}) {
+    SCOPED_TRACE(b.value);
+    const rm::SceneError e =
+        parseError(std::string("render: {adaptive: ") + b.value + "}\nobject: {sphere: {}}\n");
+    EXPECT_EQ(e.line(), 1) << e.what();
+    EXPECT_EQ(e.column(), b.column) << e.what();
+    EXPECT_NE(std::string(e.what()).find(b.says), std::string::npos) << e.what();
+  }
+}

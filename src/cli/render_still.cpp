@@ -21,6 +21,7 @@
 #include "cluster/checkpoint.h"
 #include "cluster/cluster_render.h"
 #include "cluster/mpi_session.h"
+#include "engine/adaptive.h"
 #include "engine/job.h"
 #include "engine/still.h"
 #include "engine/tasks.h"
@@ -74,7 +75,14 @@ std::shared_ptr<const CompiledScene> compiledStill(const RenderArgs& a, Backend&
                  "raymarch: note: the scene has an animation of %d frames; without --frames this "
                  "renders the scene as written (--frames 0-%d renders the animation)\n",
                  scene.animation->frames, scene.animation->frames - 1);
-  return compileScene(scene);
+  std::shared_ptr<const CompiledScene> compiled = compileScene(scene);
+  const RenderSettings& s = compiled->settings;
+  if (s.adaptive && s.spp < s.adaptiveMinSamples && !a.quiet)
+    std::fprintf(stderr,
+                 "raymarch: note: render.adaptive starts with %d samples per pixel; with spp %d "
+                 "every pixel gets all %d (uniform sampling)\n",
+                 s.adaptiveMinSamples, s.spp, s.spp);
+  return compiled;
 }
 
 // 2. The outputs, before spending time on the render.
@@ -206,7 +214,7 @@ std::optional<int> render(const RenderArgs& a, Renderer& renderer,
   if (clusterRenderer) run.rankStats = clusterRenderer->lastRanks();
   if (interruptFlag()) {
     if (mode == ProgressMode::Bar) std::fputc('\n', stderr);
-    return interrupted(a, *job.scene, film, run.result, still.progressive,
+    return interrupted(a, *job.scene, film, run.result, still.progressive || adaptiveApplies(job),
                        run.checkpoint ? run.checkpointFile : "");
   }
   progress.finish();

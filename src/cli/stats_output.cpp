@@ -85,6 +85,12 @@ void printStats(const RenderStats& s, const CompiledScene& scene) {
       static_cast<double>(c.shadowEvals), static_cast<double>(c.normalEvals),
       static_cast<double>(c.aoEvals), static_cast<double>(c.bounceEvals),
       static_cast<double>(c.primaryEvals) / pixels, 100.0 * s.laneUtilization(), lanes.c_str());
+  if (s.adaptive.rounds > 0)
+    std::fprintf(stderr,
+                 "adaptive         %.2f samples per pixel on average (fewest %d, most %d), %d "
+                 "rounds, noise target %g\n",
+                 s.adaptive.meanSamples, s.adaptive.fewest, s.adaptive.most, s.adaptive.rounds,
+                 static_cast<double>(s.adaptive.noise));
   if (gpu)
     std::fprintf(stderr, "device           %s: %.4f s on the device, kernels %.4f s\n",
                  s.device.c_str(), s.deviceSeconds, s.kernelSeconds);

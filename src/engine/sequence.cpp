@@ -6,6 +6,7 @@
 #include <future>
 #include <stdexcept>
 
+#include "engine/adaptive.h"
 #include "engine/tasks.h"
 
 namespace rm {
@@ -38,6 +39,10 @@ Prepared prepare(const SequenceSpec& spec, int frame, int threads, bool byMeasur
   p.job.time = time;
   p.job.tasks.clear();
   validateJob(p.job);
+  if (adaptiveApplies(p.job))
+    throw UnsupportedJob(
+        "render.adaptive: adaptive sampling is for stills; a frame sequence samples every pixel "
+        "alike (--set render.adaptive=false)");
   schedule::DecomposeOptions d = p.job.decompose;
   d.threads = threads;
   const schedule::Rect region = jobRegion(p.job);

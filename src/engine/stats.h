@@ -20,6 +20,15 @@ struct TaskRecord {
   bool done = false;  // false: skipped after a cancel
 };
 
+// What adaptive sampling (render.adaptive, engine/adaptive.h) spent on a still; rounds 0: it did
+// not run.
+struct AdaptiveSummary {
+  int rounds = 0;            // sample rounds (the first samples of every pixel count as one)
+  double meanSamples = 0.0;  // samples per pixel, over the image
+  int fewest = 0, most = 0;  // samples of a pixel
+  float noise = 0.0f;        // the target
+};
+
 struct RenderStats {
   std::string backend;                 // the renderer's name
   int laneWidth = 1;                   // lanes per group of the packet renderers; 1: scalar
@@ -35,6 +44,7 @@ struct RenderStats {
   RayCounters counters{};
   std::vector<TaskRecord> tasks;  // in the job's task order
   bool cancelled = false;
+  AdaptiveSummary adaptive;  // the still session's, over all its rounds
 
   // Active lanes over lanes offered; 1 for the scalar renderers.
   double laneUtilization() const {

@@ -2,11 +2,10 @@
 
 #include <algorithm>
 
-namespace rm {
-namespace {
+#include "engine/adaptive.h"
 
-// Adds a round's statistics to the whole still's: times and counters add up, the rest (tasks,
-// backend, device) is the last round's.
+namespace rm {
+
 void addRound(RenderStats& total, const RenderStats& round) {
   const double seconds = total.seconds + round.seconds;
   const double decompose = total.decomposeSeconds + round.decomposeSeconds;
@@ -17,6 +16,8 @@ void addRound(RenderStats& total, const RenderStats& round) {
   total.decomposeSeconds = decompose;
   total.counters = counters;
 }
+
+namespace {
 
 StillResult renderInRounds(Renderer& renderer, const RenderJob& job, FilmRegion& film,
                            const StillOptions& options, const RenderControl& control) {
@@ -55,6 +56,14 @@ bool progressiveByDefault(const CompiledScene& scene) {
 StillResult renderStill(Renderer& renderer, RenderJob job, FilmRegion& film,
                         const StillOptions& options, const RenderControl& control) {
   const bool resuming = !options.tasks.empty();
+  if (adaptiveApplies(job)) {
+    if (resuming || options.taskDone)
+      throw UnsupportedJob(
+          "render.adaptive: adaptive sampling chooses its tasks round by round, which a task "
+          "checkpoint cannot record or resume; render without the checkpoint (--no-checkpoint) "
+          "or with render.adaptive: false");
+    return renderAdaptive(renderer, job, film, options, control);
+  }
   if (options.progressive && !resuming)
     return renderInRounds(renderer, job, film, options, control);
   RenderControl c = control;

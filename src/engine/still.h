@@ -37,8 +37,16 @@ struct StillResult {
 // than one sample per pixel (its noise falls with every round, so a partial image is useful).
 bool progressiveByDefault(const CompiledScene& scene);
 
+// Adds a round's statistics to the whole still's: times and counters add up, the rest (tasks,
+// backend, device) is the last round's.
+void addRound(RenderStats& total, const RenderStats& round);
+
 // Renders the still of `job` into `film` (which must hold the job's region). Progressive rounds
 // and resuming exclude each other (a checkpoint records tasks of one pass): resuming wins.
+// Adaptive sampling (render.adaptive, engine/adaptive.h) renders in rounds too, progressive or
+// not; it cannot resume or report tasks (its rounds are tasks chosen as it goes, which a
+// checkpoint of one pass cannot record): with options.tasks or options.taskDone it throws
+// UnsupportedJob saying so. With fewer samples than its min_samples every pixel gets them all.
 StillResult renderStill(Renderer& renderer, RenderJob job, FilmRegion& film,
                         const StillOptions& options, const RenderControl& control = {});
 

@@ -80,12 +80,34 @@ std::string statsJson(const RenderStats& s, const CompiledScene& scene, const st
       s.laneUtilization(), s.laneWidth, featureList(scene.program.features).c_str(),
       jsonEscape(s.device).c_str(), s.deviceSeconds, s.kernelSeconds);
   std::string out = buf;
+  if (s.adaptive.rounds > 0) {
+    const AdaptiveSummary& a = s.adaptive;
+    std::snprintf(buf, sizeof buf,
+                  "  \"adaptive\": {\"noise\": %.6g, \"rounds\": %d, \"mean_spp\": %.4f, "
+                  "\"min_spp\": %d, \"max_spp\": %d}",
+                  static_cast<double>(a.noise), a.rounds, a.meanSamples, a.fewest, a.most);
+    out.erase(out.size() - 3);  // "\n}\n"
+    out += ",\n" + std::string(buf) + "\n}\n";
+  }
   if (!extra.empty()) {
     out.erase(out.size() - 2);  // "\n}\n"
     out += ",\n  " + extra + "\n}\n";
   }
   return out;
 }
+
+namespace {
+
+// ", adaptive noise N (mean M spp, fewest F, most X)" after adaptive sampling, else nothing.
+std::string adaptiveNote(const AdaptiveSummary& a) {
+  if (a.rounds == 0) return "";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, ", adaptive noise %g (mean %.2f spp, fewest %d, most %d)",
+                static_cast<double>(a.noise), a.meanSamples, a.fewest, a.most);
+  return buf;
+}
+
+}  // namespace
 
 ImageOptions renderImageOptions(const CompiledScene& scene, const RenderStats& stats,
                                 const std::string& sceneName, int frame,
@@ -107,8 +129,8 @@ ImageOptions renderImageOptions(const CompiledScene& scene, const RenderStats& s
                                                       : "box") +
            " " + number(s.filterRadius) + ", epsilon " + number(s.epsilon) +
            (s.epsilonMode == EpsilonMode::Pixel ? " (pixel footprints)" : " (scene units)") +
-           ", max_steps " + std::to_string(s.maxSteps) + ", backend " + stats.backend +
-           ", features " + featureList(scene.program.features)},
+           ", max_steps " + std::to_string(s.maxSteps) + adaptiveNote(stats.adaptive) +
+           ", backend " + stats.backend + ", features " + featureList(scene.program.features)},
       {"raymarch.camera",
        "position [" + number(scene.camera.position.x) + ", " + number(scene.camera.position.y) +
            ", " + number(scene.camera.position.z) + "], vertical fov " +

@@ -99,6 +99,12 @@ struct RenderSettings {
   float clampIndirect;    // the largest component of a reflection's contribution (0: no limit)
   int32_t passes;         // 1: samples also record their light split (SamplePasses, sample.h)
   Integrator integrator;
+  // Adaptive sampling of a still (render.adaptive; src/engine/adaptive.h), which only the
+  // engine's still session reads: 1 when on; the noise target at which a block of pixels stops
+  // (its estimated relative error); the samples every pixel gets first (a power of two).
+  int32_t adaptive;
+  float adaptiveNoise;
+  int32_t adaptiveMinSamples;
 };
 
 // The display transform the settings ask for.

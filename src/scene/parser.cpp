@@ -3,6 +3,7 @@
 // defaults and the sections (render, camera, environment, lights, materials); parser_internal.h
 // says where the rest is.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -41,6 +42,9 @@ RenderSettings defaultRenderSettings() {
   s.passes = 0;
   s.integrator = Integrator::Direct;
   s.clampIndirect = 2.0f;
+  s.adaptive = 0;
+  s.adaptiveNoise = 0.01f;
+  s.adaptiveMinSamples = 8;
   return s;
 }
 
@@ -200,7 +204,43 @@ void SceneParser::render(const YAML::Node& n, RenderSettings& s) {
   }
   if (auto v = m.get("filter_radius"))
     s.filterRadius = r_.number(*v, "render.filter_radius", 0.0f, 4.0f, true);
+  if (auto v = m.get("adaptive")) adaptive(*v, s);
   m.finish();
+}
+
+// render.adaptive: true or false, a noise target, or {noise, min_samples}.
+void SceneParser::adaptive(const YAML::Node& n, RenderSettings& s) {
+  const char* expected =
+      "render.adaptive: expected true, false, a noise target (a number from 0 to 1) or "
+      "{noise: N, min_samples: M}, got ";
+  if (n.IsMap()) {
+    MapReader m(r_, n, "render.adaptive");
+    s.adaptive = 1;
+    if (auto v = m.get("noise"))
+      s.adaptiveNoise = r_.number(*v, "render.adaptive.noise", 0.0f, 1.0f);
+    if (auto v = m.get("min_samples")) {
+      const int k = r_.integer(*v, "render.adaptive.min_samples", 2, 65536);
+      if ((k & (k - 1)) != 0)
+        r_.fail(*v,
+                "render.adaptive.min_samples: expected a power of two (the sampler's rounds "
+                "double), got " +
+                    Reader::show(*v));
+      s.adaptiveMinSamples = k;
+    }
+    m.finish();
+    return;
+  }
+  if (!n.IsScalar()) r_.fail(n, expected + Reader::show(n));
+  const std::string& text = n.Scalar();
+  if (text == "true" || text == "false") {
+    s.adaptive = r_.word(n, "render.adaptive", {"true", "false"}) == "true" ? 1 : 0;
+    return;
+  }
+  char* end = nullptr;
+  std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) r_.fail(n, expected + Reader::show(n));
+  s.adaptive = 1;
+  s.adaptiveNoise = r_.number(n, "render.adaptive", 0.0f, 1.0f);
 }
 
 void SceneParser::camera(const YAML::Node& n, CameraSpec& c) {

@@ -156,6 +156,7 @@ class SceneParser {
  private:
   // The sections (parser.cpp).
   void render(const YAML::Node& n, RenderSettings& s);
+  void adaptive(const YAML::Node& n, RenderSettings& s);
   void camera(const YAML::Node& n, CameraSpec& c);
   void environmentMap(const YAML::Node& n, Scene& s);
   void environment(const YAML::Node& n, Scene& s);
