@@ -107,6 +107,31 @@ add_test(NAME CliRenderPassesPngNote
 set_tests_properties(CliRenderPassesPngNote PROPERTIES FIXTURES_REQUIRED CliOut
   PASS_REGULAR_EXPRESSION "render passes are written as EXR layers; '[^']*passes\\.png' is not an EXR")
 
+# Adaptive sampling: its statistics, its note when spp is below its first round, its refusal in a
+# frame sequence.
+set(RM_CLI_DOF ${CMAKE_SOURCE_DIR}/examples/depth_of_field.yaml)
+add_test(NAME CliRenderAdaptiveStats
+  COMMAND raymarch render ${RM_CLI_DOF} --width 32 --height 16 --spp 32 --threads 1 --stats
+          --set render.adaptive=0.02 -o ${RM_CLI_OUT}/adaptive.png)
+set_tests_properties(CliRenderAdaptiveStats PROPERTIES FIXTURES_REQUIRED CliOut
+  PASS_REGULAR_EXPRESSION "adaptive +[0-9.]+ samples per pixel on average \\(fewest 8, most [0-9]+\\), [0-9]+ rounds, noise target 0\\.02")
+add_test(NAME CliRenderAdaptiveFewSamplesNote
+  COMMAND raymarch render ${RM_CLI_DOF} --width 8 --height 8 --spp 4 --threads 1
+          --set render.adaptive=true -o ${RM_CLI_OUT}/adaptive-few.png)
+set_tests_properties(CliRenderAdaptiveFewSamplesNote PROPERTIES FIXTURES_REQUIRED CliOut
+  PASS_REGULAR_EXPRESSION "render\\.adaptive starts with 8 samples per pixel; with spp 4 every pixel gets all 4")
+add_test(NAME CliRenderAdaptiveFramesRefused
+  COMMAND raymarch render ${CMAKE_SOURCE_DIR}/examples/dof_focus_pull.yaml --width 8 --height 8
+          --spp 16 --threads 1 --frames 0-0
+          --set render.adaptive=true -o "${RM_CLI_OUT}/adaptive-####.png")
+set_tests_properties(CliRenderAdaptiveFramesRefused PROPERTIES FIXTURES_REQUIRED CliOut
+  PASS_REGULAR_EXPRESSION "adaptive sampling is for stills")
+add_test(NAME CliRenderAdaptiveFramesFail
+  COMMAND raymarch render ${CMAKE_SOURCE_DIR}/examples/dof_focus_pull.yaml --width 8 --height 8
+          --spp 16 --threads 1 --frames 0-0
+          --set render.adaptive=true -o "${RM_CLI_OUT}/adaptive-####.png")
+set_tests_properties(CliRenderAdaptiveFramesFail PROPERTIES FIXTURES_REQUIRED CliOut WILL_FAIL TRUE)
+
 # An output in a directory that does not exist: a clear message, and no file or directory made.
 add_test(NAME CliRenderMissingDirectory
   COMMAND raymarch render ${RM_CLI_GOOD} ${RM_CLI_TINY} -o ${RM_CLI_OUT}/missing/out.png)

@@ -153,9 +153,11 @@ StillOptions stillOptions(const RenderArgs& a, const RenderJob& job, const Rende
   StillOptions still;
   still.progressive = progressiveByDefault(*job.scene) && !onCluster;
   run.checkpointFile = cluster::checkpointPath(a.output);
-  if (onCluster && a.output != "-" && !a.noCheckpoint)
+  if (onCluster && a.output != "-" && !a.noCheckpoint) {
+    refuseTaskCheckpoint(job);  // before the checkpoint's file is written
     startCheckpoint(a, job, clusterRenderer->options().auxiliary, renderer.threads(), still,
                     run.checkpoint);
+  }
   if (run.checkpoint)
     still.taskDone = [&checkpoint = run.checkpoint](int task, const FilmRegion& f) {
       checkpoint->record(task, f);

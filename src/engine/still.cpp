@@ -49,6 +49,14 @@ StillResult renderInRounds(Renderer& renderer, const RenderJob& job, FilmRegion&
 
 }  // namespace
 
+void refuseTaskCheckpoint(const RenderJob& job) {
+  if (adaptiveApplies(job))
+    throw UnsupportedJob(
+        "render.adaptive: adaptive sampling chooses its tasks round by round, which a task "
+        "checkpoint cannot record or resume; render without the checkpoint (--no-checkpoint) or "
+        "with render.adaptive: false");
+}
+
 bool progressiveByDefault(const CompiledScene& scene) {
   return scene.settings.integrator == Integrator::Path && scene.settings.spp > 1;
 }
@@ -57,11 +65,7 @@ StillResult renderStill(Renderer& renderer, RenderJob job, FilmRegion& film,
                         const StillOptions& options, const RenderControl& control) {
   const bool resuming = !options.tasks.empty();
   if (adaptiveApplies(job)) {
-    if (resuming || options.taskDone)
-      throw UnsupportedJob(
-          "render.adaptive: adaptive sampling chooses its tasks round by round, which a task "
-          "checkpoint cannot record or resume; render without the checkpoint (--no-checkpoint) "
-          "or with render.adaptive: false");
+    if (resuming || options.taskDone) refuseTaskCheckpoint(job);
     return renderAdaptive(renderer, job, film, options, control);
   }
   if (options.progressive && !resuming)

@@ -37,6 +37,11 @@ struct StillResult {
 // than one sample per pixel (its noise falls with every round, so a partial image is useful).
 bool progressiveByDefault(const CompiledScene& scene);
 
+// Throws UnsupportedJob, saying why, when the still of `job` cannot be recorded in or resumed from
+// a checkpoint of tasks (adaptive sampling): what renderStill throws with options.tasks or
+// options.taskDone, for a driver to ask before it writes a checkpoint.
+void refuseTaskCheckpoint(const RenderJob& job);
+
 // Adds a round's statistics to the whole still's: times and counters add up, the rest (tasks,
 // backend, device) is the last round's.
 void addRound(RenderStats& total, const RenderStats& round);
