@@ -11,9 +11,10 @@ uniform RMSE at the same time. Pure Python (reads its own PNGs); docs/PERFORMANC
 sampling", shows its output.
 
 Usage: bench/adaptive_rmse.py [--raymarch build/raymarch] [--width 160] [--runs 3]
-       [--examples depth_of_field,materials,path_traced] [--out DIR]
+       [--examples depth_of_field,materials,path_traced] [--out DIR] (see --help)
 """
 import argparse
+import json
 import math
 import os
 import statistics
@@ -82,13 +83,13 @@ def render(args, example, out, spp, extra):
 
 
 def interpolate(xs, ys, x):
-    """y at x on the log-log polyline through (xs, ys) (xs increasing), extrapolated at the ends."""
+    """y at x on the log-log polyline through (xs, ys); None outside the xs measured."""
     pts = sorted(zip(xs, ys))
     for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
-        if x <= x1 or (x1, y1) == pts[-1]:
+        if x0 <= x <= x1:
             t = (math.log(x) - math.log(x0)) / (math.log(x1) - math.log(x0))
             return math.exp(math.log(y0) + t * (math.log(y1) - math.log(y0)))
-    return pts[-1][1]
+    return None
 
 
 def main():
@@ -98,7 +99,7 @@ def main():
     p.add_argument("--runs", type=int, default=3)
     p.add_argument("--ref-spp", type=int, default=1024)
     p.add_argument("--examples", default="depth_of_field,materials,path_traced")
-    p.add_argument("--uniform-spp", default="16,32,64,128,256")
+    p.add_argument("--uniform-spp", default="16,32,64,128,256,512")
     p.add_argument("--adaptive-spp", type=int, default=256)
     p.add_argument("--targets", default="0.02,0.01,0.005")
     p.add_argument("--out", default="adaptive-rmse")
@@ -120,6 +121,12 @@ def main():
         rows = []
         for i, (kind, spp, extra) in enumerate(runs):
             error = rmse(read_png16(os.path.join(args.out, f"{example}_{i}.png")), reference)
+            if kind == "adaptive":  # once more for its statistics (not timed)
+                stats = os.path.join(args.out, f"{example}_{i}.json")
+                render(args, example, os.path.join(args.out, "stats.png"), spp,
+                       extra + ["--stats-json", stats])
+                with open(stats) as f:
+                    extra = extra + [f"(mean {json.load(f)['adaptive']['mean_spp']:.1f} spp)"]
             rows.append((kind, spp, " ".join(extra), statistics.median(times[i]), error))
         uniform = [r for r in rows if r[0] == "uniform"]
         ut, ue = [r[3] for r in uniform], [r[4] for r in uniform]
@@ -131,10 +138,12 @@ def main():
                 print(f"| {kind} | {spp} | | {t:.2f} | {e:.5f} | | |")
             else:
                 # Uniform error falls with time: interpolate time as a function of error.
-                te = interpolate(list(reversed(ue)), list(reversed(ut)), e)
+                te = interpolate(ue, ut, e)
                 eu = interpolate(ut, ue, t)
-                print(f"| {kind} | ≤ {spp} | `{extra}` | {t:.2f} | {e:.5f} | {te:.2f} "
-                      f"({te / t:.2f}x) | {eu:.5f} ({eu / e:.2f}x) |")
+                same_error = f"{te:.2f} ({te / t:.2f}x)" if te else "outside the uniform runs"
+                same_time = f"{eu:.5f} ({eu / e:.2f}x)" if eu else "outside the uniform runs"
+                print(f"| {kind} | ≤ {spp} | {extra} | {t:.2f} | {e:.5f} | {same_error} | "
+                      f"{same_time} |")
         sys.stdout.flush()
 
 

@@ -275,7 +275,7 @@ if(RM_HAVE_MPI AND RM_MPIRUN)
   # Compares two EXR files' pixels (their headers name the backend).
   add_executable(exr_same_pixels exr_same_pixels.cpp)
   target_link_libraries(exr_same_pixels PRIVATE OpenEXR::OpenEXR)
-  foreach(case images maps_and_passes stats errors sequence resume signals netns kill_worker)
+  foreach(case images maps_and_passes stats adaptive errors sequence resume signals netns kill_worker)
     add_test(NAME CliMpi.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_behaviour.sh
              $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi-behaviour ${case})
     set_tests_properties(CliMpi.${case} PROPERTIES

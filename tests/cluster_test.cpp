@@ -21,6 +21,7 @@
 #include "cluster/cluster_render.h"
 #include "cluster/protocol.h"
 #include "engine/sequence.h"
+#include "engine/still.h"
 #include "film_compare.h"
 #include "io/image_output.h"
 #include "scene/scene.h"
@@ -367,6 +368,41 @@ TEST(ClusterRender, ASequenceOnTheClusterRendererGivesTheSingleProcessFrames) {
   cluster.render(part, a);
   single->render(part, b);
   EXPECT_EQ(rm::test::differingPixels(a, b), 0);
+  stopWorkers(*t[0]);
+  for (std::thread& w : workers) w.join();
+}
+
+// Adaptive sampling through the cluster renderer, for a PNG (films without auxiliary fields,
+// collapsed only when a task holds all of a pixel's samples): the single-process film, bit for
+// bit, so the ranks' rounds add up and the same blocks stop.
+TEST(ClusterRender, AnAdaptiveStillGivesTheSingleProcessFilm) {
+  std::vector<std::unique_ptr<Transport>> t = localCluster(3);
+  std::vector<std::thread> workers;
+  for (int r = 1; r < 3; ++r)
+    workers.emplace_back([&, r] {
+      const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
+      serveTasks(*t[static_cast<size_t>(r)], *cpu, 30.0);
+    });
+  ClusterOptions png;
+  png.auxiliary = false;
+  ClusterRenderer cluster(*t[0], makeRenderer(Backend::Cpu, 1), png);
+  const auto scene = small("depth_of_field", 48, 40, 32);
+  scene->settings.adaptive = 1;
+  scene->settings.adaptiveNoise = 0.02f;
+  const RenderJob job = wholeImageJob(scene);
+  FilmRegion got = filmFor(job), want = filmFor(job);
+  const StillResult r = renderStill(cluster, job, got, {});
+  renderStill(*makeRenderer(Backend::Cpu, 2), job, want, {});
+  int differing = 0;  // in what a PNG film keeps: the colour sums, samples and hits
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 48; ++x) {
+      const FilmPixel &a = got.at(x, y), &b = want.at(x, y);
+      differing += std::memcmp(a.color, b.color, sizeof a.color) != 0 || a.weight != b.weight ||
+                   a.hits != b.hits;
+    }
+  EXPECT_EQ(differing, 0);
+  EXPECT_LT(r.stats.adaptive.meanSamples, 32.0);
+  EXPECT_GT(r.stats.adaptive.most, 8);
   stopWorkers(*t[0]);
   for (std::thread& w : workers) w.join();
 }

@@ -98,6 +98,21 @@ assert len(rows) == s["tasks"]
 assert {r["worker"] for r in rows} == {"0", "1"}, {r["worker"] for r in rows}
 PY
   ;;
+adaptive)
+  # Adaptive sampling across ranks (without a checkpoint): the single-process PNG's bytes; with
+  # the checkpoint a still keeps by default, refused before the checkpoint is written.
+  DOF=$SRC/examples/depth_of_field.yaml
+  A=(--width 64 --spp 32 --threads 1 -q --bit-depth 16 --set render.adaptive=0.02)
+  "$R" render "$DOF" "${A[@]}" -o single.png || fail "single-process adaptive render"
+  "${MPIRUN[@]}" -np 3 "$R" render "$DOF" "${A[@]}" --no-checkpoint -o np3.png ||
+    fail "np 3 adaptive: exit status $?"
+  cmp -s single.png np3.png || fail "np 3: a different adaptive image"
+  out=$("${MPIRUN[@]}" -np 2 "$R" render "$DOF" "${A[@]}" -o ckpt.png 2>&1)
+  [ $? != 0 ] || fail "adaptive with a checkpoint: no refusal"
+  grep -q 'a task checkpoint cannot record or resume; render without the checkpoint' <<<"$out" ||
+    fail "adaptive with a checkpoint: $out"
+  [ ! -e ckpt.png ] && [ ! -e ckpt.png.ckpt ] || fail "adaptive with a checkpoint: files written"
+  ;;
 errors)
   # A bad scene: one message (rank 0's), exit status 1, nothing written.
   printf 'object: {sphere: {radius: -1}}\n' >bad.yaml

@@ -187,10 +187,13 @@ bool serveTasks(Transport& t, Renderer& local, double timeout, const std::atomic
       }
       r.end = since(t0);
       r.counters = s.counters;
-      // For a PNG, each pixel as its mean (all its samples are in this task): <= 16 bytes a
-      // pixel at any sample count, and the same image.
+      // For a PNG, each pixel as its mean when all its samples are in this task: <= 16 bytes a
+      // pixel at any sample count, and the same image. Not a round of a still's samples (adaptive
+      // sampling), whose films add up with the other rounds'.
       const SampleRange samples = jobSamples(job);
-      if (!known.auxiliary && samples.end - samples.begin > 1) r.film.collapseSamples();
+      if (!known.auxiliary && samples.end - samples.begin > 1 && samples.begin == 0 &&
+          samples.end == job.scene->settings.spp)
+        r.film.collapseSamples();
       t.send(source, kTagResult, encodeResult(r, known.auxiliary));
     } catch (const std::exception& e) {
       t.send(0, kTagError, textBytes(e.what()));

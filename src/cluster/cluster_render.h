@@ -26,7 +26,8 @@ struct ClusterOptions {
   // Results carry the whole film (sums and the auxiliary fields: steps, depth, normal,
   // iterations). false, for outputs that show only colour and alpha (a PNG): each pixel travels
   // as its mean colour and coverage, <= 16 bytes at any sample count, and the PNG is the same;
-  // the film then no longer adds up with other samples of its pixels (no job here does that).
+  // the film then no longer adds up with other samples of its pixels (so a job of some of the
+  // scene's samples, a round of adaptive sampling, travels uncollapsed).
   bool auxiliary = true;
 };
 
