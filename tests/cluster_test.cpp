@@ -331,16 +331,29 @@ TEST(ClusterProtocol, PassFilmsTravelBitForBit) {
   EXPECT_THROW(decodeResult(cut, 24, 16), ClusterError);
 }
 
+// In-process ranks whose workers (ranks 1..) serve tasks on one CPU thread each until the object
+// goes: t[0] is rank 0's transport, for a ClusterRenderer.
+struct ServingRanks {
+  std::vector<std::unique_ptr<Transport>> t;
+  std::vector<std::thread> workers;
+  explicit ServingRanks(int ranks) : t(localCluster(ranks)) {
+    for (int r = 1; r < ranks; ++r)
+      workers.emplace_back([this, r] {
+        const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
+        serveTasks(*t[static_cast<size_t>(r)], *cpu, 30.0);
+      });
+  }
+  ~ServingRanks() {
+    stopWorkers(*t[0]);
+    for (std::thread& w : workers) w.join();
+  }
+};
+
 // The same workers serve job after job (a sequence's frames through the engine's sequence driver,
 // sample ranges): every frame is the single-process one.
 TEST(ClusterRender, ASequenceOnTheClusterRendererGivesTheSingleProcessFrames) {
-  std::vector<std::unique_ptr<Transport>> t = localCluster(3);
-  std::vector<std::thread> workers;
-  for (int r = 1; r < 3; ++r)
-    workers.emplace_back([&, r] {
-      const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
-      serveTasks(*t[static_cast<size_t>(r)], *cpu, 30.0);
-    });
+  ServingRanks ranks(3);
+  std::vector<std::unique_ptr<Transport>>& t = ranks.t;
   ClusterRenderer cluster(*t[0], makeRenderer(Backend::Cpu, 1));
   const std::unique_ptr<Renderer> single = makeRenderer(Backend::Cpu, 2);
   const std::string path = (rm::test::sourceDir() / "examples" / "mandelbulb.yaml").string();
@@ -368,21 +381,14 @@ TEST(ClusterRender, ASequenceOnTheClusterRendererGivesTheSingleProcessFrames) {
   cluster.render(part, a);
   single->render(part, b);
   EXPECT_EQ(rm::test::differingPixels(a, b), 0);
-  stopWorkers(*t[0]);
-  for (std::thread& w : workers) w.join();
 }
 
 // Adaptive sampling through the cluster renderer, for a PNG (films without auxiliary fields,
 // collapsed only when a task holds all of a pixel's samples): the single-process film, bit for
 // bit, so the ranks' rounds add up and the same blocks stop.
 TEST(ClusterRender, AnAdaptiveStillGivesTheSingleProcessFilm) {
-  std::vector<std::unique_ptr<Transport>> t = localCluster(3);
-  std::vector<std::thread> workers;
-  for (int r = 1; r < 3; ++r)
-    workers.emplace_back([&, r] {
-      const std::unique_ptr<Renderer> cpu = makeRenderer(Backend::Cpu, 1);
-      serveTasks(*t[static_cast<size_t>(r)], *cpu, 30.0);
-    });
+  ServingRanks ranks(3);
+  std::vector<std::unique_ptr<Transport>>& t = ranks.t;
   ClusterOptions png;
   png.auxiliary = false;
   ClusterRenderer cluster(*t[0], makeRenderer(Backend::Cpu, 1), png);
@@ -403,8 +409,6 @@ TEST(ClusterRender, AnAdaptiveStillGivesTheSingleProcessFilm) {
   EXPECT_EQ(differing, 0);
   EXPECT_LT(r.stats.adaptive.meanSamples, 32.0);
   EXPECT_GT(r.stats.adaptive.most, 8);
-  stopWorkers(*t[0]);
-  for (std::thread& w : workers) w.join();
 }
 
 // Messages of different tags keep no order under MPI: a task that arrives before its job waits.
