@@ -75,21 +75,69 @@ def rmse(a, b):
 
 
 def render(args, example, out, spp, extra):
+    """Renders to `out` (its statistics beside it): wall seconds, the command, the statistics."""
     cmd = [args.raymarch, "render", f"examples/{example}.yaml", "--width", str(args.width),
            "--spp", str(spp), "--bit-depth", "16", "-q", "-o", out] + extra
     start = time.monotonic()
-    subprocess.run(cmd, check=True)
-    return time.monotonic() - start, cmd
+    subprocess.run(cmd + ["--stats-json", out + ".json"], check=True)
+    seconds = time.monotonic() - start
+    with open(out + ".json") as f:
+        return seconds, cmd, json.load(f)
 
 
 def interpolate(xs, ys, x):
     """y at x on the log-log polyline through (xs, ys); None outside the xs measured."""
     pts = sorted(zip(xs, ys))
+    if x <= 0 or min(min(xs), min(ys)) <= 0:
+        return None
     for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
-        if x0 <= x <= x1:
+        if x0 < x1 and x0 <= x <= x1:
             t = (math.log(x) - math.log(x0)) / (math.log(x1) - math.log(x0))
             return math.exp(math.log(y0) + t * (math.log(y1) - math.log(y0)))
     return None
+
+
+def ratio(value, mine, digits):
+    return f"{value:.{digits}f} ({value / mine:.2f}x)" if value else "outside the runs"
+
+
+def measure(args, example):
+    """One example's table (markdown) on standard output."""
+    ref = os.path.join(args.out, f"{example}_ref.png")
+    seconds, cmd, _ = render(args, example, ref, args.ref_spp, ["--seed", "4242"])
+    print(f"\n{example}: reference {' '.join(cmd)} ({seconds:.1f} s)", flush=True)
+    reference = read_png16(ref)
+    runs = [("uniform", s, []) for s in map(int, args.uniform_spp.split(","))]
+    runs += [("adaptive", args.adaptive_spp, ["--set", f"render.adaptive={t}"])
+             for t in args.targets.split(",")]
+    times, stats = {i: [] for i in range(len(runs))}, {}
+    for _ in range(args.runs):  # alternate: one of each per pass
+        for i, (kind, spp, extra) in enumerate(runs):
+            out = os.path.join(args.out, f"{example}_{i}.png")
+            seconds, _, stats[i] = render(args, example, out, spp, extra)
+            times[i].append(seconds)
+    rows = []
+    for i, (kind, spp, extra) in enumerate(runs):
+        error = rmse(read_png16(os.path.join(args.out, f"{example}_{i}.png")), reference)
+        spent = stats[i].get("adaptive")  # none: uniform, or spp below min_samples
+        if kind == "adaptive":
+            extra = extra + [f"(mean {spent['mean_spp']:.1f} spp)" if spent else "(uniform)"]
+        evaluations = stats[i]["de_evaluations"]["total"] / 1e6
+        rows.append((kind, spp, " ".join(extra), statistics.median(times[i]), evaluations, error))
+    uniform = [r for r in rows if r[0] == "uniform"]
+    ut, uv, ue = [r[3] for r in uniform], [r[4] for r in uniform], [r[5] for r in uniform]
+    print("| sampling | spp | option | median s | DE evals (M) | RMSE | uniform s at this RMSE | "
+          "uniform evals at this RMSE | uniform RMSE at this time |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for kind, spp, extra, t, v, e in rows:
+        if kind == "uniform":
+            print(f"| {kind} | {spp} | | {t:.2f} | {v:.1f} | {e:.5f} | | | |")
+            continue
+        # Uniform error falls with time (and work): interpolate those as functions of error.
+        print(f"| {kind} | ≤ {spp} | {extra} | {t:.2f} | {v:.1f} | {e:.5f} | "
+              f"{ratio(interpolate(ue, ut, e), t, 2)} | {ratio(interpolate(ue, uv, e), v, 1)} | "
+              f"{ratio(interpolate(ut, ue, t), e, 5)} |")
+    sys.stdout.flush()
 
 
 def main():
@@ -101,50 +149,12 @@ def main():
     p.add_argument("--examples", default="depth_of_field,materials,path_traced")
     p.add_argument("--uniform-spp", default="16,32,64,128,256,512")
     p.add_argument("--adaptive-spp", type=int, default=256)
-    p.add_argument("--targets", default="0.02,0.01,0.005")
+    p.add_argument("--targets", default="0.02,0.01,0.005,0")
     p.add_argument("--out", default="adaptive-rmse")
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
     for example in args.examples.split(","):
-        ref = os.path.join(args.out, f"{example}_ref.png")
-        seconds, cmd = render(args, example, ref, args.ref_spp, ["--seed", "4242"])
-        print(f"\n{example}: reference {' '.join(cmd)} ({seconds:.1f} s)", flush=True)
-        reference = read_png16(ref)
-        runs = [("uniform", s, []) for s in map(int, args.uniform_spp.split(","))]
-        runs += [("adaptive", args.adaptive_spp, ["--set", f"render.adaptive={t}"])
-                 for t in args.targets.split(",")]
-        times = {i: [] for i in range(len(runs))}
-        for _ in range(args.runs):  # alternate: one of each per pass
-            for i, (kind, spp, extra) in enumerate(runs):
-                out = os.path.join(args.out, f"{example}_{i}.png")
-                times[i].append(render(args, example, out, spp, extra)[0])
-        rows = []
-        for i, (kind, spp, extra) in enumerate(runs):
-            error = rmse(read_png16(os.path.join(args.out, f"{example}_{i}.png")), reference)
-            if kind == "adaptive":  # once more for its statistics (not timed)
-                stats = os.path.join(args.out, f"{example}_{i}.json")
-                render(args, example, os.path.join(args.out, "stats.png"), spp,
-                       extra + ["--stats-json", stats])
-                with open(stats) as f:
-                    extra = extra + [f"(mean {json.load(f)['adaptive']['mean_spp']:.1f} spp)"]
-            rows.append((kind, spp, " ".join(extra), statistics.median(times[i]), error))
-        uniform = [r for r in rows if r[0] == "uniform"]
-        ut, ue = [r[3] for r in uniform], [r[4] for r in uniform]
-        print("| sampling | spp | option | median s | RMSE | uniform s at this RMSE | "
-              "uniform RMSE at this time |")
-        print("|---|---|---|---|---|---|---|")
-        for kind, spp, extra, t, e in rows:
-            if kind == "uniform":
-                print(f"| {kind} | {spp} | | {t:.2f} | {e:.5f} | | |")
-            else:
-                # Uniform error falls with time: interpolate time as a function of error.
-                te = interpolate(ue, ut, e)
-                eu = interpolate(ut, ue, t)
-                same_error = f"{te:.2f} ({te / t:.2f}x)" if te else "outside the uniform runs"
-                same_time = f"{eu:.5f} ({eu / e:.2f}x)" if eu else "outside the uniform runs"
-                print(f"| {kind} | ≤ {spp} | {extra} | {t:.2f} | {e:.5f} | {same_error} | "
-                      f"{same_time} |")
-        sys.stdout.flush()
+        measure(args, example)
 
 
 if __name__ == "__main__":
