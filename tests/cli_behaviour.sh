@@ -632,6 +632,26 @@ progressive_interrupt)
     fail "SIGINT message: $(cat int.txt)"
   [ -s p.png ] || fail "no image written"
   no_temporaries .
+  # Adaptive sampling's rounds likewise (target 0: every block goes on to the 4096 samples).
+  "$R" render "$SRC/examples/depth_of_field.yaml" --width 96 --height 72 --spp 4096 --threads 1 \
+    --progress none --set render.adaptive=0 -o d.png 2>dint.txt &
+  pid=$!
+  for _ in $(seq 1 500); do
+    grep -q "samples per pixel" dint.txt 2>/dev/null && break
+    sleep 0.05
+  done
+  if ! grep -q "raymarch: 8 of 4096 samples per pixel" dint.txt; then
+    kill -9 $pid
+    fail "adaptive: no round reported: $(cat dint.txt)"
+  fi
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  [ "$rc" = 130 ] || fail "adaptive SIGINT: exit status $rc: $(cat dint.txt)"
+  grep -Eq "interrupted after [0-9]+ of 4096 samples per pixel .*the image so far was written to 'd.png'" dint.txt ||
+    fail "adaptive SIGINT message: $(cat dint.txt)"
+  [ -s d.png ] || fail "adaptive: no image written"
+  no_temporaries .
   # The rounds of both CPU renderers add up to the same image.
   expect 0 "" "$R" render "$P" --width 40 --height 30 --spp 8 -q -o a.png
   expect 0 "" "$R" render "$P" --width 40 --height 30 --spp 8 -q --backend cpu-scalar -o b.png
