@@ -15,6 +15,7 @@ add_executable(raymarch_tests
   schedule_test.cpp
   engine_test.cpp
   conformance_test.cpp
+  adaptive_test.cpp
   lane_store_test.cpp
   gpu_test.cpp
   anim_test.cpp
@@ -109,6 +110,31 @@ add_test(NAME CliRenderPassesPngNote
           -o ${RM_CLI_OUT}/passes.png)
 set_tests_properties(CliRenderPassesPngNote PROPERTIES FIXTURES_REQUIRED CliOut
   PASS_REGULAR_EXPRESSION "render passes are written as EXR layers; '[^']*passes\\.png' is not an EXR")
+
+# Adaptive sampling: its statistics, its note when spp is below its first round, its refusal in a
+# frame sequence.
+set(RM_CLI_DOF ${CMAKE_SOURCE_DIR}/examples/depth_of_field.yaml)
+add_test(NAME CliRenderAdaptiveStats
+  COMMAND raymarch render ${RM_CLI_DOF} --width 32 --height 16 --spp 32 --threads 1 --stats
+          --set render.adaptive=0.02 -o ${RM_CLI_OUT}/adaptive.png)
+set_tests_properties(CliRenderAdaptiveStats PROPERTIES FIXTURES_REQUIRED CliOut
+  PASS_REGULAR_EXPRESSION "adaptive +[0-9.]+ samples per pixel on average \\(fewest 8, most [0-9]+\\), [0-9]+ rounds, noise target 0\\.02")
+add_test(NAME CliRenderAdaptiveFewSamplesNote
+  COMMAND raymarch render ${RM_CLI_DOF} --width 8 --height 8 --spp 4 --threads 1
+          --set render.adaptive=true -o ${RM_CLI_OUT}/adaptive-few.png)
+set_tests_properties(CliRenderAdaptiveFewSamplesNote PROPERTIES FIXTURES_REQUIRED CliOut
+  PASS_REGULAR_EXPRESSION "render\\.adaptive starts with 8 samples per pixel; with spp 4 every pixel gets all 4")
+add_test(NAME CliRenderAdaptiveFramesRefused
+  COMMAND raymarch render ${CMAKE_SOURCE_DIR}/examples/dof_focus_pull.yaml --width 8 --height 8
+          --spp 16 --threads 1 --frames 0-0
+          --set render.adaptive=true -o "${RM_CLI_OUT}/adaptive-####.png")
+set_tests_properties(CliRenderAdaptiveFramesRefused PROPERTIES FIXTURES_REQUIRED CliOut
+  PASS_REGULAR_EXPRESSION "adaptive sampling is for stills")
+add_test(NAME CliRenderAdaptiveFramesFail
+  COMMAND raymarch render ${CMAKE_SOURCE_DIR}/examples/dof_focus_pull.yaml --width 8 --height 8
+          --spp 16 --threads 1 --frames 0-0
+          --set render.adaptive=true -o "${RM_CLI_OUT}/adaptive-####.png")
+set_tests_properties(CliRenderAdaptiveFramesFail PROPERTIES FIXTURES_REQUIRED CliOut WILL_FAIL TRUE)
 
 # An output in a directory that does not exist: a clear message, and no file or directory made.
 add_test(NAME CliRenderMissingDirectory
@@ -253,7 +279,7 @@ if(RM_HAVE_MPI AND RM_MPIRUN)
   # Compares two EXR files' pixels (their headers name the backend).
   add_executable(exr_same_pixels exr_same_pixels.cpp)
   target_link_libraries(exr_same_pixels PRIVATE OpenEXR::OpenEXR)
-  foreach(case images maps_and_passes stats errors sequence resume signals netns kill_worker)
+  foreach(case images maps_and_passes stats adaptive errors sequence resume signals netns kill_worker)
     add_test(NAME CliMpi.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_behaviour.sh
              $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi-behaviour ${case})
     set_tests_properties(CliMpi.${case} PROPERTIES
