@@ -53,6 +53,7 @@ const std::map<std::string, Bound>& ownBounds() {
       {"pseudo_kleinian", {10.0, 0.25}},
       {"quaternion_julia", {5.5, 0.35}},
       {"quaternion_mandelbrot", {6.5, 0.55}},
+      {"sierpinski_tetrahedron", {1.6, 0.3}},
       {"sphere_menger_intersection", {2.0, 0.3}},
       {"studio", {3.0, 0.25}},
   };

@@ -318,4 +318,29 @@ TEST(SoftShadows, PenumbraMatchesADiscLightWithoutBands) {
   }
 }
 
+// A blocker whose estimate never goes below 0 (the Mandelbox's |z| / |dr| inside the set, here
+// sliced by a box so that it is solid) darkens its soft shadow's core as fully as a hard shadow:
+// the ray's way below the surface threshold stands in for the depth (it stayed half lit).
+TEST(SoftShadows, ANeverNegativeEstimateStillCastsAFullShadow) {
+  for (const char* mode : {"soft, softness: 16", "hard"}) {
+    SCOPED_TRACE(mode);
+    const std::string text =
+        std::string("lights: [{type: directional, direction: [0, 0, 1], shadows: ") + mode +
+        "}]\nobject: {mandelbox: {scale: 2, iterations: 12}}\n";
+    const auto scene = rm::compileScene(rm::parseScene(text, "never-negative-shadow-test"));
+    const rm::Light& light = scene->lights[0];
+    int dark = 0, n = 0;
+    for (double x = -1.0; x <= 1.0; x += 0.25)
+      for (double y = -1.0; y <= 1.0; y += 0.25, ++n) {
+        // Under the box's middle, 3 below its bottom face (z = -6): in the core of its shadow.
+        const rm::Vec3f p(static_cast<float>(x), static_cast<float>(y), -9.0f);
+        uint64_t evals = 0;
+        const float v =
+            rm::shadowRay<float>(*scene, p, light.vector, 1e-3f, 100.0f, light, true, 1e-3f, evals);
+        dark += v < 0.02f;
+      }
+    EXPECT_EQ(dark, n) << "points in the shadow's core that see the light";
+  }
+}
+
 }  // namespace

@@ -289,6 +289,7 @@ struct ShadowState {
   F acc;             // soft: the visible fraction left by the blockers already passed through
   F prevR;           // soft: r at the previous confirmed sample
   MaskOf<F> inside;  // soft: that sample was inside a blocker
+  F depth;  // soft: how far the ray has gone below the surface threshold (d < eps) without a break
   F prevD, stepLen, omega;  // over-relaxation, as in MarchState
   MaskOf<F> active;
 
@@ -300,7 +301,7 @@ struct ShadowState {
   template <class A, class B, class Fn>
   static void zipChanging(A& a, B& b, Fn&& fn) {
     fn(a.t, b.t), fn(a.steps, b.steps), fn(a.vis, b.vis), fn(a.prevD, b.prevD);
-    fn(a.acc, b.acc), fn(a.prevR, b.prevR), fn(a.inside, b.inside);
+    fn(a.acc, b.acc), fn(a.prevR, b.prevR), fn(a.inside, b.inside), fn(a.depth, b.depth);
     fn(a.stepLen, b.stepLen), fn(a.omega, b.omega), fn(a.active, b.active);
   }
   template <class A, class B, class Fn>
@@ -352,6 +353,7 @@ RM_HD inline void shadowBegin(const CompiledScene& scene, const Light& light, Sh
   st.acc = F(1.0f);
   st.prevR = F(1e30f);
   st.inside = active & !active;
+  st.depth = F(0.0f);
   st.prevD = F(0.0f);
   st.stepLen = F(0.0f);
   st.omega = F(initialOmega(scene));
@@ -388,14 +390,27 @@ RM_HD inline void shadowStep(const CompiledScene& scene, const Light& light, flo
                            (d > F(0.0f)) & (y > F(0.0f)) & (y < d) & (st.t - y > F(0.0f));
     const F between = sqrt(max(d * d - y * y, F(0.0f))) / max(st.t - y, F(1e-30f));
     const F plain = F(light.softness) * d / st.t;
-    const F r = select(lens, min(F(light.softness) * between, plain), plain);
+    // A blocker whose estimate never goes below 0 (the Mandelbox's |z| / |dr|, the KIFS' linear
+    // estimates) has no inside the ray could see: r never fell below 0 and its shadow stayed half
+    // lit. So a ray that comes down to the surface threshold (approaching, d falling below eps)
+    // and does not go on into a signed inside counts the way it goes on from there as the depth
+    // the estimate cannot give: r = -softness way / t, until it is clearly out again (r > 0.5).
+    const MaskOf<F> touch =
+        ok & (d >= F(0.0f)) & (d < eps) & !st.inside & (ad < st.prevD) & (st.depth <= F(0.0f));
+    const MaskOf<F> clear = ok & ((d < F(0.0f)) | (plain > F(0.5f)));
+    const F way = select(ok & (st.depth > F(0.0f)), st.depth + st.stepLen, st.depth);
+    st.depth = select(touch, F(1e-30f), select(clear, F(0.0f), way));
+    const F rWay = F(-light.softness) * st.depth / st.t;
+    const MaskOf<F> deep = ok & (st.depth > F(0.0f));
+    const F rOut = select(lens, min(F(light.softness) * between, plain), plain);
+    const F r = select(deep, min(rOut, rWay), rOut);
     // Each blocker the ray passes through hides its own share of the light: leaving one, its
     // share multiplies what is left, and the next one counts from where r falls again (the rise
     // just after the exit is the same blocker's).
     const MaskOf<F> exit = ok & st.inside & (d >= F(0.0f));
     st.acc = select(exit, st.acc * discVisible(st.vis), st.acc);
     st.vis = select(exit, F(1.0f), st.vis);
-    const MaskOf<F> closer = ok & ((plain < st.prevR) | (d < F(0.0f)));
+    const MaskOf<F> closer = ok & ((plain < st.prevR) | (d < F(0.0f)) | deep);
     st.vis = select(closer, min(st.vis, r), st.vis);
     st.prevR = select(ok, plain, st.prevR);
     st.inside = (ok & (d < F(0.0f))) | (!ok & st.inside);
