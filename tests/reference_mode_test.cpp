@@ -74,6 +74,12 @@ class ReferenceMode : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ReferenceMode, DefaultStaysWithinTheBound) {
   const std::string name = GetParam();
+#ifndef __OPTIMIZE__
+  // The sanitizer build (-O0) renders 30-70 times slower: two examples there exercise the path;
+  // the bound is checked on all of them by the optimised build.
+  if (name != "mandelbulb" && name != "csg")
+    GTEST_SKIP() << "unoptimised build: only mandelbulb and csg";
+#endif
   rm::Scene scene = rm::loadScene(rm::test::examplePath(name).string());
   const int height = std::max(1, static_cast<int>(std::lround(1.0 * kWidth * scene.settings.height /
                                                               scene.settings.width)));
