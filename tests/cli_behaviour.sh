@@ -611,47 +611,36 @@ assert all(l['costs_from'] in (-2,-1) or l['costs_from']<l['frame'] for l in lin
 progressive_interrupt)
   # The path-traced mode renders rounds of samples: SIGINT after one writes the image so far.
   # Small frames: a round takes milliseconds here and about a second in the sanitizer build, and
-  # the 4096 samples would take minutes.
+  # the 4096 samples would take minutes. interrupt_after_round SCENE OUT LOG FIRST [--set ...]:
+  # FIRST, the samples of the first round reported.
+  interrupt_after_round() {
+    local scene=$1 out=$2 log=$3 first=$4
+    shift 4
+    "$R" render "$scene" --width 96 --height 72 --spp 4096 --threads 1 --progress none "$@" \
+      -o "$out" 2>"$log" &
+    pid=$!
+    for _ in $(seq 1 500); do
+      grep -q "samples per pixel" "$log" 2>/dev/null && break
+      sleep 0.05
+    done
+    if ! grep -q "raymarch: $first of 4096 samples per pixel" "$log"; then
+      kill -9 $pid
+      fail "$out: no round reported: $(cat "$log")"
+    fi
+    kill -INT $pid
+    wait $pid
+    rc=$?
+    [ "$rc" = 130 ] || fail "$out: SIGINT: exit status $rc: $(cat "$log")"
+    grep -Eq "interrupted after [0-9]+ of 4096 samples per pixel .*the image so far was written to '$out'" "$log" ||
+      fail "$out: SIGINT message: $(cat "$log")"
+    [ -s "$out" ] || fail "$out: no image written"
+    no_temporaries .
+  }
   P=$SRC/examples/path_traced.yaml
-  "$R" render "$P" --width 96 --height 72 --spp 4096 --threads 1 --progress none -o p.png \
-    2>int.txt &
-  pid=$!
-  for _ in $(seq 1 500); do
-    grep -q "samples per pixel" int.txt 2>/dev/null && break
-    sleep 0.05
-  done
-  if ! grep -q "raymarch: 1 of 4096 samples per pixel" int.txt; then
-    kill -9 $pid
-    fail "no round reported: $(cat int.txt)"
-  fi
-  kill -INT $pid
-  wait $pid
-  rc=$?
-  [ "$rc" = 130 ] || fail "SIGINT: exit status $rc: $(cat int.txt)"
-  grep -Eq "interrupted after [0-9]+ of 4096 samples per pixel .*the image so far was written to 'p.png'" int.txt ||
-    fail "SIGINT message: $(cat int.txt)"
-  [ -s p.png ] || fail "no image written"
-  no_temporaries .
+  interrupt_after_round "$P" p.png int.txt 1
   # Adaptive sampling's rounds likewise (target 0: every block goes on to the 4096 samples).
-  "$R" render "$SRC/examples/depth_of_field.yaml" --width 96 --height 72 --spp 4096 --threads 1 \
-    --progress none --set render.adaptive=0 -o d.png 2>dint.txt &
-  pid=$!
-  for _ in $(seq 1 500); do
-    grep -q "samples per pixel" dint.txt 2>/dev/null && break
-    sleep 0.05
-  done
-  if ! grep -q "raymarch: 8 of 4096 samples per pixel" dint.txt; then
-    kill -9 $pid
-    fail "adaptive: no round reported: $(cat dint.txt)"
-  fi
-  kill -INT $pid
-  wait $pid
-  rc=$?
-  [ "$rc" = 130 ] || fail "adaptive SIGINT: exit status $rc: $(cat dint.txt)"
-  grep -Eq "interrupted after [0-9]+ of 4096 samples per pixel .*the image so far was written to 'd.png'" dint.txt ||
-    fail "adaptive SIGINT message: $(cat dint.txt)"
-  [ -s d.png ] || fail "adaptive: no image written"
-  no_temporaries .
+  interrupt_after_round "$SRC/examples/depth_of_field.yaml" d.png dint.txt 8 \
+    --set render.adaptive=0
   # The rounds of both CPU renderers add up to the same image.
   expect 0 "" "$R" render "$P" --width 40 --height 30 --spp 8 -q -o a.png
   expect 0 "" "$R" render "$P" --width 40 --height 30 --spp 8 -q --backend cpu-scalar -o b.png

@@ -5,6 +5,7 @@
 
 #include <stdint.h>
 
+#include "render/camera.h"
 #include "render/compiled_scene.h"
 #include "render/counters.h"
 #include "sdf/evaluate.h"
@@ -105,8 +106,7 @@ RM_HD inline float initialOmega(const CompiledScene& scene) {
 RM_HD inline void marchReach(const CompiledScene& scene, float& perT, float& absolute) {
   const RenderSettings& s = scene.settings;
   const bool pixel = s.epsilonMode == EpsilonMode::Pixel;
-  const float angle = 2.0f * scene.camera.tanHalfFov / static_cast<float>(s.height);
-  perT = pixel ? s.epsilon * angle * 1.01f : 0.0f;
+  perT = pixel ? s.epsilon * pixelAngle(scene) * 1.01f : 0.0f;
   absolute = pixel ? 1e-6f : s.epsilon * 1.01f;
   if (scene.env.glowIntensity > 0.0f) perT = fmaxf(perT, 6.91f * scene.env.glowRadius);
 }
