@@ -177,6 +177,8 @@ add_library(raymarch_scene STATIC
   src/scene/compiler.cpp
   src/scene/overrides.cpp
   src/scene/presets.cpp
+  src/scene/scene_text.cpp
+  src/scene/fields.cpp
   ${CMAKE_BINARY_DIR}/generated/default_scene.cpp
 )
 target_link_libraries(raymarch_scene PUBLIC raymarch_kernel raymarch_anim raymarch_assets
@@ -197,6 +199,7 @@ add_library(raymarch_engine STATIC
   src/engine/field.cpp
   src/engine/assets.cpp
   src/engine/still.cpp
+  src/engine/preview.cpp
   src/engine/adaptive.cpp
 )
 target_link_libraries(raymarch_engine PUBLIC raymarch_kernel raymarch_schedule raymarch_assets)
@@ -280,8 +283,34 @@ target_link_libraries(raymarch_io PUBLIC raymarch_engine PRIVATE PNG::PNG ZLIB::
                                                           Threads::Threads)
 target_compile_definitions(raymarch_io PRIVATE RAYMARCH_VERSION="${PROJECT_VERSION}")
 
+# The explorer (raymarch explore): the web server (cpp-httplib), its API (nlohmann JSON), the
+# frames as JPEG (libturbojpeg) and the page's files compiled in.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+find_package(nlohmann_json 3 REQUIRED)
+file(GLOB RM_WEB_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/explore/web/*)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/generated/web_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_SOURCE_DIR}/src/explore/web
+          -DOUTPUT=${CMAKE_BINARY_DIR}/generated/web_assets.cpp -P ${CMAKE_SOURCE_DIR}/cmake/embed_web.cmake
+  DEPENDS ${RM_WEB_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_web.cmake
+  COMMENT "Embedding the explorer's page")
+add_library(raymarch_explore STATIC
+  src/explore/guard.cpp
+  src/explore/view_session.cpp
+  src/explore/jobs.cpp
+  src/explore/api.cpp
+  src/explore/server.cpp
+  ${CMAKE_BINARY_DIR}/generated/web_assets.cpp
+)
+target_link_libraries(raymarch_explore PUBLIC raymarch_scene raymarch_animator raymarch_backends
+                      raymarch_io nlohmann_json::nlohmann_json
+                      PRIVATE PkgConfig::HTTPLIB PkgConfig::TURBOJPEG yaml-cpp)
+
 add_executable(raymarch
   src/cli/contact_sheet.cpp
+  src/cli/explore_command.cpp
   src/cli/frame_selection.cpp
   src/cli/info_command.cpp
   src/cli/main.cpp
@@ -299,7 +328,7 @@ add_executable(raymarch
   src/cli/stats_output.cpp
 )
 target_link_libraries(raymarch PRIVATE raymarch_scene raymarch_animator raymarch_backends raymarch_io
-                      raymarch_mpi CLI11::CLI11)
+                      raymarch_explore raymarch_mpi CLI11::CLI11)
 # One version for --version and the images' metadata: the project's.
 target_compile_definitions(raymarch PRIVATE RAYMARCH_VERSION="${PROJECT_VERSION}")
 

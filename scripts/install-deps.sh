@@ -18,6 +18,10 @@ packages=(
   ffmpeg            # --video (the program runs without it; the video tests need it)
   libopenmpi-dev openmpi-bin  # cluster rendering under mpirun (optional at build time)
   python3-dev python3-venv python3-pip  # the Python package (pip install .; docs/python.md)
+  libcpp-httplib-dev  # the explorer's web server (raymarch explore)
+  nlohmann-json3-dev  # the explorer's requests and answers (JSON)
+  libturbojpeg0-dev   # the explorer's frames (JPEG)
+  chromium chromium-driver python3-selenium  # the explorer's tests in a headless browser
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -9,6 +9,7 @@
 
 #include "backends/backends.h"
 #include "cli/exit_codes.h"
+#include "cli/explore_command.h"
 #include "cli/help_format.h"
 #include "cli/info_command.h"
 #include "cli/render_command.h"
@@ -23,7 +24,7 @@ namespace {
 using namespace rm;
 using namespace rm::cli;
 
-constexpr const char* kCommands[] = {"render", "validate", "bench", "info"};
+constexpr const char* kCommands[] = {"render", "validate", "explore", "bench", "info"};
 
 // Under mpirun every rank reads the same command line: rank 0 alone reports its mistakes.
 bool quietRank() {
@@ -80,8 +81,10 @@ int main(int argc, char** argv) {
   ValidateCommand validate;
   ScalingCommand scaling;
   InfoCommand info;
+  ExploreCommand explore;
   CLI::App* renderApp = render.add(app);
   CLI::App* validateApp = validate.add(app);
+  CLI::App* exploreApp = explore.add(app);
   CLI::App* bench = app.add_subcommand(
       "bench", "Benchmarks: how the render scales with threads and decomposition strategies");
   bench->require_subcommand(1);
@@ -92,7 +95,7 @@ int main(int argc, char** argv) {
   // required").
   if (argc == 1)
     return fail(kExitUsage,
-                "no command given; the commands are render, validate, bench and info (see raymarch "
+                "no command given; the commands are render, validate, explore, bench and info (see raymarch "
                 "--help)");
   if (argv[1][0] != '-') {
     bool known = false;
@@ -102,7 +105,7 @@ int main(int argc, char** argv) {
                   std::string("unknown command '") + argv[1] + "'" +
                       didYouMean(argv[1], std::vector<std::string>(std::begin(kCommands),
                                                                    std::end(kCommands))) +
-                      "; the commands are render, validate, bench and info (see raymarch --help)");
+                      "; the commands are render, validate, explore, bench and info (see raymarch --help)");
   }
   try {
     app.parse(argc, argv);
@@ -118,6 +121,7 @@ int main(int argc, char** argv) {
   try {
     if (*renderApp) return render.run();
     if (*validateApp) return validate.run();
+    if (*exploreApp) return explore.run();
     if (*scalingApp) return scaling.run();
     if (*infoApp) return info.run();
     return fail(kExitUsage, "no command given (see raymarch --help)");

@@ -56,6 +56,15 @@ class MapReader {
   std::set<std::string> used_;
 };
 
+// What the parser read a value as (scene/fields.h): recorded by a Reader asked to, keyed by the
+// value's position in the text.
+struct ValueHint {
+  enum Kind { Float, Int, Vec3, Color, Choice } kind = Float;
+  int line = -1, column = -1;  // 0-based, as YAML::Mark
+  float lo = kNoMin, hi = kNoMax;
+  std::vector<std::string> choices;
+};
+
 // Reads the values of one scene file (and of the edits applied to it); every error is a
 // SceneError at the position of what it is about.
 class Reader {
@@ -115,8 +124,14 @@ class Reader {
   // Colours and light intensities: at most kMaxColor, so that no product the shading forms
   // (colour x intensity x albedo x exposure, summed over the lights) can overflow a float.
   Vec3f color(const YAML::Node& n, const std::string& what) const {
-    return vec3(n, what, 0.0f, kMaxColor);
+    const size_t at = hints_ ? hints_->size() : 0;  // the list's own hint, before its numbers'
+    const Vec3f c = vec3(n, what, 0.0f, kMaxColor);
+    if (hints_ && at < hints_->size()) (*hints_)[at].kind = ValueHint::Color;
+    return c;
   }
+
+  // Records what each value is read as into `hints` (null: records nothing).
+  void recordHints(std::vector<ValueHint>* hints) { hints_ = hints; }
 
   const std::string& file() const { return file_; }
   // The origins of edits whose values were read as integers.
@@ -125,6 +140,8 @@ class Reader {
  private:
   void checkRange(const YAML::Node& n, const std::string& what, double v, float lo, float hi,
                   bool exclusiveLo) const;
+  void hint(const YAML::Node& n, ValueHint::Kind kind, float lo, float hi,
+            const std::vector<std::string>* choices = nullptr) const;
 
   std::string file_;
   std::vector<std::pair<YAML::Node, YAML::Mark>> nullValues_;
@@ -133,6 +150,7 @@ class Reader {
   std::vector<std::pair<YAML::Node, size_t>> edited_;
   std::vector<std::string> origins_;
   mutable std::set<std::string> integerOrigins_;
+  std::vector<ValueHint>* hints_ = nullptr;
 };
 
 // A node's path for a message, its middle elided when deep nesting makes it long.

@@ -137,6 +137,7 @@ std::string Reader::key(const YAML::Node& k, const std::string& what) const {
 float Reader::number(const YAML::Node& n, const std::string& what, float lo, float hi,
                      bool exclusiveLo) const {
   plain(n, what);
+  hint(n, ValueHint::Float, lo, hi);
   double v = 0.0;
   if (!n.IsScalar() || !decimal(n.Scalar(), v))
     fail(n, what + ": expected a number, got " + show(n));
@@ -149,6 +150,7 @@ float Reader::number(const YAML::Node& n, const std::string& what, float lo, flo
 
 int Reader::integer(const YAML::Node& n, const std::string& what, int lo, int hi) const {
   plain(n, what);
+  hint(n, ValueHint::Int, static_cast<float>(lo), static_cast<float>(hi));
   // Decimal only: yaml-cpp's own conversion reads 010 as octal 8 and 0x10 as 16.
   long long v = 0;
   bool ok = n.IsScalar();
@@ -172,6 +174,7 @@ int Reader::integer(const YAML::Node& n, const std::string& what, int lo, int hi
 std::string Reader::word(const YAML::Node& n, const std::string& what,
                          const std::vector<std::string>& allowed) const {
   plain(n, what);
+  hint(n, ValueHint::Choice, kNoMin, kNoMax, &allowed);
   if (n.IsScalar()) {
     for (const auto& a : allowed)
       if (n.Scalar() == a) return a;
@@ -184,12 +187,26 @@ std::string Reader::word(const YAML::Node& n, const std::string& what,
 std::vector<float> Reader::vector(const YAML::Node& n, const std::string& what, int count, float lo,
                                   float hi, bool exclusiveLo) const {
   plain(n, what);
+  if (count == 3) hint(n, ValueHint::Vec3, lo, hi);
   if (!n.IsSequence() || static_cast<int>(n.size()) != count)
     fail(n, what + ": expected a list of " + std::to_string(count) + " numbers, got " + show(n));
   std::vector<float> v;
   for (size_t i = 0; i < n.size(); ++i)
     v.push_back(number(n[i], what + "[" + std::to_string(i) + "]", lo, hi, exclusiveLo));
   return v;
+}
+
+void Reader::hint(const YAML::Node& n, ValueHint::Kind kind, float lo, float hi,
+                  const std::vector<std::string>* choices) const {
+  if (!hints_) return;
+  ValueHint h;
+  h.line = n.Mark().line;
+  h.column = n.Mark().column;
+  h.kind = kind;
+  h.lo = lo;
+  h.hi = hi;
+  if (choices) h.choices = *choices;
+  hints_->push_back(std::move(h));
 }
 
 Vec3f Reader::direction(const YAML::Node& n, const std::string& what) const {

@@ -1,0 +1,31 @@
+// The editable values of a scene, for a driver that draws controls for them (the explorer's
+// parameter panel): every value the scene's text gives, with what the parser reads it as (a
+// number and its range, an integer, a vector, a colour, one of some words), and every parameter
+// of each shape the scene uses, from the shape registry's tables (range, default, documentation),
+// given or not. Nothing here is a list of its own: the parser and the registry say it all.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rm {
+
+struct SceneField {
+  std::string key;    // the --set key path: object.mandelbulb.power, lights[0].color
+  std::string group;  // the section: render, camera, lights, materials, environment, object
+  std::string label;  // the key's last part(s), for a control
+  enum Kind { Float, Int, Vec3, Color, Bool, Choice, Text } kind = Text;
+  std::string value;  // YAML text of the value (the default's when the scene leaves it out)
+  bool hasMin = false, hasMax = false;
+  float min = 0.0f, max = 0.0f;
+  std::string defaultValue;  // YAML text; empty when the registry gives none
+  std::string doc;
+  std::vector<std::string> choices;
+};
+
+// Throws SceneError when the text is not a valid scene.
+std::vector<SceneField> sceneFields(const std::string& text, const std::string& file);
+
+const char* fieldKindName(SceneField::Kind kind);
+
+}  // namespace rm
