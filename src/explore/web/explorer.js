@@ -350,7 +350,7 @@ async function reconnect() {
 
 function closeSession() {
   if (!RM.session) return;
-  navigator.sendBeacon(`${RM.sessionPath('close')}?token=${encodeURIComponent(RM.token)}`);
+  navigator.sendBeacon(`${RM.sessionPath('close')}?token=${encodeURIComponent(RM.token)}`, '{}');
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -12,6 +12,7 @@
     time: null,            // the time being previewed, or null for the scene itself
     playing: false,
     playStart: 0,          // performance.now() at animation time 0 of the current play
+    playTimer: 0,
     waitGeneration: null,  // the generation of the last time sent, until its first frame comes
 
     animation: () => RM.state && RM.state.animation,
@@ -31,6 +32,7 @@
         return;
       }
       $('key-scrub').value = time;
+      if (document.activeElement !== $('key-time')) $('key-time').value = Number(time.toFixed(4));
       label.textContent = `${seconds(time)} (frame ${Math.round(time * a.fps)})`;
     },
 
@@ -76,11 +78,13 @@
       const from = this.time !== null && this.time < a.duration ? this.time : 0;
       this.playStart = performance.now() - from * 1000;
       this.waitGeneration = null;
+      clearTimeout(this.playTimer);
       this.step();
     },
 
     stop() {
       this.playing = false;
+      clearTimeout(this.playTimer);
       $('key-play').textContent = 'Play';
     },
 
@@ -99,7 +103,7 @@
           this.preview(time);
         }
       }
-      setTimeout(() => this.step(), 1000 / (a.fps || 24));
+      this.playTimer = setTimeout(() => this.step(), 1000 / (a.fps || 24));
     },
 
     onFrame(h) {

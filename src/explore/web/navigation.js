@@ -50,9 +50,9 @@
 
   const sendCameraNow = RM.coalesce(async (body) => {
     const result = await RM.input('camera', body);
-    if (result && result.camera && !interacting && !sendCameraNow.busy()) {
-      RM.camera = Object.assign(RM.camera || {}, result.camera);
-    }
+    if (!result || !result.camera) return;
+    if (!interacting && !sendCameraNow.busy()) RM.camera = Object.assign(RM.camera || {}, result.camera);
+    RM.cameraChanged(result.camera);
   }, (a, b) => Object.assign(a, b));
 
   const VIEW_KEYS = ['position', 'target', 'up', 'fov', 'focus_distance', 'aperture'];
@@ -143,6 +143,14 @@
     const r = Math.max(length(offset) * factor, 1e-9);
     c.position = add(c.target, mul(normalize(offset), r));
   }
+
+  // One orbit step as a drag of (dx, dy) pixels would make, remembered for undo and sent (for
+  // scripts: the latency benchmark and the tests).
+  RM.orbitBy = function (dx, dy) {
+    RM.rememberView();
+    orbit(dx, dy);
+    RM.sendCamera();
+  };
 
   // --- mouse on the canvas -------------------------------------------------------------------
   let drag = null;  // {x, y, startX, startY, button, mode, moved, time}
