@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs everything raymarch needs to build and test, from Debian 12 packages.
+# Installs everything raymarch needs to build and test, from Debian 12 packages; with --tests,
+# also the headless browser the explorer's tests drive (scripts/test.sh asks for it), which the
+# quick start does not need.
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
@@ -21,8 +23,10 @@ packages=(
   libcpp-httplib-dev  # the explorer's web server (raymarch explore)
   nlohmann-json3-dev  # the explorer's requests and answers (JSON)
   libturbojpeg0-dev   # the explorer's frames (JPEG)
-  chromium chromium-driver python3-selenium  # the explorer's tests in a headless browser
 )
+if [ "${1:-}" = "--tests" ]; then
+  packages+=(chromium chromium-driver python3-selenium)  # the explorer's tests in a browser
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

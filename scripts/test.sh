@@ -5,6 +5,11 @@
 # ctest's python test runs pytest on python/tests against it (docs/python.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The headless browser of the explorer's tests (its test is skipped, saying so, where this cannot
+# install it: no root and no sudo).
+if [ "$(id -u)" = 0 ] || command -v sudo >/dev/null; then
+  bash scripts/install-deps.sh --tests
+fi
 # The CUDA renderer is compiled wherever nvcc is (its tests skip without a GPU), also on a machine
 # without a GPU, whose quick-start build leaves it out.
 # Without a GPU it is compiled to PTX alone (compute_80): the whole CUDA source still goes through

@@ -324,6 +324,22 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   endif()
 endif()
 
+# The explorer: its server through the HTTP API (the guards, files, limits, the final render's
+# bytes), and its page in headless Chromium (skipped where chromium, chromedriver or selenium are
+# missing). Not in the sanitizer build (the renders at -O0 are too slow for the page's timing).
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  find_package(Python3 COMPONENTS Interpreter)
+  add_test(NAME ExplorerApi COMMAND ${Python3_EXECUTABLE}
+           ${CMAKE_CURRENT_SOURCE_DIR}/explorer_api_test.py $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(ExplorerApi PROPERTIES TIMEOUT 300)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/explorer_browser_test.py)
+    add_test(NAME ExplorerBrowser COMMAND /usr/bin/python3
+             ${CMAKE_CURRENT_SOURCE_DIR}/explorer_browser_test.py $<TARGET_FILE:raymarch>
+             ${CMAKE_SOURCE_DIR})
+    set_tests_properties(ExplorerBrowser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  endif()
+endif()
+
 # The labels of the tests above: mpi (CliMpi.*), format (FormatCheck), docs (DocCommands), python
 # (set above) and cli (the rest). The GoogleTest cases have theirs from gtest_discover_tests.
 get_property(RM_TESTS DIRECTORY PROPERTY TESTS)

@@ -153,6 +153,29 @@ try:
     call("POST", "/api/sessions/%s/save" % S, {"path": "anim.yaml"})
     r = subprocess.run([RAYMARCH, "validate", os.path.join(root, "anim.yaml")], capture_output=True)
     check(r.returncode == 0, "the keyframed scene is valid for the command line")
+    for bad in ["renders/%s%n.png", "renders/x.sh", "renders/%04d_%04d.png"]:
+        st, _, _, j = call("POST", "/api/sessions/%s/render" % S, {"kind": "sequence", "output": bad})
+        check(st == 400 and "output" in j["error"], "a render to %r is refused (%r)" % (bad, j))
+
+    # A sequence in the background: cancelled, then whole.
+    st, _, _, j = call("POST", "/api/sessions/%s/render" % S, {"kind": "sequence"})
+    st, _, _, info = call("POST", "/api/jobs/%s/cancel" % j["job"])
+    for _ in range(300):
+        st, _, _, info = call("GET", "/api/jobs/" + j["job"])
+        if info["state"] != "running":
+            break
+        time.sleep(0.1)
+    check(info["state"] in ("cancelled", "done"), "a cancelled sequence stops (%r)" % (info,))
+    st, _, _, j = call("POST", "/api/sessions/%s/render" % S, {"kind": "sequence"})
+    for _ in range(1200):
+        st, _, _, info = call("GET", "/api/jobs/" + j["job"])
+        if info["state"] != "running":
+            break
+        time.sleep(0.1)
+    print("sequence:", info["state"], len(info["outputs"]), info["message"])
+    check(info["state"] == "done" and len(info["outputs"]) == 49 and
+          all(os.path.exists(os.path.join(root, o)) for o in info["outputs"]),
+          "a sequence renders every frame (%r)" % ({k: info[k] for k in ("state", "message")},))
 
     # Closing one session leaves the other.
     check(call("POST", "/api/sessions/%s/close" % S)[0] == 200, "a session closes")

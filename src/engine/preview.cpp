@@ -151,8 +151,8 @@ void PreviewSession::renderGeneration(uint64_t generation,
     const double ms = msSince(start);
     const RenderSettings& r = reduced->settings;
     msPerPixel_ = ms / (static_cast<double>(r.width) * r.height);
-    publish(generation, film, *reduced, static_cast<double>(r.width) / s.width, 1, s.spp, ms, input,
-            false);
+    publish(generation, scene, film, *reduced, static_cast<double>(r.width) / s.width, 1, s.spp, ms,
+            input, false);
   }
   const RenderJob job = wholeImageJob(scene);
   FilmRegion film = filmFor(job);
@@ -162,18 +162,20 @@ void PreviewSession::renderGeneration(uint64_t generation,
   options.roundDone = [&](int samples) {
     const double ms = msSince(start);
     if (samples == 1) msPerPixel_ = ms / pixels;
-    publish(generation, film, *scene, 1.0, samples, s.spp, ms, input, false);
+    publish(generation, scene, film, *scene, 1.0, samples, s.spp, ms, input, false);
   };
   const StillResult result = renderStill(*renderer_, job, film, options, control);
   if (result.cancelled || cancel_) return;
   const double ms = msSince(start);
   if (result.samplesDone <= 1) msPerPixel_ = ms / pixels;
-  publish(generation, film, *scene, 1.0, result.samplesDone, result.samplesDone, ms, input, true);
+  publish(generation, scene, film, *scene, 1.0, result.samplesDone, result.samplesDone, ms, input,
+          true);
 }
 
-void PreviewSession::publish(uint64_t generation, const FilmRegion& film,
-                             const CompiledScene& scene, double scale, int samples, int spp,
-                             double renderMs, Clock::time_point input, bool complete) {
+void PreviewSession::publish(uint64_t generation, const std::shared_ptr<const CompiledScene>& whole,
+                             const FilmRegion& film, const CompiledScene& scene, double scale,
+                             int samples, int spp, double renderMs, Clock::time_point input,
+                             bool complete) {
   PreviewFrame f;
   f.generation = generation;
   f.width = film.width();
@@ -185,6 +187,7 @@ void PreviewSession::publish(uint64_t generation, const FilmRegion& film,
   f.complete = complete;
   f.image = encode_ ? encode_(film, scene) : std::string();
   f.depth = depthOf(film);
+  f.scene = whole;
   f.inputMs = msSince(input);
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -34,6 +34,8 @@ struct PreviewFrame {
   double inputMs = 0.0;   // from the input (show()) to this frame being ready
   bool complete = false;  // every sample of the scene done
   std::string image;      // what the driver's encode made of the film
+  // The scene of the generation, at its whole size (for the rays of the frame's pixels).
+  std::shared_ptr<const CompiledScene> scene;
   // Distance along each pixel's primary ray to the surface (+inf: none), rows top to bottom.
   std::vector<float> depth;
 };
@@ -75,9 +77,10 @@ class PreviewSession {
   void run();
   void renderGeneration(uint64_t generation, const std::shared_ptr<const CompiledScene>& scene,
                         std::chrono::steady_clock::time_point input);
-  void publish(uint64_t generation, const FilmRegion& film, const CompiledScene& scene,
-               double scale, int samples, int spp, double renderMs,
-               std::chrono::steady_clock::time_point input, bool complete);
+  void publish(uint64_t generation, const std::shared_ptr<const CompiledScene>& whole,
+               const FilmRegion& film, const CompiledScene& scene, double scale, int samples,
+               int spp, double renderMs, std::chrono::steady_clock::time_point input,
+               bool complete);
 
   std::unique_ptr<Renderer> renderer_;
   Encode encode_;

@@ -3,6 +3,8 @@
 #include <httplib.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -34,6 +36,27 @@ std::string readFile(const std::filesystem::path& p) {
 std::string stemOf(const std::string& file) {
   const std::string stem = std::filesystem::path(file.empty() ? "untitled" : file).stem().string();
   return stem.empty() ? "untitled" : stem;
+}
+
+// A render's output as the user named it: a .png or .exr inside the root; a sequence's with one
+// frame number (%d, %04d), a still's with none. The pattern is used as a format: nothing else may
+// follow a '%'.
+void checkOutputName(const std::string& output, bool sequence) {
+  const std::string ext = std::filesystem::path(output).extension().string();
+  if (ext != ".png" && ext != ".exr")
+    throw BadRequest(400, "'output': expected a .png or .exr file name, got '" + output + "'");
+  int numbers = 0;
+  for (size_t i = output.find('%'); i != std::string::npos; i = output.find('%', i + 1)) {
+    size_t j = i + 1;
+    while (j < output.size() && j < i + 4 && std::isdigit(static_cast<unsigned char>(output[j])))
+      ++j;
+    if (j >= output.size() || output[j] != 'd')
+      throw BadRequest(400, "'output': a '%' must start a frame number such as %04d");
+    ++numbers;
+  }
+  if (sequence ? numbers != 1 : numbers != 0)
+    throw BadRequest(400, sequence ? "'output': a sequence's name needs one frame number (%04d)"
+                                   : "'output': a still's name has no frame number");
 }
 
 }  // namespace
@@ -258,6 +281,7 @@ void Api::render(const httplib::Request& req, httplib::Response& res) {
   std::string output = body.contains("output") ? stringField(body, "output")
                        : spec.kind == "still"  ? "renders/" + stem + ".png"
                                                : "renders/" + stem + "_%04d.png";
+  checkOutputName(output, spec.kind == "sequence");
   spec.scene = root_.forReading(sceneFile).string();
   spec.output = root_.forWriting(output).string();
   if (spec.kind == "still") {
@@ -272,6 +296,12 @@ void Api::render(const httplib::Request& req, httplib::Response& res) {
       char name[1100];
       std::snprintf(name, sizeof name, output.c_str(), f);
       spec.outputs.push_back(name);
+    }
+    // The frames as a video too (the command line's --video, with ffmpeg).
+    if (body.contains("video") && body["video"].is_boolean() && body["video"].get<bool>()) {
+      const std::string video = "renders/" + stem + ".mp4";
+      spec.args = {"--video", root_.forWriting(video).string()};
+      spec.outputs.insert(spec.outputs.begin(), video);
     }
   }
   ok(res, {{"job", jobs_.start(spec)}, {"scene", sceneFile}});

@@ -247,7 +247,7 @@ json ViewSession::showTime(std::optional<double> seconds) {
 
 json ViewSession::pick(double fx, double fy) {
   const PreviewFrame f = preview_->latest();
-  std::shared_ptr<const CompiledScene> shown = preview_->scene();
+  const std::shared_ptr<const CompiledScene>& shown = f.scene;  // the scene the frame shows
   if (!shown || f.seq == 0 || f.width <= 0 || f.height <= 0) return {{"hit", false}};
   const int x = std::clamp(static_cast<int>(fx * f.width), 0, f.width - 1);
   const int y = std::clamp(static_cast<int>(fy * f.height), 0, f.height - 1);

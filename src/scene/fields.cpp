@@ -70,9 +70,22 @@ class FieldWalker {
     return hints_.count({n.Mark().line, n.Mark().column}) != 0;
   }
 
-  static std::string labelOf(const std::string& path) {
-    const size_t dot = path.rfind('.');
-    return dot == std::string::npos ? path : path.substr(dot + 1);
+  // The key below its section, list items numbered from 1: "#2 color" for lights[1].color.
+  static std::string labelOf(const std::string& path, const std::string& group) {
+    std::string rel = path.compare(0, group.size(), group) == 0 ? path.substr(group.size()) : path;
+    std::string out;
+    for (size_t i = 0; i < rel.size(); ++i) {
+      if (rel[i] == '[') {
+        const size_t close = rel.find(']', i);
+        out += (out.empty() ? "#" : " #") + std::to_string(std::stoi(rel.substr(i + 1)) + 1);
+        i = close;
+      } else if (rel[i] == '.') {
+        if (!out.empty()) out += ' ';
+      } else {
+        out += rel[i];
+      }
+    }
+    return out.empty() ? path : out;
   }
 
   void valueField(const YAML::Node& n, const std::string& path, const std::string& group) {
@@ -81,7 +94,7 @@ class FieldWalker {
     SceneField f;
     f.key = path;
     f.group = group;
-    f.label = labelOf(path);
+    f.label = labelOf(path, group);
     f.value = yamlText(n);
     const parsing::ValueHint& v = h->second;
     switch (v.kind) {
@@ -119,7 +132,7 @@ class FieldWalker {
       SceneField f;
       f.key = path + "." + p.name;
       f.group = group;
-      f.label = std::string(shape.name) + " " + p.name;
+      f.label = p.name;
       f.doc = p.doc ? p.doc : "";
       const int count = paramFloatCount(p.type);
       f.kind = p.type == ParamType::Int    ? SceneField::Int
