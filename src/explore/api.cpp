@@ -118,6 +118,10 @@ void Api::routeSessions(httplib::Server& server) {
                 const std::string id = newToken().substr(0, 16);
                 {
                   std::lock_guard<std::mutex> lock(mutex_);
+                  const auto now = std::chrono::steady_clock::now();
+                  for (auto it = sessions_.begin(); it != sessions_.end();)  // tabs left idle
+                    it = now - it->second->lastUsed() > kIdleSession ? sessions_.erase(it)
+                                                                     : std::next(it);
                   if (static_cast<int>(sessions_.size()) >= kMaxSessions) {
                     auto oldest = std::min_element(
                         sessions_.begin(), sessions_.end(), [](const auto& a, const auto& b) {

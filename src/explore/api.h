@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -24,6 +25,9 @@ namespace rm::explore {
 
 constexpr size_t kMaxBody = 1 << 20;  // bytes of a request body
 constexpr int kMaxSessions = 32;      // tabs at once; the one idle longest goes first
+// A tab that asked nothing for this long (its page closed without saying so) is ended when
+// another opens.
+constexpr std::chrono::minutes kIdleSession{10};
 
 class Api {
  public:
