@@ -164,6 +164,18 @@ TEST(ExploreScene, FieldsComeFromTheParserAndTheRegistry) {
   EXPECT_EQ(width->kind, SceneField::Int);
 }
 
+TEST(ExploreScene, KeysNoEditCanNameAreLeftOut) {
+  // Material names are any text; one with '[' (unclosed, not a number, too big) or '.' cannot be
+  // reached by a --set path, so the panel leaves it out (and must not loop on it).
+  for (const char* name : {"m[1", "m[x", "m[99999999999", "a.b", "m]"}) {
+    const std::string text = std::string("object: {sphere: {radius: 1}}\nmaterials:\n  ") + name +
+                             ":\n    color: [1, 0, 0]\n";
+    const std::vector<SceneField> fields = sceneFields(text, "t.yaml");
+    for (const SceneField& f : fields) EXPECT_NE(f.group, "materials") << name << ": " << f.key;
+    EXPECT_FALSE(fields.empty()) << name;  // the sphere's radius
+  }
+}
+
 TEST(ExploreScene, EditedTextReadsAsTheEditedScene) {
   const std::string text =
       "# a comment\ncamera: {position: [0, -4, 0], direction: [0, 1, 0]}\n"

@@ -23,6 +23,9 @@ scene = os.path.join(root, "bulb.yaml")
 text = open(os.path.join(SOURCE, "examples", "mandelbulb.yaml")).read()
 text = text.replace("width: 800", "width: 96").replace("height: 800", "height: 64")
 open(scene, "w").write(text)
+orbit = open(os.path.join(SOURCE, "examples", "mandelbulb_orbit.yaml")).read()
+open(os.path.join(root, "orbit.yaml"), "w").write(
+    orbit.replace("width: 480", "width: 48").replace("height: 480", "height: 48"))
 open(os.path.join(outside, "secret.yaml"), "w").write("object: {sphere: {radius: 1}}\n")
 os.symlink(os.path.join(outside, "secret.yaml"), os.path.join(root, "link.yaml"))
 os.symlink("/dev/zero", os.path.join(root, "zero.yaml"))
@@ -94,6 +97,13 @@ try:
     st, _, _, j = call("POST", "/api/sessions/%s/yaml" % S, {"yaml": bomb})
     check(st == 400, "a YAML alias bomb is refused")
 
+    # A material whose name an edit's path cannot name (it once sent the panel into a loop).
+    st, _, _, j = call("POST", "/api/sessions/%s/yaml" % S2,
+                       {"yaml": "object: {sphere: {radius: 1}}\nmaterials:\n  m[1:\n    color: [1, 0, 0]\n"})
+    check(st == 200 and not [f for f in j["fields"] if f["group"] == "materials"],
+          "a material named m[1 opens, without a control")
+    call("POST", "/api/sessions/%s/yaml" % S2, {"yaml": text})
+
     # Scene errors with line and column; the scene stays as it was.
     st, _, _, j = call("POST", "/api/sessions/%s/yaml" % S,
                        {"yaml": "render: {width: 64}\ncamera:\n  fov: 500\n"})
@@ -153,6 +163,23 @@ try:
     call("POST", "/api/sessions/%s/save" % S, {"path": "anim.yaml"})
     r = subprocess.run([RAYMARCH, "validate", os.path.join(root, "anim.yaml")], capture_output=True)
     check(r.returncode == 0, "the keyframed scene is valid for the command line")
+    # Keys on a scene with an animation of its own: its other tracks stay, its camera move gives
+    # way to the keys' camera tracks.
+    st, _, _, j = call("POST", "/api/sessions/%s/open" % S2, {"path": "orbit.yaml"})
+    check(st == 200 and j["animation"]["frames"] == 96, "a scene with an animation opens")
+    call("POST", "/api/sessions/%s/keyframes" % S2, {"time": 1})
+    call("POST", "/api/sessions/%s/camera" % S2, {"position": [2, -2, 1]})
+    st, _, _, j = call("POST", "/api/sessions/%s/keyframes" % S2, {"time": 3})
+
+    check(st == 200 and "object.mandelbulb.power" in j["yaml"] and "turns" not in j["yaml"] and
+          j["animation"]["frames"] == 96, "its power track stays, the orbit goes, 96 frames stay")
+    call("POST", "/api/sessions/%s/save" % S2, {"path": "orbit2.yaml"})
+    r = subprocess.run([RAYMARCH, "render", os.path.join(root, "orbit2.yaml"), "--frames", "0,50",
+                        "-o", os.path.join(root, "o_%04d.png"), "-q"], capture_output=True, text=True)
+    check(r.returncode == 0, "its frames render on the command line (%s)" % r.stderr.strip())
+    st, _, _, j = call("POST", "/api/sessions/%s/time" % S2, {"time": 2})
+    check(st == 200 and j.get("frame") == 48, "the animation previews at a time (%r)" % (j,))
+
     for bad in ["renders/%s%n.png", "renders/x.sh", "renders/%04d_%04d.png"]:
         st, _, _, j = call("POST", "/api/sessions/%s/render" % S, {"kind": "sequence", "output": bad})
         check(st == 400 and "output" in j["error"], "a render to %r is refused (%r)" % (bad, j))
@@ -176,6 +203,8 @@ try:
     check(info["state"] == "done" and len(info["outputs"]) == 49 and
           all(os.path.exists(os.path.join(root, o)) for o in info["outputs"]),
           "a sequence renders every frame (%r)" % ({k: info[k] for k in ("state", "message")},))
+
+    check(call("GET", "/api/jobs/999")[0] == 404, "an unknown job is a 404")
 
     # Closing one session leaves the other.
     check(call("POST", "/api/sessions/%s/close" % S)[0] == 200, "a session closes")

@@ -87,8 +87,6 @@ Api::Handler Api::guarded(Handler h) {
       sendJson(res, e.status, {{"error", e.what()}});
     } catch (const PathRefused& e) {
       sendJson(res, 403, {{"error", e.what()}});
-    } catch (const std::out_of_range&) {
-      sendJson(res, 404, {{"error", "no such session or job (it may have ended)"}});
     } catch (const std::exception& e) {
       sendJson(res, 500, {{"error", e.what()}});
     }
@@ -111,34 +109,34 @@ void Api::route(httplib::Server& server) {
 }
 
 void Api::routeSessions(httplib::Server& server) {
-  server.Post("/api/sessions", guarded([this](const httplib::Request&, httplib::Response& res) {
-                std::string text = initialText_, file = options_.scene;
-                auto s = std::make_shared<ViewSession>(root_, options_.backend, options_.threads,
-                                                       text, file);
-                const std::string id = newToken().substr(0, 16);
-                {
-                  std::lock_guard<std::mutex> lock(mutex_);
-                  const auto now = std::chrono::steady_clock::now();
-                  for (auto it = sessions_.begin(); it != sessions_.end();)  // tabs left idle
-                    it = now - it->second->lastUsed() > kIdleSession ? sessions_.erase(it)
-                                                                     : std::next(it);
-                  if (static_cast<int>(sessions_.size()) >= kMaxSessions) {
-                    auto oldest = std::min_element(
-                        sessions_.begin(), sessions_.end(), [](const auto& a, const auto& b) {
-                          return a.second->lastUsed() < b.second->lastUsed();
-                        });
-                    sessions_.erase(oldest);
-                  }
-                  sessions_[id] = s;
-                }
-                json formulas = json::array();
-                for (const FractalFormula& f : fractalFormulas())
-                  formulas.push_back({{"name", f.name}, {"description", f.description}});
-                ok(res, {{"session", id},
-                         {"state", s->state()},
-                         {"formulas", formulas},
-                         {"backend", s->preview().backend()}});
-              }));
+  server.Post(
+      "/api/sessions", guarded([this](const httplib::Request&, httplib::Response& res) {
+        std::string text = initialText_, file = options_.scene;
+        auto s =
+            std::make_shared<ViewSession>(root_, options_.backend, options_.threads, text, file);
+        const std::string id = newToken().substr(0, 16);
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          const auto now = std::chrono::steady_clock::now();
+          for (auto it = sessions_.begin(); it != sessions_.end();)  // tabs left idle
+            it = now - it->second->lastUsed() > kIdleSession ? sessions_.erase(it) : std::next(it);
+          if (static_cast<int>(sessions_.size()) >= kMaxSessions) {
+            auto oldest = std::min_element(sessions_.begin(), sessions_.end(),
+                                           [](const auto& a, const auto& b) {
+                                             return a.second->lastUsed() < b.second->lastUsed();
+                                           });
+            sessions_.erase(oldest);
+          }
+          sessions_[id] = s;
+        }
+        json formulas = json::array();
+        for (const FractalFormula& f : fractalFormulas())
+          formulas.push_back({{"name", f.name}, {"description", f.description}});
+        ok(res, {{"session", id},
+                 {"state", s->state()},
+                 {"formulas", formulas},
+                 {"backend", s->preview().backend()}});
+      }));
   server.Post(R"(/api/sessions/([0-9a-f]+)/close)",
               guarded([this](const httplib::Request& req, httplib::Response& res) {
                 std::shared_ptr<ViewSession> gone;
@@ -279,13 +277,15 @@ void Api::render(const httplib::Request& req, httplib::Response& res) {
   spec.kind = body.contains("kind") ? stringField(body, "kind") : "still";
   if (spec.kind != "still" && spec.kind != "sequence")
     throw BadRequest(400, "'kind': expected still or sequence");
-  std::string file = s->file();
-  const std::string sceneFile = saveScene(*s, file.empty() ? "renders/untitled.yaml" : file);
+  const std::string file = s->file();
+  const std::string sceneFile = file.empty() ? "renders/untitled.yaml" : file;
   const std::string stem = stemOf(sceneFile);
   std::string output = body.contains("output") ? stringField(body, "output")
                        : spec.kind == "still"  ? "renders/" + stem + ".png"
                                                : "renders/" + stem + "_%04d.png";
-  checkOutputName(output, spec.kind == "sequence");
+  checkOutputName(output, spec.kind == "sequence");  // before anything is written
+  root_.forWriting(output);
+  saveScene(*s, sceneFile);
   spec.scene = root_.forReading(sceneFile).string();
   spec.output = root_.forWriting(output).string();
   if (spec.kind == "still") {

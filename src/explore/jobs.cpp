@@ -1,5 +1,7 @@
 #include "explore/jobs.h"
 
+#include "explore/guard.h"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -107,9 +109,15 @@ json Jobs::infoLocked(const std::string& id, const Job& job) const {
           {"outputs", job.state == "done" ? json(job.spec.outputs) : json::array()}};
 }
 
+Jobs::Job& Jobs::find(const std::string& id) {
+  auto it = jobs_.find(id);
+  if (it == jobs_.end()) throw BadRequest(404, "there is no render job " + id);
+  return *it->second;
+}
+
 json Jobs::info(const std::string& id) {
   std::lock_guard<std::mutex> lock(mutex_);
-  return infoLocked(id, *jobs_.at(id));
+  return infoLocked(id, find(id));
 }
 
 json Jobs::list() {
@@ -121,7 +129,7 @@ json Jobs::list() {
 
 json Jobs::cancel(const std::string& id) {
   std::lock_guard<std::mutex> lock(mutex_);
-  Job& job = *jobs_.at(id);
+  Job& job = find(id);
   if (job.pid > 0) {
     job.cancelled = true;
     kill(job.pid, SIGINT);  // the command line stops and writes nothing half-finished

@@ -32,7 +32,7 @@ class Jobs {
   ~Jobs();  // cancels the jobs still running and waits for them
 
   std::string start(const JobSpec& spec);
-  nlohmann::json info(const std::string& id);  // throws std::out_of_range for an unknown job
+  nlohmann::json info(const std::string& id);  // throws BadRequest (404) for an unknown job
   nlohmann::json list();
   nlohmann::json cancel(const std::string& id);
   void cancelAll();
@@ -47,6 +47,7 @@ class Jobs {
     std::thread watcher;
   };
   void watch(Job& job, int errFd);
+  Job& find(const std::string& id);  // under the lock
   nlohmann::json infoLocked(const std::string& id, const Job& job) const;
 
   std::string program_;

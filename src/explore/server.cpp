@@ -84,9 +84,12 @@ void serve(const ServerOptions& options, const std::atomic<bool>& stop,
            const std::function<void(const std::string& url)>& ready) {
   const std::string token = options.token.empty() ? newToken() : options.token;
   httplib::Server server;
-  server.new_task_queue = [] { return new httplib::ThreadPool(16); };
+  // A thread per connection in use: the tabs' frame waits, their requests, and idle keep-alive
+  // connections (closed after 5 s).
+  server.new_task_queue = [] { return new httplib::ThreadPool(64); };
+  server.set_keep_alive_timeout(5);
   server.set_payload_max_length(kMaxBody);
-  server.set_read_timeout(10, 0);
+  server.set_read_timeout(5, 0);
   server.set_keep_alive_max_count(1000);
   const int port = options.port == 0
                        ? server.bind_to_any_port(options.listen)

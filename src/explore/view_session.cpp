@@ -271,38 +271,50 @@ double ViewSession::distanceAtCamera() {
 }
 
 // The animation section from the keys: a track for the camera's position and target, and for
-// each value of the scene that differs between keys; tracks of other values and the frame rate
-// stay as the scene had them.
+// each value of the scene that differs between keys; the scene's other tracks and its frame rate
+// stay (a camera move goes: the keys' camera tracks take its place).
 void ViewSession::writeAnimation() {
   std::map<std::string, std::map<double, std::string>> tracks;
   for (const auto& [t, values] : keys_)
     for (const auto& [k, v] : values) tracks[k][t] = v;
   const double fps = scene_.animation ? scene_.animation->fps : 24.0;
   const double last = keys_.empty() ? 0.0 : keys_.rbegin()->first;
-  const int frames = std::max({2, static_cast<int>(std::lround(last * fps)) + 1,
-                               scene_.animation ? scene_.animation->frames : 0});
-  std::string yaml =
-      "{frames: " + std::to_string(frames) + ", fps: " + sceneNumber(fps) + ", tracks: [";
-  bool first = true;
+  const int frames = std::max({2, static_cast<int>(std::lround(last * fps)) + 1, baseFrames_});
+  std::string list;
+  std::set<std::string> ours;
   for (const auto& [key, byTime] : tracks) {
     std::set<std::string> distinct;
     for (const auto& tv : byTime) distinct.insert(tv.second);
     const bool camera = key == "camera.position" || key == "camera.target";
     if (!camera && distinct.size() < 2) continue;
-    yaml += std::string(first ? "" : ", ") + "{key: " + key +
-            (camera ? ", interpolation: centripetal" : "") + ", keys: {";
-    bool firstKey = true;
-    for (const auto& [t, v] : byTime) {
-      yaml += std::string(firstKey ? "" : ", ") + keyTime(t) + ": " + v;
-      firstKey = false;
-    }
-    yaml += "}}";
-    first = false;
+    ours.insert(key);
+    std::string keys;
+    for (const auto& [t, v] : byTime) keys += (keys.empty() ? "" : ", ") + keyTime(t) + ": " + v;
+    list += (list.empty() ? "" : ", ") + std::string("{key: ") + key +
+            (camera ? ", interpolation: centripetal" : "") + ", keys: {" + keys + "}}";
   }
-  yaml += "]}";
+  // The scene's own tracks of other values, as written.
+  const YAML::Node root = YAML::Load(text_);
+  if (root.IsMap() && root["animation"] && root["animation"]["tracks"])
+    for (const YAML::Node& t : root["animation"]["tracks"])
+      if (t.IsMap() && t["key"] && t["key"].IsScalar() && !ours.count(t["key"].Scalar()) &&
+          t["key"].Scalar().rfind("camera.", 0) != 0) {
+        YAML::Node flow = YAML::Clone(t);
+        flow.SetStyle(YAML::EmitterStyle::Flow);  // on one line, as the rest of the list
+        YAML::Emitter out;
+        out << flow;
+        list += (list.empty() ? "" : ", ") + std::string(out.c_str());
+      }
   SceneTextEdit e;
   e.remove.push_back("animation");
-  e.set.push_back({"animation", yaml, "the explorer's keyframes"});
+  e.set.push_back({"animation",
+                   "{frames: " + std::to_string(frames) + ", fps: " + sceneNumber(fps) +
+                       ", tracks: [" + list + "]}",
+                   "the explorer's keyframes"});
+  if (scene_.camera.fromDirection) {  // tracks of the target, so no direction
+    e.remove.push_back("camera.direction");
+    e.set.push_back({"camera.target", vecText(scene_.camera.target), "the explorer's keyframes"});
+  }
   adopt(editSceneText(text_, sceneName(), e));
 }
 
@@ -315,8 +327,12 @@ json ViewSession::addKey(double seconds) {
     if (f.kind == SceneField::Float || f.kind == SceneField::Int || f.kind == SceneField::Vec3 ||
         f.kind == SceneField::Color)
       values[f.key] = f.value;
-  values["camera.position"] = vecText(scene_.camera.position);
-  values["camera.target"] = vecText(scene_.camera.target);
+  for (auto it = values.begin(); it != values.end();)  // the image's size stays one
+    it = it->first.rfind("render.", 0) == 0 ? values.erase(it) : std::next(it);
+  if (keys_.empty()) baseFrames_ = scene_.animation ? scene_.animation->frames : 0;
+  // As the text writes them; the camera's defaults (or its target, given by a direction) else.
+  values.emplace("camera.position", vecText(scene_.camera.position));
+  values.emplace("camera.target", vecText(scene_.camera.target));
   values.erase("camera.direction");
   keys_[seconds] = std::move(values);
   try {

@@ -68,6 +68,7 @@ class ViewSession {
   std::optional<double> time_;
   // Keyframes: at each key time, the values of the scene's fields and camera (YAML text).
   std::map<double, std::map<std::string, std::string>> keys_;
+  int baseFrames_ = 0;  // the scene's own animation's frames before the first key
   std::chrono::steady_clock::time_point lastUsed_;
   std::unique_ptr<PreviewSession> preview_;
 };

@@ -29,9 +29,12 @@ std::string number(float v) {
   return buf;
 }
 
+// A value on one line ([1, 2, 3] even where the file writes a block list).
 std::string yamlText(const YAML::Node& n) {
+  YAML::Node flow = YAML::Clone(n);
+  if (flow.IsSequence() || flow.IsMap()) flow.SetStyle(YAML::EmitterStyle::Flow);
   YAML::Emitter out;
-  out << YAML::Flow << n;
+  out << flow;
   return out.c_str();
 }
 
@@ -47,21 +50,27 @@ class FieldWalker {
   explicit FieldWalker(const Hints& hints) : hints_(hints) {}
   std::vector<SceneField> fields;
 
-  void walk(const YAML::Node& n, const std::string& path, const std::string& group) {
+  // `label`: the path below the section, for people ("#2 color" for lights[1].color).
+  void walk(const YAML::Node& n, const std::string& path, const std::string& group,
+            const std::string& label = "") {
     if (n.IsMap()) {
       for (const auto& kv : n) {
+        if (!kv.first.IsScalar() || !editableKey(kv.first.Scalar())) continue;
         const std::string key = kv.first.Scalar();
         const std::string at = path.empty() ? key : path + "." + key;
+        const std::string named = label.empty() ? key : label + " " + key;
         const ShapeEntry* shape = group == "object" ? shapeNamed(key) : nullptr;
         if (shape && (kv.second.IsMap() || kv.second.IsNull()))
           shapeFields(*shape, kv.second, at, group);
         else
-          walk(kv.second, at, group.empty() ? key : group);
+          walk(kv.second, at, group, named);
       }
     } else if (n.IsSequence() && !hinted(n)) {
-      for (size_t i = 0; i < n.size(); ++i) walk(n[i], path + "[" + std::to_string(i) + "]", group);
+      for (size_t i = 0; i < n.size(); ++i)
+        walk(n[i], path + "[" + std::to_string(i) + "]", group,
+             (label.empty() ? "#" : label + " #") + std::to_string(i + 1));
     } else if (n.IsScalar() || n.IsSequence()) {
-      valueField(n, path, group);
+      valueField(n, path, group, label.empty() ? path : label);
     }
   }
 
@@ -70,31 +79,20 @@ class FieldWalker {
     return hints_.count({n.Mark().line, n.Mark().column}) != 0;
   }
 
-  // The key below its section, list items numbered from 1: "#2 color" for lights[1].color.
-  static std::string labelOf(const std::string& path, const std::string& group) {
-    std::string rel = path.compare(0, group.size(), group) == 0 ? path.substr(group.size()) : path;
-    std::string out;
-    for (size_t i = 0; i < rel.size(); ++i) {
-      if (rel[i] == '[') {
-        const size_t close = rel.find(']', i);
-        out += (out.empty() ? "#" : " #") + std::to_string(std::stoi(rel.substr(i + 1)) + 1);
-        i = close;
-      } else if (rel[i] == '.') {
-        if (!out.empty()) out += ' ';
-      } else {
-        out += rel[i];
-      }
-    }
-    return out.empty() ? path : out;
+  // A key an edit's path can name: not empty, no '.', '[' or ']' (a material's name may be any
+  // text, but a --set path could not reach it).
+  static bool editableKey(const std::string& k) {
+    return !k.empty() && k.find_first_of(".[]") == std::string::npos;
   }
 
-  void valueField(const YAML::Node& n, const std::string& path, const std::string& group) {
+  void valueField(const YAML::Node& n, const std::string& path, const std::string& group,
+                  const std::string& label) {
     auto h = hints_.find({n.Mark().line, n.Mark().column});
     if (h == hints_.end()) return;  // read by the parser as something not edited here
     SceneField f;
     f.key = path;
     f.group = group;
-    f.label = labelOf(path, group);
+    f.label = label;
     f.value = yamlText(n);
     const parsing::ValueHint& v = h->second;
     switch (v.kind) {
@@ -150,7 +148,8 @@ class FieldWalker {
     }
     if (!n.IsMap()) return;
     for (const auto& kv : n)
-      if (!params.count(kv.first.Scalar())) walk(kv.second, path + "." + kv.first.Scalar(), group);
+      if (kv.first.IsScalar() && editableKey(kv.first.Scalar()) && !params.count(kv.first.Scalar()))
+        walk(kv.second, path + "." + kv.first.Scalar(), group, kv.first.Scalar());
   }
 
   const Hints& hints_;
@@ -171,7 +170,7 @@ std::vector<SceneField> sceneFields(const std::string& text, const std::string& 
   // The sections in the order of the panel; the animation section is the keyframes' business.
   for (const char* section : {"object", "camera", "lights", "materials", "environment", "render"}) {
     const YAML::Node& view = root;
-    if (root.IsMap() && view[section]) w.walk(view[section], section, section);
+    if (root.IsMap() && view[section]) w.walk(view[section], section, section, "");
   }
   return w.fields;
 }
