@@ -27,6 +27,8 @@
       this.time = time;
       const a = this.animation();
       const label = $('key-scrub-label');
+      RM.statusExtras.time = time === null ? '' : `previewing ${seconds(time)}`;
+      RM.refreshStatus();
       if (time === null || !a) {
         label.textContent = '\u2013';
         return;
@@ -252,7 +254,9 @@
       if (result.state) RM.setState(result.state);
       savePathTouched = false;
       $('save-path').value = result.path;
-      RM.showInfo(`Saved as ${result.path}.`);
+      RM.showInfo(RM.scene.dirty
+        ? `Saved as ${result.path}, without the Scene tab's edits that are not applied.`
+        : `Saved as ${result.path}.`);
       listFiles();
     } catch (error) {
       RM.showError(error);
@@ -262,6 +266,8 @@
   async function openFile(path) {
     try {
       await RM.input('open', { path });
+      RM.scene.revert();  // show the file opened, not the edits of the scene before
+      keys.showTime(null);
       RM.showInfo(`Opened ${path}.`);
     } catch (error) {
       RM.showError(error);

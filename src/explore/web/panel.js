@@ -130,11 +130,18 @@
   }
 
   // Three number boxes; for a colour also the colour picker (sRGB) in front of them.
+  // The boxes show the values shortened; a box the user did not change stands for its full value.
   function vectorControl(field) {
+    let full = field.value.slice();
     const boxes = [0, 1, 2].map((i) => numberBox(field.value[i], null, field.kind === 'color' ? 0.01 : stepFor(field.value[i])));
+    const show = (v) => boxes.forEach((b, i) => {
+      b.value = String(Number(Number(v[i]).toPrecision(5)));
+      b.dataset.shown = b.value;
+    });
+    show(full);
     const nodes = [...boxes];
     let picker = null;
-    const values = () => boxes.map((b) => parseFloat(b.value));
+    const values = () => boxes.map((b, i) => (b.value === b.dataset.shown ? full[i] : parseFloat(b.value)));
     const send = (v) => v.every(Number.isFinite) && RM.setValue(field.key, yamlValue(field, v));
     for (const box of boxes) box.addEventListener('change', () => {
       if (picker) picker.value = linearToHex(values());
@@ -144,9 +151,9 @@
       picker = el('input', { type: 'color', className: 'color', value: linearToHex(field.value) });
       picker.setAttribute('aria-label', field.label);
       picker.addEventListener('input', () => {
-        const v = hexToLinear(picker.value);
-        boxes.forEach((b, i) => (b.value = shortNumber(v[i])));
-        send(v);
+        full = hexToLinear(picker.value);
+        show(full);
+        send(full);
       });
       nodes.unshift(picker);
     }
@@ -155,7 +162,8 @@
       nodes,
       set(v) {
         if (editing()) return;
-        boxes.forEach((b, i) => (b.value = shortNumber(v[i])));
+        full = v.slice();
+        show(full);
         if (picker && document.activeElement !== picker) picker.value = linearToHex(v);
       },
       editing,
@@ -187,13 +195,25 @@
     bool: boolControl, choice: choiceControl, text: textControl,
   };
 
-  function fieldRow(field) {
+  // Where a field sits within its group, from its key: "lights[0].color" is under "lights[0]",
+  // "materials.bulb.color" under "bulb", "camera.fov" directly in the group. The label loses a
+  // repeated heading ("mandelbulb power" under "mandelbulb" shows as "power").
+  function partOf(field) {
+    const prefix = field.key.replace(/\.[^.]*$/, '');
+    if (prefix === field.key || prefix === field.group) return { heading: '', prefix, label: field.label };
+    const heading = prefix.startsWith(`${field.group}.`) ? prefix.slice(field.group.length + 1) : prefix;
+    const last = heading.split('.').pop();
+    const label = field.label.startsWith(`${last} `) ? field.label.slice(last.length + 1) : field.label;
+    return { heading, prefix, label };
+  }
+
+  function fieldRow(field, labelText = field.label) {
     const maker = MAKERS[field.kind] || textControl;
     const control = maker(field);
     const hasDefault = field.default !== undefined && field.default !== null;
     const tip = [field.doc, hasDefault ? `default: ${showValue(field, field.default)}` : '', field.key]
       .filter(Boolean).join('\n');
-    const label = el('label', { className: 'label', title: tip }, field.label);
+    const label = el('label', { className: 'label', title: tip }, labelText);
     const reset = el('button', { className: 'reset small', textContent: '\u21ba' });
     if (hasDefault) {
       reset.title = `Reset to the default, ${showValue(field, field.default)}`;
@@ -252,8 +272,14 @@
         details.open ? closedGroups.delete(group) : closedGroups.add(group);
         localStorage.setItem('raymarch-explorer-closed-groups', JSON.stringify([...closedGroups]));
       });
+      let heading = null;
       for (const field of list) {
-        const entry = fieldRow(field);
+        const part = partOf(field);
+        if (part.heading !== heading) {
+          heading = part.heading;
+          if (heading) details.append(el('div', { className: 'subgroup', title: part.prefix }, heading));
+        }
+        const entry = fieldRow(field, part.label);
         controls.set(field.key, entry);
         details.append(entry.row);
       }
