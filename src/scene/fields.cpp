@@ -50,7 +50,7 @@ class FieldWalker {
   explicit FieldWalker(const Hints& hints) : hints_(hints) {}
   std::vector<SceneField> fields;
 
-  // `label`: the path below the section, for people ("#2 color" for lights[1].color).
+  // `label`: the value's own key, or its list's and its number ("steps #2").
   void walk(const YAML::Node& n, const std::string& path, const std::string& group,
             const std::string& label = "") {
     if (n.IsMap()) {
@@ -58,7 +58,7 @@ class FieldWalker {
         if (!kv.first.IsScalar() || !editableKey(kv.first.Scalar())) continue;
         const std::string key = kv.first.Scalar();
         const std::string at = path.empty() ? key : path + "." + key;
-        const std::string named = label.empty() ? key : label + " " + key;
+        const std::string& named = key;  // the page heads a map's values by its path
         const ShapeEntry* shape = group == "object" ? shapeNamed(key) : nullptr;
         if (shape && (kv.second.IsMap() || kv.second.IsNull()))
           shapeFields(*shape, kv.second, at, group);

@@ -13,7 +13,7 @@ namespace rm {
 struct SceneField {
   std::string key;    // the --set key path: object.mandelbulb.power, lights[0].color
   std::string group;  // the section: render, camera, lights, materials, environment, object
-  std::string label;  // the key's last part(s), for a control
+  std::string label;  // for a control: the key's last part (a list item's: "steps #2")
   enum Kind { Float, Int, Vec3, Color, Bool, Choice, Text } kind = Text;
   std::string value;  // YAML text of the value (the default's when the scene leaves it out)
   bool hasMin = false, hasMax = false;
