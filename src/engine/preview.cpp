@@ -185,8 +185,10 @@ void PreviewSession::publish(uint64_t generation, const std::shared_ptr<const Co
   f.spp = spp;
   f.renderMs = renderMs;
   f.complete = complete;
+  const Clock::time_point encodeStart = Clock::now();
   f.image = encode_ ? encode_(film, scene) : std::string();
   f.depth = depthOf(film);
+  f.encodeMs = msSince(encodeStart);
   f.scene = whole;
   f.inputMs = msSince(input);
   {

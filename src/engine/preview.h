@@ -32,6 +32,7 @@ struct PreviewFrame {
   int spp = 0;            // the scene's
   double renderMs = 0.0;  // the render of this frame (for a round: of the rounds so far)
   double inputMs = 0.0;   // from the input (show()) to this frame being ready
+  double encodeMs = 0.0;  // the driver's encode (and the depths) of this frame
   bool complete = false;  // every sample of the scene done
   std::string image;      // what the driver's encode made of the film
   // The scene of the generation, at its whole size (for the rays of the frame's pixels).

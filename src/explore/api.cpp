@@ -186,6 +186,7 @@ void Api::frame(const httplib::Request& req, httplib::Response& res) {
   res.set_header("X-Spp", std::to_string(f.spp));
   res.set_header("X-Frame-Ms", num(f.renderMs));
   res.set_header("X-Input-Ms", num(f.inputMs));
+  res.set_header("X-Encode-Ms", num(f.encodeMs));
   res.set_header("X-Backend", s->preview().backend());
   res.set_header("X-Complete", f.complete ? "1" : "0");
   res.set_content(f.image, "image/jpeg");

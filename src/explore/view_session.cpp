@@ -79,7 +79,7 @@ std::string previewJpeg(const FilmRegion& film, const CompiledScene& scene) {
   io::ImageOptions o;
   o.display = displayOf(scene.settings);
   o.bitDepth = 8;
-  const std::vector<uint16_t> samples = io::pngSamples(film, o);
+  const std::vector<uint16_t> samples = io::pngSamples(film, o, 0);  // on all cores
   std::vector<unsigned char> rgb(samples.begin(), samples.end());
   tjhandle tj = tjInitCompress();
   if (!tj) throw std::runtime_error("cannot start the JPEG encoder");

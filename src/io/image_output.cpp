@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "io/file_names.h"
+#include "schedule/parallel_for.h"
 
 namespace rm::io {
 namespace {
@@ -166,16 +167,21 @@ size_t imageWriteBytes(int width, int height, ImageFormat format, bool passes) {
          static_cast<size_t>(height) * 16;
 }
 
-std::vector<uint16_t> pngSamples(const FilmRegion& film, const ImageOptions& o) {
+std::vector<uint16_t> pngSamples(const FilmRegion& film, const ImageOptions& o, int threads) {
   const size_t rowValues = static_cast<size_t>(film.width()) * (o.alpha ? 4 : 3);
   std::vector<uint16_t> out(rowValues * static_cast<size_t>(film.height()));
-  std::vector<float> row(rowValues);
-  for (int y = 0; y < film.height(); ++y) {
-    pngRow(film, o, y, row.data());
-    for (size_t i = 0; i < rowValues; ++i)
-      out[static_cast<size_t>(y) * rowValues + i] =
-          static_cast<uint16_t>(pngSample(row[i], o.bitDepth));
-  }
+  constexpr int kRows = 16;  // a band of rows a task
+  const int bands = (film.height() + kRows - 1) / kRows;
+  schedule::parallelFor(bands, threads, [&](int64_t band) {
+    std::vector<float> row(rowValues);
+    const int y1 = std::min(film.height(), static_cast<int>(band + 1) * kRows);
+    for (int y = static_cast<int>(band) * kRows; y < y1; ++y) {
+      pngRow(film, o, y, row.data());
+      for (size_t i = 0; i < rowValues; ++i)
+        out[static_cast<size_t>(y) * rowValues + i] =
+            static_cast<uint16_t>(pngSample(row[i], o.bitDepth));
+    }
+  });
   return out;
 }
 

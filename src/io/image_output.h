@@ -78,8 +78,10 @@ std::vector<Channel> exrChannels(const FilmRegion& film, const Display& display,
 // output.
 void writeImage(const std::string& path, const FilmRegion& film, const ImageOptions& options);
 // The samples a PNG of the film holds, rows top to bottom, 3 or 4 (options.alpha) a pixel, each
-// 0-255 or 0-65535 (options.bitDepth): what writeImage writes, for drivers that want the pixels.
-std::vector<uint16_t> pngSamples(const FilmRegion& film, const ImageOptions& options);
+// 0-255 or 0-65535 (options.bitDepth): what writeImage writes, for drivers that want the pixels;
+// on `threads` threads (0: all).
+std::vector<uint16_t> pngSamples(const FilmRegion& film, const ImageOptions& options,
+                                 int threads = 1);
 
 // The bytes writeImage needs besides the film, for a film of this size.
 size_t imageWriteBytes(int width, int height, ImageFormat format, bool passes = false);
