@@ -130,6 +130,20 @@ TEST(ExplorePreview, NewInputCancelsTheOneInFlight) {
   EXPECT_EQ(p.latest().generation, g);
 }
 
+TEST(ExplorePreview, ALargeSceneIsPreviewedAtTheCap) {
+  auto scene = smallDefaultScene(400, 200, 2);
+  PreviewOptions o;
+  o.maxPixels = 100 * 50;  // the preview renders at most 100 x 50 of the 400 x 200
+  PreviewSession p(makeRenderer(Backend::Cpu, 2), &displayBytes, o);
+  const std::vector<PreviewFrame> frames = framesUntilComplete(p, p.show(scene));
+  ASSERT_FALSE(frames.empty());
+  EXPECT_TRUE(frames.back().complete);
+  EXPECT_EQ(frames.back().width, 100);
+  EXPECT_EQ(frames.back().height, 50);
+  EXPECT_EQ(frames.back().samples, 2);  // the scene's samples, at the capped size
+  EXPECT_DOUBLE_EQ(frames.back().scale, 0.25);
+}
+
 TEST(ExploreScene, FieldsComeFromTheParserAndTheRegistry) {
   const std::string text =
       "render: {width: 64, height: 48}\n"

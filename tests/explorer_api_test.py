@@ -62,6 +62,8 @@ try:
     # The token, on the page and on the API.
     check(call("GET", "/", token_="")[0] == 403, "the page without the token is refused")
     check(call("GET", "/?token=" + "0" * 32, token_="")[0] == 403, "a wrong token is refused")
+    st, _, _, j = call("GET", "/api/nothing-here")
+    check(st == 404 and j and "error" in j, "an unknown request is a JSON 404")
     st, _, page, _ = call("GET", "/?token=" + token, token_="")
     check(st == 200 and token.encode() in page, "the page with the token loads, with it inside")
     check(call("POST", "/api/sessions", {}, token_="")[0] == 403, "the API without the token")
@@ -183,6 +185,17 @@ try:
     for bad in ["renders/%s%n.png", "renders/x.sh", "renders/%04d_%04d.png"]:
         st, _, _, j = call("POST", "/api/sessions/%s/render" % S, {"kind": "sequence", "output": bad})
         check(st == 400 and "output" in j["error"], "a render to %r is refused (%r)" % (bad, j))
+
+    # A frame's name that is a link leading out: the sequence is refused before it starts.
+    os.makedirs(os.path.join(root, "renders"), exist_ok=True)
+    victim = os.path.join(outside, "victim.png")
+    open(victim, "w").write("precious\n")
+    os.symlink(victim, os.path.join(root, "renders", "anim_0003.png"))
+    st, _, _, j = call("POST", "/api/sessions/%s/render" % S, {"kind": "sequence"})
+    check(st == 403 and "anim_0003" in j["error"], "a sequence onto a link is refused (%r)" % (j,))
+    time.sleep(0.5)
+    check(open(victim).read() == "precious\n", "the file behind the frame's link is untouched")
+    os.remove(os.path.join(root, "renders", "anim_0003.png"))
 
     # A sequence in the background: cancelled, then whole.
     st, _, _, j = call("POST", "/api/sessions/%s/render" % S, {"kind": "sequence"})

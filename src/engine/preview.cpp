@@ -34,15 +34,17 @@ std::vector<float> depthOf(const FilmRegion& film) {
 
 }  // namespace
 
-CompiledScene reducedScene(const CompiledScene& scene, int divisor) {
+CompiledScene reducedScene(const CompiledScene& scene, int divisor, bool oneSample) {
   CompiledScene s = scene;
   const int d = std::max(1, divisor);
   RenderSettings& r = s.settings;
   const int h = r.height;
   r.width = std::max(1, (r.width + d - 1) / d);
   r.height = std::max(1, (r.height + d - 1) / d);
-  r.spp = 1;
-  r.adaptive = 0;
+  if (oneSample) {
+    r.spp = 1;
+    r.adaptive = 0;
+  }
   // A pixel of the reduced image spans h / r.height pixels of the whole one: the same threshold
   // in scene units is that much smaller a fraction of it.
   if (r.epsilonMode == EpsilonMode::Pixel)
@@ -136,13 +138,23 @@ void PreviewSession::renderGeneration(uint64_t generation,
                                       const std::shared_ptr<const CompiledScene>& scene,
                                       Clock::time_point input) {
   const RenderSettings& s = scene->settings;
-  const double pixels = static_cast<double>(s.width) * s.height;
+  // A scene larger than the preview's cap is shown at the cap's size: its own is the final
+  // render's business (and its memory check's).
+  std::shared_ptr<const CompiledScene> whole = scene;
+  const double asked = static_cast<double>(s.width) * s.height;
+  if (asked > options_.maxPixels) {
+    const int d = static_cast<int>(std::ceil(std::sqrt(asked / options_.maxPixels)));
+    whole = std::make_shared<const CompiledScene>(reducedScene(*scene, d, false));
+  }
+  const RenderSettings& w = whole->settings;
+  const double pixels = static_cast<double>(w.width) * w.height;
+  const double wholeScale = static_cast<double>(w.width) / s.width;
   RenderControl control;
   control.cancel = &cancel_;
   const int divisor =
       previewDivisor(msPerPixel_, pixels, options_.frameBudgetMs, options_.maxDivisor);
   if (divisor > 1) {
-    auto reduced = std::make_shared<const CompiledScene>(reducedScene(*scene, divisor));
+    auto reduced = std::make_shared<const CompiledScene>(reducedScene(*whole, divisor));
     const RenderJob job = wholeImageJob(reduced);
     FilmRegion film = filmFor(job);
     const Clock::time_point start = Clock::now();
@@ -154,7 +166,7 @@ void PreviewSession::renderGeneration(uint64_t generation,
     publish(generation, scene, film, *reduced, static_cast<double>(r.width) / s.width, 1, s.spp, ms,
             input, false);
   }
-  const RenderJob job = wholeImageJob(scene);
+  const RenderJob job = wholeImageJob(whole);
   FilmRegion film = filmFor(job);
   StillOptions options;
   options.progressive = true;
@@ -162,14 +174,14 @@ void PreviewSession::renderGeneration(uint64_t generation,
   options.roundDone = [&](int samples) {
     const double ms = msSince(start);
     if (samples == 1) msPerPixel_ = ms / pixels;
-    publish(generation, scene, film, *scene, 1.0, samples, s.spp, ms, input, false);
+    publish(generation, scene, film, *whole, wholeScale, samples, s.spp, ms, input, false);
   };
   const StillResult result = renderStill(*renderer_, job, film, options, control);
   if (result.cancelled || cancel_) return;
   const double ms = msSince(start);
   if (result.samplesDone <= 1) msPerPixel_ = ms / pixels;
-  publish(generation, scene, film, *scene, 1.0, result.samplesDone, result.samplesDone, ms, input,
-          true);
+  publish(generation, scene, film, *whole, wholeScale, result.samplesDone, result.samplesDone, ms,
+          input, true);
 }
 
 void PreviewSession::publish(uint64_t generation, const std::shared_ptr<const CompiledScene>& whole,

@@ -44,11 +44,14 @@ struct PreviewFrame {
 struct PreviewOptions {
   double frameBudgetMs = 50.0;  // the reduced frame's target render time
   int maxDivisor = 8;           // the reduced frame is at least 1/maxDivisor of each side
+  // The largest image the preview renders (3840 x 2160): a larger scene's preview is scaled down
+  // to it (its film takes 64 bytes a pixel).
+  double maxPixels = 3840.0 * 2160.0;
 };
 
 // The reduced-resolution scene of a preview: each side divided by `divisor` (at least 1 pixel),
-// one sample per pixel, and the same surface threshold in scene units.
-CompiledScene reducedScene(const CompiledScene& scene, int divisor);
+// the same surface threshold in scene units, and (oneSample) one sample per pixel.
+CompiledScene reducedScene(const CompiledScene& scene, int divisor, bool oneSample = true);
 
 // The divisor of each side that brings a 1-sample frame of `pixels` pixels, at `msPerPixel`, to
 // about `budgetMs`: 1 (the whole image) to maxDivisor.

@@ -70,8 +70,11 @@ Api::Api(const ServerOptions& options)
 void Api::shutdown() {
   stopping_ = true;
   jobs_.cancelAll();
-  std::lock_guard<std::mutex> lock(mutex_);
-  sessions_.clear();
+  std::map<std::string, std::shared_ptr<ViewSession>> ended;  // stopped outside the lock
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ended.swap(sessions_);
+  }
 }
 
 // Every handler's errors as JSON: a scene's with its position, a refused path as 403.
@@ -109,34 +112,9 @@ void Api::route(httplib::Server& server) {
 }
 
 void Api::routeSessions(httplib::Server& server) {
-  server.Post(
-      "/api/sessions", guarded([this](const httplib::Request&, httplib::Response& res) {
-        std::string text = initialText_, file = options_.scene;
-        auto s =
-            std::make_shared<ViewSession>(root_, options_.backend, options_.threads, text, file);
-        const std::string id = newToken().substr(0, 16);
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          const auto now = std::chrono::steady_clock::now();
-          for (auto it = sessions_.begin(); it != sessions_.end();)  // tabs left idle
-            it = now - it->second->lastUsed() > kIdleSession ? sessions_.erase(it) : std::next(it);
-          if (static_cast<int>(sessions_.size()) >= kMaxSessions) {
-            auto oldest = std::min_element(sessions_.begin(), sessions_.end(),
-                                           [](const auto& a, const auto& b) {
-                                             return a.second->lastUsed() < b.second->lastUsed();
-                                           });
-            sessions_.erase(oldest);
-          }
-          sessions_[id] = s;
-        }
-        json formulas = json::array();
-        for (const FractalFormula& f : fractalFormulas())
-          formulas.push_back({{"name", f.name}, {"description", f.description}});
-        ok(res, {{"session", id},
-                 {"state", s->state()},
-                 {"formulas", formulas},
-                 {"backend", s->preview().backend()}});
-      }));
+  server.Post("/api/sessions", guarded([this](const httplib::Request&, httplib::Response& res) {
+                openSession(res);
+              }));
   server.Post(R"(/api/sessions/([0-9a-f]+)/close)",
               guarded([this](const httplib::Request& req, httplib::Response& res) {
                 std::shared_ptr<ViewSession> gone;
@@ -151,6 +129,39 @@ void Api::routeSessions(httplib::Server& server) {
   server.Get(
       R"(/api/sessions/([0-9a-f]+)/frame)",
       guarded([this](const httplib::Request& req, httplib::Response& res) { frame(req, res); }));
+}
+
+// A new tab's session, on the scene the explorer was started with. Tabs idle too long, and past
+// the limit the one idle longest, end (their previews stop outside the lock).
+void Api::openSession(httplib::Response& res) {
+  auto s = std::make_shared<ViewSession>(root_, options_.backend, options_.threads, initialText_,
+                                         options_.scene);
+  const std::string id = newToken().substr(0, 16);
+  std::vector<std::shared_ptr<ViewSession>> ended;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    for (auto it = sessions_.begin(); it != sessions_.end();) {
+      if (now - it->second->lastUsed() > kIdleSession) ended.push_back(it->second);
+      it = now - it->second->lastUsed() > kIdleSession ? sessions_.erase(it) : std::next(it);
+    }
+    if (static_cast<int>(sessions_.size()) >= kMaxSessions) {
+      auto oldest = std::min_element(sessions_.begin(), sessions_.end(), [](auto& a, auto& b) {
+        return a.second->lastUsed() < b.second->lastUsed();
+      });
+      ended.push_back(oldest->second);
+      sessions_.erase(oldest);
+    }
+    sessions_[id] = s;
+  }
+  ended.clear();
+  json formulas = json::array();
+  for (const FractalFormula& f : fractalFormulas())
+    formulas.push_back({{"name", f.name}, {"description", f.description}});
+  ok(res, {{"session", id},
+           {"state", s->state()},
+           {"formulas", formulas},
+           {"backend", s->preview().backend()}});
 }
 
 void Api::frame(const httplib::Request& req, httplib::Response& res) {
@@ -297,9 +308,12 @@ void Api::render(const httplib::Request& req, httplib::Response& res) {
     const int frames = st["animation"].is_null() ? 0 : st["animation"]["frames"].get<int>();
     if (frames == 0)
       throw BadRequest(400, "the scene has no animation: add keyframes first (Keyframes tab)");
-    for (int f = 0; f < frames && f < 10000; ++f) {
+    if (frames > 100000)
+      throw BadRequest(400, "the explorer renders sequences of 100000 frames at most");
+    for (int f = 0; f < frames; ++f) {
       char name[1100];
       std::snprintf(name, sizeof name, output.c_str(), f);
+      root_.forWriting(name);  // each frame: inside the root, not through a link
       spec.outputs.push_back(name);
     }
     // The frames as a video too (the command line's --video, with ffmpeg).
@@ -309,6 +323,9 @@ void Api::render(const httplib::Request& req, httplib::Response& res) {
       spec.outputs.insert(spec.outputs.begin(), video);
     }
   }
+  if (jobs_.running() >= kMaxRenders)
+    throw BadRequest(429, "renders already running: " + std::to_string(kMaxRenders) +
+                              " at most; wait for one, or cancel it");
   ok(res, {{"job", jobs_.start(spec)}, {"scene", sceneFile}});
 }
 

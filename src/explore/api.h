@@ -25,6 +25,7 @@ namespace rm::explore {
 
 constexpr size_t kMaxBody = 1 << 20;  // bytes of a request body
 constexpr int kMaxSessions = 32;      // tabs at once; the one idle longest goes first
+constexpr int kMaxRenders = 4;        // background renders running at once
 // A tab that asked nothing for this long (its page closed without saying so) is ended when
 // another opens.
 constexpr std::chrono::minutes kIdleSession{10};
@@ -42,6 +43,7 @@ class Api {
   void routeSessions(httplib::Server& server);
   void routeScene(httplib::Server& server);
   void routeFiles(httplib::Server& server);
+  void openSession(httplib::Response& res);
   void frame(const httplib::Request& req, httplib::Response& res);
   void save(const httplib::Request& req, httplib::Response& res);
   void render(const httplib::Request& req, httplib::Response& res);

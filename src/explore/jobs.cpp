@@ -137,6 +137,13 @@ json Jobs::cancel(const std::string& id) {
   return infoLocked(id, job);
 }
 
+int Jobs::running() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  int n = 0;
+  for (const auto& [id, job] : jobs_) n += job->pid > 0;
+  return n;
+}
+
 void Jobs::cancelAll() {
   std::lock_guard<std::mutex> lock(mutex_);
   for (auto& [id, job] : jobs_)

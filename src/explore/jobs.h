@@ -36,6 +36,7 @@ class Jobs {
   nlohmann::json list();
   nlohmann::json cancel(const std::string& id);
   void cancelAll();
+  int running();  // jobs not finished
 
  private:
   struct Job {

@@ -103,6 +103,14 @@ void serve(const ServerOptions& options, const std::atomic<bool>& stop,
       [&policy, &token](const httplib::Request& req, httplib::Response& res) {
         return guard(policy, token, req, res);
       });
+  // httplib's own answers (no such route, a request it cannot read) as JSON too.
+  server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    const char* what = res.status == 404   ? "no such page or request"
+                       : res.status == 413 ? "the request is too large"
+                                           : "the request could not be read";
+    res.set_content(json{{"error", what}}.dump(), "application/json");
+  });
   Api api(options);
   api.route(server);
   serveAssets(server, token);

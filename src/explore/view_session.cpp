@@ -97,7 +97,9 @@ std::string previewJpeg(const FilmRegion& film, const CompiledScene& scene) {
 
 ViewSession::ViewSession(const FileRoot& root, Backend backend, int threads,
                          const std::string& text, const std::string& file)
-    : root_(root), file_(file), lastUsed_(std::chrono::steady_clock::now()) {
+    : root_(root),
+      file_(file),
+      lastUsed_(std::chrono::steady_clock::now().time_since_epoch().count()) {
   preview_ = std::make_unique<PreviewSession>(makeRenderer(backend, threads), &previewJpeg);
   adopt(text);
 }
@@ -119,6 +121,10 @@ void ViewSession::checkFiles(const std::string& text) const {
     throw SceneError(sceneName(), map.Mark().line + 1, map.Mark().column + 1,
                      "environment.map: the explorer reads files inside " + root_.root().string() +
                          " only; give the map's path relative to the scene");
+  if (file_.empty())  // the parser finds a map beside its scene's file
+    throw SceneError(sceneName(), map.Mark().line + 1, map.Mark().column + 1,
+                     "environment.map: save the scene first (Render & files): a map is found "
+                     "beside its scene's file");
   const std::filesystem::path dir = std::filesystem::path(file_).parent_path();
   try {
     root_.forReading((dir / named).lexically_normal().generic_string());
@@ -378,13 +384,11 @@ void ViewSession::setFile(const std::string& file) {
 }
 
 std::chrono::steady_clock::time_point ViewSession::lastUsed() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return lastUsed_;
+  return std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(lastUsed_));
 }
 
 void ViewSession::touch() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  lastUsed_ = std::chrono::steady_clock::now();
+  lastUsed_ = std::chrono::steady_clock::now().time_since_epoch().count();
 }
 
 }  // namespace rm::explore

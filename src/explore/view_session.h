@@ -4,6 +4,7 @@
 // saved scene renders to what the tab showed. Thread-safe: each call takes the tab's lock.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -69,7 +70,8 @@ class ViewSession {
   // Keyframes: at each key time, the values of the scene's fields and camera (YAML text).
   std::map<double, std::map<std::string, std::string>> keys_;
   int baseFrames_ = 0;  // the scene's own animation's frames before the first key
-  std::chrono::steady_clock::time_point lastUsed_;
+  // Read without the tab's lock (which a slow edit may hold): steady clock ticks.
+  std::atomic<std::chrono::steady_clock::rep> lastUsed_;
   std::unique_ptr<PreviewSession> preview_;
 };
 
