@@ -97,7 +97,8 @@ def main():
         entries = measure(t, binary, os.path.join(args.source, 'examples', f'{name}.yaml'), size,
                           args.inputs, chromium, driver)
         median = lambda key: statistics.median(e[key] for e in entries if e[key] is not None)
-        rows.append((name, median('firstMs'), median('fullMs'), median('serverFirstMs'), median('serverFullMs')))
+        rows.append((name, median('firstMs'), median('fullMs'), median('serverFirstMs'), median('serverFullMs'),
+                     median('firstArrivedMs')))
         print(f'{name}: {len(entries)} inputs', file=sys.stderr)
 
     model, cores = machine()
@@ -107,10 +108,13 @@ def main():
     print(f'Machine: {model}, {cores} cores (nproc); load average {load}; '
           f'{time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}.\n')
     print('| scene | page: input → first frame | page: input → full-res frame '
-          '| server: input → first frame | server: input → full-res frame |')
-    print('|---|---:|---:|---:|---:|')
-    for name, first, full, server_first, server_full in rows:
-        print(f'| {name} | {first:.0f} ms | {full:.0f} ms | {server_first:.0f} ms | {server_full:.0f} ms |')
+          '| server: input → first frame | server: input → full-res frame | page: first frame received |')
+    print('|---|---:|---:|---:|---:|---:|')
+    for name, first, full, server_first, server_full, arrived in rows:
+        print(f'| {name} | {first:.0f} ms | {full:.0f} ms | {server_first:.0f} ms | {server_full:.0f} ms '
+              f'| {arrived:.0f} ms |')
+    print('\nPage: from sending the camera to drawing the frame; "received": to its response arriving, '
+          'before decoding and drawing. Server: X-Input-Ms, from the input arriving to the frame being ready.')
 
 
 if __name__ == '__main__':

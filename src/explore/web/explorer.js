@@ -17,7 +17,10 @@ const RM = (window.RM = {
   startHooks: [],      // functions called once the first session exists
 });
 
-window.rmLatency = [];   // [{generation, firstMs, fullMs, serverFirstMs, serverFullMs}]
+// Per input: ms from sending it to drawing the first frame of its generation (firstMs) and the
+// first full-size one (fullMs); the server's X-Input-Ms of those frames; and firstArrivedMs, when
+// the first frame's response came (before decoding and drawing).
+window.rmLatency = [];   // [{generation, firstMs, fullMs, serverFirstMs, serverFullMs, firstArrivedMs}]
 window.rmState = null;
 window.rmFrames = 0;
 window.rmLastFrame = null;
@@ -80,6 +83,9 @@ RM.input = async function (what, body) {
   if (Number.isInteger(generation)) latency.noteInput(generation, sentAt);
   const state = result && (result.state || (result.fields ? result : null));
   if (state) RM.setState(state);
+  // Calls that return no STATE (camera, time) still move its generation on: rmState.generation is
+  // always the newest input's.
+  else if (RM.state && generation > RM.state.generation) RM.state.generation = generation;
   return result;
 };
 
@@ -180,17 +186,19 @@ const latency = {
 
   noteInput(generation, sentAt) {
     performance.mark(`rm-input-${generation}`, { startTime: sentAt });
-    const entry = { generation, firstMs: null, fullMs: null, serverFirstMs: null, serverFullMs: null, sentAt };
+    const entry = {
+      generation, firstMs: null, fullMs: null, serverFirstMs: null, serverFullMs: null, firstArrivedMs: null, sentAt,
+    };
     window.rmLatency.push(entry);
     if (window.rmLatency.length > 2000) this.entries.delete(window.rmLatency.shift().generation);
     this.entries.set(generation, entry);
     this.fill(generation);
   },
 
-  noteFrame(h, now) {
+  noteFrame(h, now, arrived) {
     let seen = this.seen.get(h.generation);
     if (!seen) {
-      seen = { first: now, full: null, serverFirst: h.inputMs, serverFull: null };
+      seen = { first: now, arrived, full: null, serverFirst: h.inputMs, serverFull: null };
       this.seen.set(h.generation, seen);
       performance.mark(`rm-first-${h.generation}`, { startTime: now });
       for (const old of this.seen.keys()) if (old < h.generation - 500) this.seen.delete(old);
@@ -208,6 +216,7 @@ const latency = {
     const seen = this.seen.get(generation);
     if (!entry || !seen) return;
     entry.firstMs = seen.first - entry.sentAt;
+    entry.firstArrivedMs = seen.arrived - entry.sentAt;
     entry.serverFirstMs = seen.serverFirst;
     if (seen.full !== null) {
       entry.fullMs = seen.full - entry.sentAt;
@@ -294,6 +303,7 @@ async function frameLoop() {
       const response = await fetch(RM.sessionPath(`frame?after=${after}`), {
         headers: { 'X-Raymarch-Token': RM.token }, cache: 'no-store',
       });
+      const arrived = performance.now();
       if (response.status === 204) continue;
       if (!response.ok) {
         let body = null;
@@ -305,7 +315,7 @@ async function frameLoop() {
       if (RM.session !== session) continue;
       after = h.frame;
       view.draw(bitmap);
-      latency.noteFrame(h, performance.now());
+      latency.noteFrame(h, performance.now(), arrived);
       window.rmFrames += 1;
       window.rmLastFrame = h;
       showFrameStatus(h);
