@@ -386,7 +386,7 @@ memory)
   [ ! -e big.png ] || fail "an image was written"
   ;;
 commands)
-  expect 2 "^raymarch: unknown command 'frobnicate'; the commands are render, validate, bench and info" "$R" frobnicate
+  expect 2 "^raymarch: unknown command 'frobnicate'; the commands are render, validate, explore, bench and info" "$R" frobnicate
   expect 2 "^raymarch: no command given" "$R"
   # A mistyped command or option: the nearest one is suggested.
   expect 2 "^raymarch: unknown command 'rendr' \(did you mean 'render'\?\)" "$R" rendr
@@ -855,6 +855,27 @@ slurm_array)
   expect 2 "^raymarch: -o c/f.png: --frames chunk:4 needs a file name pattern with the frame number" \
     "$R" "${A[@]}" --chunk 0 -o c/f.png
   [ "$(ls c | wc -l)" = 4 ] || fail "a refused chunk wrote files: $(ls c)"
+  ;;
+explore_options)
+  # The explorer's mistakes are found before it serves: the scene, the root, the backend.
+  expect_text 0 "--port.*--listen.*--root.*--backend.*--open" "$R" explore --help
+  expect 1 "missing.yaml.*cannot open the scene file" "$R" explore missing.yaml
+  printf 'camera: {fov: 500}\n' > bad.yaml
+  expect 1 "bad.yaml:1:15: error: camera.fov" "$R" explore bad.yaml
+  expect 2 "--root 'no-such-folder' is not a folder" "$R" explore --root no-such-folder
+  mkdir -p inside && cp "$SCENE" inside/s.yaml
+  expect 2 "the scene 'inside/s.yaml' is outside --root" "$R" explore inside/s.yaml --root /usr
+  expect 2 "backend" "$R" explore --backend none
+  # Listening wider than this machine warns; Ctrl-C (SIGINT) stops it, exit status 0.
+  "$R" explore inside/s.yaml --port 0 --listen 0.0.0.0 >out.txt 2>err.txt &
+  pid=$!
+  for _ in $(seq 50); do grep -q "open http" out.txt && break; sleep 0.1; done
+  grep -q "^raymarch explore: open http://127.0.0.1:[0-9]*/?token=[0-9a-f]\{32\}$" out.txt ||
+    fail "no address: $(cat out.txt err.txt)"
+  grep -q "warning: listening on 0.0.0.0" err.txt || fail "no warning: $(cat err.txt)"
+  kill -INT $pid
+  wait $pid || fail "SIGINT: exit status $?: $(cat err.txt)"
+  grep -q "stopped" err.txt || fail "no stop message: $(cat err.txt)"
   ;;
 *)
   fail "no such case"

@@ -95,17 +95,19 @@ int main(int argc, char** argv) {
   // required").
   if (argc == 1)
     return fail(kExitUsage,
-                "no command given; the commands are render, validate, explore, bench and info (see raymarch "
+                "no command given; the commands are render, validate, explore, bench and info (see "
+                "raymarch "
                 "--help)");
   if (argv[1][0] != '-') {
     bool known = false;
     for (const char* c : kCommands) known = known || std::strcmp(argv[1], c) == 0;
     if (!known)
-      return fail(kExitUsage,
-                  std::string("unknown command '") + argv[1] + "'" +
-                      didYouMean(argv[1], std::vector<std::string>(std::begin(kCommands),
-                                                                   std::end(kCommands))) +
-                      "; the commands are render, validate, explore, bench and info (see raymarch --help)");
+      return fail(
+          kExitUsage,
+          std::string("unknown command '") + argv[1] + "'" +
+              didYouMean(argv[1],
+                         std::vector<std::string>(std::begin(kCommands), std::end(kCommands))) +
+              "; the commands are render, validate, explore, bench and info (see raymarch --help)");
   }
   try {
     app.parse(argc, argv);
