@@ -42,7 +42,9 @@ CLI::App* ExploreCommand::add(CLI::App& app) {
                    "folder, or the working directory)");
   std::vector<std::string> names;
   for (const BackendInfo& b : backends()) names.push_back(b.name);
-  app_->add_option("--backend", backend_, "The renderer of the previews and renders")
+  app_->add_option("--backend", backend_,
+                   "The renderer of the previews: auto (the GPU where there is one, else cpu), "
+                   "cpu, cuda, ...")
       ->check(CLI::IsMember(names))
       ->capture_default_str();
   app_->add_option("--threads", threads_, "Worker threads; 0 (the default): all cores")

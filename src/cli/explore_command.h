@@ -18,7 +18,7 @@ class ExploreCommand {
 
  private:
   CLI::App* app_ = nullptr;
-  std::string scene_, root_, listen_ = "127.0.0.1", backend_ = "cpu";
+  std::string scene_, root_, listen_ = "127.0.0.1", backend_ = "auto";
   int port_ = 8737, threads_ = 0;
   bool open_ = false;
 };
