@@ -96,7 +96,7 @@
     };
     box.addEventListener('change', send);
     if (!hasRange) {
-      return { nodes: [box], set: (v) => typing(box) || (box.value = shortNumber(v)), editing: () => typing(box) };
+      return { nodes: [box], set: (v, force) => (!force && typing(box)) || (box.value = shortNumber(v)), editing: () => typing(box) };
     }
     const slider = el('input', { type: 'range', min: field.min, max: field.max, step: 'any', className: 'slider' });
     slider.value = field.value;
@@ -112,9 +112,9 @@
     box.addEventListener('change', () => (slider.value = box.value));
     return {
       nodes: [slider, box],
-      set(v) {
-        if (!dragging) slider.value = v;
-        if (!dragging && !typing(box)) box.value = shortNumber(v);
+      set(v, force) {
+        if (force || !dragging) slider.value = v;
+        if (force || (!dragging && !typing(box))) box.value = shortNumber(v);
       },
       editing: () => dragging || typing(box),
     };
@@ -126,7 +126,7 @@
       const v = parseFloat(box.value);
       if (Number.isFinite(v)) RM.setValue(field.key, String(Math.round(v)));
     });
-    return { nodes: [box], set: (v) => typing(box) || (box.value = v), editing: () => typing(box) };
+    return { nodes: [box], set: (v, force) => (!force && typing(box)) || (box.value = v), editing: () => typing(box) };
   }
 
   // Three number boxes; for a colour also the colour picker (sRGB) in front of them.
@@ -160,8 +160,8 @@
     const editing = () => boxes.some(typing);
     return {
       nodes,
-      set(v) {
-        if (editing()) return;
+      set(v, force) {
+        if (editing() && !force) return;
         full = v.slice();
         show(full);
         if (picker && document.activeElement !== picker) picker.value = linearToHex(v);
@@ -187,7 +187,7 @@
   function textControl(field) {
     const box = el('input', { type: 'text', className: 'text', value: String(field.value ?? '') });
     box.addEventListener('change', () => RM.setValue(field.key, yamlValue(field, box.value)));
-    return { nodes: [box], set: (v) => typing(box) || (box.value = String(v ?? '')), editing: () => typing(box) };
+    return { nodes: [box], set: (v, force) => (!force && typing(box)) || (box.value = String(v ?? '')), editing: () => typing(box) };
   }
 
   const MAKERS = {
@@ -297,7 +297,7 @@
       const entry = controls.get(field.key);
       if (!entry) continue;
       entry.field = field;
-      if (all || !entry.editing()) entry.set(field.value);
+      if (all || !entry.editing()) entry.set(field.value, all);
       showDefault(entry, field.value);
     }
   }
