@@ -20,7 +20,9 @@
     // Previews a time (null: the scene itself). Coalesced: one request in flight.
     preview: RM.coalesce(async (time) => {
       const result = await RM.input('time', { time });
-      keys.waitGeneration = result && Number.isInteger(result.generation) ? result.generation : null;
+      const generation = result && result.generation;
+      // Wait for its first frame, unless that came before this answer did.
+      keys.waitGeneration = Number.isInteger(generation) && !RM.latency.seen.has(generation) ? generation : null;
     }),
 
     showTime(time) {
@@ -29,6 +31,9 @@
       const label = $('key-scrub-label');
       RM.statusExtras.time = time === null ? '' : `previewing ${seconds(time)}`;
       RM.refreshStatus();
+      for (const button of $('key-list').querySelectorAll('button[data-time]')) {
+        button.classList.toggle('current', time !== null && Math.abs(Number(button.dataset.time) - time) < 1e-6);
+      }
       if (time === null || !a) {
         label.textContent = '\u2013';
         return;
@@ -118,6 +123,7 @@
       list.replaceChildren();
       for (const time of (a && a.keys) || []) {
         const go = el('button', { className: 'link', title: 'Preview the animation at this key' }, seconds(time));
+        go.dataset.time = time;
         go.addEventListener('click', () => {
           this.stop();
           this.goTo(time);
@@ -201,7 +207,8 @@
   }
 
   function jobRow(job) {
-    const title = `${job.kind === 'sequence' ? 'Sequence' : 'Still'}: ${job.state}`;
+    const percent = job.state === 'running' ? ` ${Math.floor((job.progress || 0) * 100)} %` : '';
+    const title = `${job.kind === 'sequence' ? 'Sequence' : 'Still'}: ${job.state}${percent}`;
     const bar = el('progress', { max: 1, value: job.progress || 0 });
     const row = el('li', { className: `job job-${job.state}` },
       el('div', { className: 'job-head' }, el('strong', {}, title),
