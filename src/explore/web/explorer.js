@@ -312,7 +312,10 @@ async function frameLoop() {
       }
       const h = frameHeaders(response);
       const bitmap = await createImageBitmap(await response.blob());
-      if (RM.session !== session) continue;
+      if (RM.session !== session) {
+        bitmap.close();
+        continue;
+      }
       after = h.frame;
       view.draw(bitmap);
       latency.noteFrame(h, performance.now(), arrived);

@@ -273,6 +273,7 @@
     movingSince: 0,
 
     toggle(on = !this.on) {
+      if (on === this.on) return;
       this.on = on;
       $('btn-fly').setAttribute('aria-pressed', String(on));
       $('canvas').classList.toggle('flying', on);
