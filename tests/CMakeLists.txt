@@ -260,7 +260,7 @@ foreach(case set_values shorthands aspect_scale_preview progress_json stdin_stdo
         sequence_resume frames_errors video_and_contact_sheet progressive_interrupt progress_plain
         slurm_array disk_full_each_output same_output_twice
         signals_while_reading shared_directory_two_hosts exr_info_half_depth
-        timeline_axes)
+        timeline_axes explore_options)
   add_test(NAME CliBehaviour.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_behaviour.sh
            $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-behaviour ${case})
   set_tests_properties(CliBehaviour.${case} PROPERTIES TIMEOUT 60)
@@ -321,6 +321,22 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
              --build ${CMAKE_BINARY_DIR} --raymarch $<TARGET_FILE:raymarch> --python-only)
     set_tests_properties(Python.docCommands PROPERTIES LABELS python SKIP_RETURN_CODE 77
                          TIMEOUT 300)
+  endif()
+endif()
+
+# The explorer: its server through the HTTP API (the guards, files, limits, the final render's
+# bytes), and its page in headless Chromium (skipped where chromium, chromedriver or selenium are
+# missing). Not in the sanitizer build (the renders at -O0 are too slow for the page's timing).
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  find_package(Python3 COMPONENTS Interpreter)
+  add_test(NAME ExplorerApi COMMAND ${Python3_EXECUTABLE}
+           ${CMAKE_CURRENT_SOURCE_DIR}/explorer_api_test.py $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(ExplorerApi PROPERTIES TIMEOUT 300)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/explorer_browser_test.py)
+    add_test(NAME ExplorerBrowser COMMAND /usr/bin/python3
+             ${CMAKE_CURRENT_SOURCE_DIR}/explorer_browser_test.py $<TARGET_FILE:raymarch>
+             ${CMAKE_SOURCE_DIR})
+    set_tests_properties(ExplorerBrowser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
   endif()
 endif()
 

@@ -130,6 +130,20 @@ TEST(ExplorePreview, NewInputCancelsTheOneInFlight) {
   EXPECT_EQ(p.latest().generation, g);
 }
 
+TEST(ExplorePreview, ALargeSceneIsPreviewedAtTheCap) {
+  auto scene = smallDefaultScene(400, 200, 2);
+  PreviewOptions o;
+  o.maxPixels = 100 * 50;  // the preview renders at most 100 x 50 of the 400 x 200
+  PreviewSession p(makeRenderer(Backend::Cpu, 2), &displayBytes, o);
+  const std::vector<PreviewFrame> frames = framesUntilComplete(p, p.show(scene));
+  ASSERT_FALSE(frames.empty());
+  EXPECT_TRUE(frames.back().complete);
+  EXPECT_EQ(frames.back().width, 100);
+  EXPECT_EQ(frames.back().height, 50);
+  EXPECT_EQ(frames.back().samples, 2);  // the scene's samples, at the capped size
+  EXPECT_DOUBLE_EQ(frames.back().scale, 0.25);
+}
+
 TEST(ExploreScene, FieldsComeFromTheParserAndTheRegistry) {
   const std::string text =
       "render: {width: 64, height: 48}\n"
@@ -162,6 +176,18 @@ TEST(ExploreScene, FieldsComeFromTheParserAndTheRegistry) {
   const SceneField* width = find("render.width");
   ASSERT_TRUE(width);
   EXPECT_EQ(width->kind, SceneField::Int);
+}
+
+TEST(ExploreScene, KeysNoEditCanNameAreLeftOut) {
+  // Material names are any text; one with '[' (unclosed, not a number, too big) or '.' cannot be
+  // reached by a --set path, so the panel leaves it out (and must not loop on it).
+  for (const char* name : {"m[1", "m[x", "m[99999999999", "a.b", "m]"}) {
+    const std::string text = std::string("object: {sphere: {radius: 1}}\nmaterials:\n  ") + name +
+                             ":\n    color: [1, 0, 0]\n";
+    const std::vector<SceneField> fields = sceneFields(text, "t.yaml");
+    for (const SceneField& f : fields) EXPECT_NE(f.group, "materials") << name << ": " << f.key;
+    EXPECT_FALSE(fields.empty()) << name;  // the sphere's radius
+  }
 }
 
 TEST(ExploreScene, EditedTextReadsAsTheEditedScene) {

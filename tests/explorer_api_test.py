@@ -23,6 +23,9 @@ scene = os.path.join(root, "bulb.yaml")
 text = open(os.path.join(SOURCE, "examples", "mandelbulb.yaml")).read()
 text = text.replace("width: 800", "width: 96").replace("height: 800", "height: 64")
 open(scene, "w").write(text)
+orbit = open(os.path.join(SOURCE, "examples", "mandelbulb_orbit.yaml")).read()
+open(os.path.join(root, "orbit.yaml"), "w").write(
+    orbit.replace("width: 480", "width: 48").replace("height: 480", "height: 48"))
 open(os.path.join(outside, "secret.yaml"), "w").write("object: {sphere: {radius: 1}}\n")
 os.symlink(os.path.join(outside, "secret.yaml"), os.path.join(root, "link.yaml"))
 os.symlink("/dev/zero", os.path.join(root, "zero.yaml"))
@@ -59,6 +62,8 @@ try:
     # The token, on the page and on the API.
     check(call("GET", "/", token_="")[0] == 403, "the page without the token is refused")
     check(call("GET", "/?token=" + "0" * 32, token_="")[0] == 403, "a wrong token is refused")
+    st, _, _, j = call("GET", "/api/nothing-here")
+    check(st == 404 and j and "error" in j, "an unknown request is a JSON 404")
     st, _, page, _ = call("GET", "/?token=" + token, token_="")
     check(st == 200 and token.encode() in page, "the page with the token loads, with it inside")
     check(call("POST", "/api/sessions", {}, token_="")[0] == 403, "the API without the token")
@@ -93,6 +98,13 @@ try:
         for i in range(8))
     st, _, _, j = call("POST", "/api/sessions/%s/yaml" % S, {"yaml": bomb})
     check(st == 400, "a YAML alias bomb is refused")
+
+    # A material whose name an edit's path cannot name (it once sent the panel into a loop).
+    st, _, _, j = call("POST", "/api/sessions/%s/yaml" % S2,
+                       {"yaml": "object: {sphere: {radius: 1}}\nmaterials:\n  m[1:\n    color: [1, 0, 0]\n"})
+    check(st == 200 and not [f for f in j["fields"] if f["group"] == "materials"],
+          "a material named m[1 opens, without a control")
+    call("POST", "/api/sessions/%s/yaml" % S2, {"yaml": text})
 
     # Scene errors with line and column; the scene stays as it was.
     st, _, _, j = call("POST", "/api/sessions/%s/yaml" % S,
@@ -153,6 +165,59 @@ try:
     call("POST", "/api/sessions/%s/save" % S, {"path": "anim.yaml"})
     r = subprocess.run([RAYMARCH, "validate", os.path.join(root, "anim.yaml")], capture_output=True)
     check(r.returncode == 0, "the keyframed scene is valid for the command line")
+    # Keys on a scene with an animation of its own: its other tracks stay, its camera move gives
+    # way to the keys' camera tracks.
+    st, _, _, j = call("POST", "/api/sessions/%s/open" % S2, {"path": "orbit.yaml"})
+    check(st == 200 and j["animation"]["frames"] == 96, "a scene with an animation opens")
+    call("POST", "/api/sessions/%s/keyframes" % S2, {"time": 1})
+    call("POST", "/api/sessions/%s/camera" % S2, {"position": [2, -2, 1]})
+    st, _, _, j = call("POST", "/api/sessions/%s/keyframes" % S2, {"time": 3})
+
+    check(st == 200 and "object.mandelbulb.power" in j["yaml"] and "turns" not in j["yaml"] and
+          j["animation"]["frames"] == 96, "its power track stays, the orbit goes, 96 frames stay")
+    call("POST", "/api/sessions/%s/save" % S2, {"path": "orbit2.yaml"})
+    r = subprocess.run([RAYMARCH, "render", os.path.join(root, "orbit2.yaml"), "--frames", "0,50",
+                        "-o", os.path.join(root, "o_%04d.png"), "-q"], capture_output=True, text=True)
+    check(r.returncode == 0, "its frames render on the command line (%s)" % r.stderr.strip())
+    st, _, _, j = call("POST", "/api/sessions/%s/time" % S2, {"time": 2})
+    check(st == 200 and j.get("frame") == 48, "the animation previews at a time (%r)" % (j,))
+
+    for bad in ["renders/%s%n.png", "renders/x.sh", "renders/%04d_%04d.png"]:
+        st, _, _, j = call("POST", "/api/sessions/%s/render" % S, {"kind": "sequence", "output": bad})
+        check(st == 400 and "output" in j["error"], "a render to %r is refused (%r)" % (bad, j))
+
+    # A frame's name that is a link leading out: the sequence is refused before it starts.
+    os.makedirs(os.path.join(root, "renders"), exist_ok=True)
+    victim = os.path.join(outside, "victim.png")
+    open(victim, "w").write("precious\n")
+    os.symlink(victim, os.path.join(root, "renders", "anim_0003.png"))
+    st, _, _, j = call("POST", "/api/sessions/%s/render" % S, {"kind": "sequence"})
+    check(st == 403 and "anim_0003" in j["error"], "a sequence onto a link is refused (%r)" % (j,))
+    time.sleep(0.5)
+    check(open(victim).read() == "precious\n", "the file behind the frame's link is untouched")
+    os.remove(os.path.join(root, "renders", "anim_0003.png"))
+
+    # A sequence in the background: cancelled, then whole.
+    st, _, _, j = call("POST", "/api/sessions/%s/render" % S, {"kind": "sequence"})
+    st, _, _, info = call("POST", "/api/jobs/%s/cancel" % j["job"])
+    for _ in range(300):
+        st, _, _, info = call("GET", "/api/jobs/" + j["job"])
+        if info["state"] != "running":
+            break
+        time.sleep(0.1)
+    check(info["state"] in ("cancelled", "done"), "a cancelled sequence stops (%r)" % (info,))
+    st, _, _, j = call("POST", "/api/sessions/%s/render" % S, {"kind": "sequence"})
+    for _ in range(1200):
+        st, _, _, info = call("GET", "/api/jobs/" + j["job"])
+        if info["state"] != "running":
+            break
+        time.sleep(0.1)
+    print("sequence:", info["state"], len(info["outputs"]), info["message"])
+    check(info["state"] == "done" and len(info["outputs"]) == 49 and
+          all(os.path.exists(os.path.join(root, o)) for o in info["outputs"]),
+          "a sequence renders every frame (%r)" % ({k: info[k] for k in ("state", "message")},))
+
+    check(call("GET", "/api/jobs/999")[0] == 404, "an unknown job is a 404")
 
     # Closing one session leaves the other.
     check(call("POST", "/api/sessions/%s/close" % S)[0] == 200, "a session closes")

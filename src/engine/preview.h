@@ -32,8 +32,11 @@ struct PreviewFrame {
   int spp = 0;            // the scene's
   double renderMs = 0.0;  // the render of this frame (for a round: of the rounds so far)
   double inputMs = 0.0;   // from the input (show()) to this frame being ready
+  double encodeMs = 0.0;  // the driver's encode (and the depths) of this frame
   bool complete = false;  // every sample of the scene done
   std::string image;      // what the driver's encode made of the film
+  // The scene of the generation, at its whole size (for the rays of the frame's pixels).
+  std::shared_ptr<const CompiledScene> scene;
   // Distance along each pixel's primary ray to the surface (+inf: none), rows top to bottom.
   std::vector<float> depth;
 };
@@ -41,11 +44,14 @@ struct PreviewFrame {
 struct PreviewOptions {
   double frameBudgetMs = 50.0;  // the reduced frame's target render time
   int maxDivisor = 8;           // the reduced frame is at least 1/maxDivisor of each side
+  // The largest image the preview renders (3840 x 2160): a larger scene's preview is scaled down
+  // to it (its film takes 64 bytes a pixel).
+  double maxPixels = 3840.0 * 2160.0;
 };
 
 // The reduced-resolution scene of a preview: each side divided by `divisor` (at least 1 pixel),
-// one sample per pixel, and the same surface threshold in scene units.
-CompiledScene reducedScene(const CompiledScene& scene, int divisor);
+// the same surface threshold in scene units, and (oneSample) one sample per pixel.
+CompiledScene reducedScene(const CompiledScene& scene, int divisor, bool oneSample = true);
 
 // The divisor of each side that brings a 1-sample frame of `pixels` pixels, at `msPerPixel`, to
 // about `budgetMs`: 1 (the whole image) to maxDivisor.
@@ -75,9 +81,10 @@ class PreviewSession {
   void run();
   void renderGeneration(uint64_t generation, const std::shared_ptr<const CompiledScene>& scene,
                         std::chrono::steady_clock::time_point input);
-  void publish(uint64_t generation, const FilmRegion& film, const CompiledScene& scene,
-               double scale, int samples, int spp, double renderMs,
-               std::chrono::steady_clock::time_point input, bool complete);
+  void publish(uint64_t generation, const std::shared_ptr<const CompiledScene>& whole,
+               const FilmRegion& film, const CompiledScene& scene, double scale, int samples,
+               int spp, double renderMs, std::chrono::steady_clock::time_point input,
+               bool complete);
 
   std::unique_ptr<Renderer> renderer_;
   Encode encode_;

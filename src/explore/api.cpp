@@ -3,6 +3,8 @@
 #include <httplib.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -36,6 +38,27 @@ std::string stemOf(const std::string& file) {
   return stem.empty() ? "untitled" : stem;
 }
 
+// A render's output as the user named it: a .png or .exr inside the root; a sequence's with one
+// frame number (%d, %04d), a still's with none. The pattern is used as a format: nothing else may
+// follow a '%'.
+void checkOutputName(const std::string& output, bool sequence) {
+  const std::string ext = std::filesystem::path(output).extension().string();
+  if (ext != ".png" && ext != ".exr")
+    throw BadRequest(400, "'output': expected a .png or .exr file name, got '" + output + "'");
+  int numbers = 0;
+  for (size_t i = output.find('%'); i != std::string::npos; i = output.find('%', i + 1)) {
+    size_t j = i + 1;
+    while (j < output.size() && j < i + 4 && std::isdigit(static_cast<unsigned char>(output[j])))
+      ++j;
+    if (j >= output.size() || output[j] != 'd')
+      throw BadRequest(400, "'output': a '%' must start a frame number such as %04d");
+    ++numbers;
+  }
+  if (sequence ? numbers != 1 : numbers != 0)
+    throw BadRequest(400, sequence ? "'output': a sequence's name needs one frame number (%04d)"
+                                   : "'output': a still's name has no frame number");
+}
+
 }  // namespace
 
 Api::Api(const ServerOptions& options)
@@ -47,8 +70,11 @@ Api::Api(const ServerOptions& options)
 void Api::shutdown() {
   stopping_ = true;
   jobs_.cancelAll();
-  std::lock_guard<std::mutex> lock(mutex_);
-  sessions_.clear();
+  std::map<std::string, std::shared_ptr<ViewSession>> ended;  // stopped outside the lock
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ended.swap(sessions_);
+  }
 }
 
 // Every handler's errors as JSON: a scene's with its position, a refused path as 403.
@@ -64,8 +90,6 @@ Api::Handler Api::guarded(Handler h) {
       sendJson(res, e.status, {{"error", e.what()}});
     } catch (const PathRefused& e) {
       sendJson(res, 403, {{"error", e.what()}});
-    } catch (const std::out_of_range&) {
-      sendJson(res, 404, {{"error", "no such session or job (it may have ended)"}});
     } catch (const std::exception& e) {
       sendJson(res, 500, {{"error", e.what()}});
     }
@@ -89,28 +113,7 @@ void Api::route(httplib::Server& server) {
 
 void Api::routeSessions(httplib::Server& server) {
   server.Post("/api/sessions", guarded([this](const httplib::Request&, httplib::Response& res) {
-                std::string text = initialText_, file = options_.scene;
-                auto s = std::make_shared<ViewSession>(root_, options_.backend, options_.threads,
-                                                       text, file);
-                const std::string id = newToken().substr(0, 16);
-                {
-                  std::lock_guard<std::mutex> lock(mutex_);
-                  if (static_cast<int>(sessions_.size()) >= kMaxSessions) {
-                    auto oldest = std::min_element(
-                        sessions_.begin(), sessions_.end(), [](const auto& a, const auto& b) {
-                          return a.second->lastUsed() < b.second->lastUsed();
-                        });
-                    sessions_.erase(oldest);
-                  }
-                  sessions_[id] = s;
-                }
-                json formulas = json::array();
-                for (const FractalFormula& f : fractalFormulas())
-                  formulas.push_back({{"name", f.name}, {"description", f.description}});
-                ok(res, {{"session", id},
-                         {"state", s->state()},
-                         {"formulas", formulas},
-                         {"backend", s->preview().backend()}});
+                openSession(res);
               }));
   server.Post(R"(/api/sessions/([0-9a-f]+)/close)",
               guarded([this](const httplib::Request& req, httplib::Response& res) {
@@ -126,6 +129,39 @@ void Api::routeSessions(httplib::Server& server) {
   server.Get(
       R"(/api/sessions/([0-9a-f]+)/frame)",
       guarded([this](const httplib::Request& req, httplib::Response& res) { frame(req, res); }));
+}
+
+// A new tab's session, on the scene the explorer was started with. Tabs idle too long, and past
+// the limit the one idle longest, end (their previews stop outside the lock).
+void Api::openSession(httplib::Response& res) {
+  auto s = std::make_shared<ViewSession>(root_, options_.backend, options_.threads, initialText_,
+                                         options_.scene);
+  const std::string id = newToken().substr(0, 16);
+  std::vector<std::shared_ptr<ViewSession>> ended;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    for (auto it = sessions_.begin(); it != sessions_.end();) {
+      if (now - it->second->lastUsed() > kIdleSession) ended.push_back(it->second);
+      it = now - it->second->lastUsed() > kIdleSession ? sessions_.erase(it) : std::next(it);
+    }
+    if (static_cast<int>(sessions_.size()) >= kMaxSessions) {
+      auto oldest = std::min_element(sessions_.begin(), sessions_.end(), [](auto& a, auto& b) {
+        return a.second->lastUsed() < b.second->lastUsed();
+      });
+      ended.push_back(oldest->second);
+      sessions_.erase(oldest);
+    }
+    sessions_[id] = s;
+  }
+  ended.clear();
+  json formulas = json::array();
+  for (const FractalFormula& f : fractalFormulas())
+    formulas.push_back({{"name", f.name}, {"description", f.description}});
+  ok(res, {{"session", id},
+           {"state", s->state()},
+           {"formulas", formulas},
+           {"backend", s->preview().backend()}});
 }
 
 void Api::frame(const httplib::Request& req, httplib::Response& res) {
@@ -161,6 +197,7 @@ void Api::frame(const httplib::Request& req, httplib::Response& res) {
   res.set_header("X-Spp", std::to_string(f.spp));
   res.set_header("X-Frame-Ms", num(f.renderMs));
   res.set_header("X-Input-Ms", num(f.inputMs));
+  res.set_header("X-Encode-Ms", num(f.encodeMs));
   res.set_header("X-Backend", s->preview().backend());
   res.set_header("X-Complete", f.complete ? "1" : "0");
   res.set_content(f.image, "image/jpeg");
@@ -252,12 +289,15 @@ void Api::render(const httplib::Request& req, httplib::Response& res) {
   spec.kind = body.contains("kind") ? stringField(body, "kind") : "still";
   if (spec.kind != "still" && spec.kind != "sequence")
     throw BadRequest(400, "'kind': expected still or sequence");
-  std::string file = s->file();
-  const std::string sceneFile = saveScene(*s, file.empty() ? "renders/untitled.yaml" : file);
+  const std::string file = s->file();
+  const std::string sceneFile = file.empty() ? "renders/untitled.yaml" : file;
   const std::string stem = stemOf(sceneFile);
   std::string output = body.contains("output") ? stringField(body, "output")
                        : spec.kind == "still"  ? "renders/" + stem + ".png"
                                                : "renders/" + stem + "_%04d.png";
+  checkOutputName(output, spec.kind == "sequence");  // before anything is written
+  root_.forWriting(output);
+  saveScene(*s, sceneFile);
   spec.scene = root_.forReading(sceneFile).string();
   spec.output = root_.forWriting(output).string();
   if (spec.kind == "still") {
@@ -268,12 +308,24 @@ void Api::render(const httplib::Request& req, httplib::Response& res) {
     const int frames = st["animation"].is_null() ? 0 : st["animation"]["frames"].get<int>();
     if (frames == 0)
       throw BadRequest(400, "the scene has no animation: add keyframes first (Keyframes tab)");
-    for (int f = 0; f < frames && f < 10000; ++f) {
+    if (frames > 100000)
+      throw BadRequest(400, "the explorer renders sequences of 100000 frames at most");
+    for (int f = 0; f < frames; ++f) {
       char name[1100];
       std::snprintf(name, sizeof name, output.c_str(), f);
+      root_.forWriting(name);  // each frame: inside the root, not through a link
       spec.outputs.push_back(name);
     }
+    // The frames as a video too (the command line's --video, with ffmpeg).
+    if (body.contains("video") && body["video"].is_boolean() && body["video"].get<bool>()) {
+      const std::string video = "renders/" + stem + ".mp4";
+      spec.args = {"--video", root_.forWriting(video).string()};
+      spec.outputs.insert(spec.outputs.begin(), video);
+    }
   }
+  if (jobs_.running() >= kMaxRenders)
+    throw BadRequest(429, "renders already running: " + std::to_string(kMaxRenders) +
+                              " at most; wait for one, or cancel it");
   ok(res, {{"job", jobs_.start(spec)}, {"scene", sceneFile}});
 }
 

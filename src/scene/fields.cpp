@@ -29,9 +29,12 @@ std::string number(float v) {
   return buf;
 }
 
+// A value on one line ([1, 2, 3] even where the file writes a block list).
 std::string yamlText(const YAML::Node& n) {
+  YAML::Node flow = YAML::Clone(n);
+  if (flow.IsSequence() || flow.IsMap()) flow.SetStyle(YAML::EmitterStyle::Flow);
   YAML::Emitter out;
-  out << YAML::Flow << n;
+  out << flow;
   return out.c_str();
 }
 
@@ -47,21 +50,27 @@ class FieldWalker {
   explicit FieldWalker(const Hints& hints) : hints_(hints) {}
   std::vector<SceneField> fields;
 
-  void walk(const YAML::Node& n, const std::string& path, const std::string& group) {
+  // `label`: the value's own key, or its list's and its number ("steps #2").
+  void walk(const YAML::Node& n, const std::string& path, const std::string& group,
+            const std::string& label = "") {
     if (n.IsMap()) {
       for (const auto& kv : n) {
+        if (!kv.first.IsScalar() || !editableKey(kv.first.Scalar())) continue;
         const std::string key = kv.first.Scalar();
         const std::string at = path.empty() ? key : path + "." + key;
+        const std::string& named = key;  // the page heads a map's values by its path
         const ShapeEntry* shape = group == "object" ? shapeNamed(key) : nullptr;
         if (shape && (kv.second.IsMap() || kv.second.IsNull()))
           shapeFields(*shape, kv.second, at, group);
         else
-          walk(kv.second, at, group.empty() ? key : group);
+          walk(kv.second, at, group, named);
       }
     } else if (n.IsSequence() && !hinted(n)) {
-      for (size_t i = 0; i < n.size(); ++i) walk(n[i], path + "[" + std::to_string(i) + "]", group);
+      for (size_t i = 0; i < n.size(); ++i)
+        walk(n[i], path + "[" + std::to_string(i) + "]", group,
+             (label.empty() ? "#" : label + " #") + std::to_string(i + 1));
     } else if (n.IsScalar() || n.IsSequence()) {
-      valueField(n, path, group);
+      valueField(n, path, group, label.empty() ? path : label);
     }
   }
 
@@ -70,18 +79,20 @@ class FieldWalker {
     return hints_.count({n.Mark().line, n.Mark().column}) != 0;
   }
 
-  static std::string labelOf(const std::string& path) {
-    const size_t dot = path.rfind('.');
-    return dot == std::string::npos ? path : path.substr(dot + 1);
+  // A key an edit's path can name: not empty, no '.', '[' or ']' (a material's name may be any
+  // text, but a --set path could not reach it).
+  static bool editableKey(const std::string& k) {
+    return !k.empty() && k.find_first_of(".[]") == std::string::npos;
   }
 
-  void valueField(const YAML::Node& n, const std::string& path, const std::string& group) {
+  void valueField(const YAML::Node& n, const std::string& path, const std::string& group,
+                  const std::string& label) {
     auto h = hints_.find({n.Mark().line, n.Mark().column});
     if (h == hints_.end()) return;  // read by the parser as something not edited here
     SceneField f;
     f.key = path;
     f.group = group;
-    f.label = labelOf(path);
+    f.label = label;
     f.value = yamlText(n);
     const parsing::ValueHint& v = h->second;
     switch (v.kind) {
@@ -119,7 +130,7 @@ class FieldWalker {
       SceneField f;
       f.key = path + "." + p.name;
       f.group = group;
-      f.label = std::string(shape.name) + " " + p.name;
+      f.label = p.name;
       f.doc = p.doc ? p.doc : "";
       const int count = paramFloatCount(p.type);
       f.kind = p.type == ParamType::Int    ? SceneField::Int
@@ -137,7 +148,8 @@ class FieldWalker {
     }
     if (!n.IsMap()) return;
     for (const auto& kv : n)
-      if (!params.count(kv.first.Scalar())) walk(kv.second, path + "." + kv.first.Scalar(), group);
+      if (kv.first.IsScalar() && editableKey(kv.first.Scalar()) && !params.count(kv.first.Scalar()))
+        walk(kv.second, path + "." + kv.first.Scalar(), group, kv.first.Scalar());
   }
 
   const Hints& hints_;
@@ -158,7 +170,7 @@ std::vector<SceneField> sceneFields(const std::string& text, const std::string& 
   // The sections in the order of the panel; the animation section is the keyframes' business.
   for (const char* section : {"object", "camera", "lights", "materials", "environment", "render"}) {
     const YAML::Node& view = root;
-    if (root.IsMap() && view[section]) w.walk(view[section], section, section);
+    if (root.IsMap() && view[section]) w.walk(view[section], section, section, "");
   }
   return w.fields;
 }
