@@ -124,6 +124,7 @@ RM.setState = function (state) {
   RM.state = state;
   window.rmState = state;
   if (sizeChanged) view.fit();
+  document.title = `${state.file || 'unsaved scene'} \u2013 raymarch explorer`;
   for (const listener of RM.stateListeners) {
     try {
       listener(state);
