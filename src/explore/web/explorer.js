@@ -124,6 +124,7 @@ RM.setState = function (state) {
   RM.state = state;
   window.rmState = state;
   if (sizeChanged) view.fit();
+  document.title = `${state.file || 'unsaved scene'} \u2013 raymarch explorer`;
   for (const listener of RM.stateListeners) {
     try {
       listener(state);
@@ -312,7 +313,10 @@ async function frameLoop() {
       }
       const h = frameHeaders(response);
       const bitmap = await createImageBitmap(await response.blob());
-      if (RM.session !== session) continue;
+      if (RM.session !== session) {
+        bitmap.close();
+        continue;
+      }
       after = h.frame;
       view.draw(bitmap);
       latency.noteFrame(h, performance.now(), arrived);
