@@ -79,11 +79,17 @@ void Api::shutdown() {
 
 // Every handler's errors as JSON: a scene's with its position, a refused path as 403.
 Api::Handler Api::guarded(Handler h) {
-  return [h](const httplib::Request& req, httplib::Response& res) {
+  // Files in messages by their names in the root, as the page shows them.
+  const std::string prefix = root_.root().string() + "/";
+  auto inRoot = [prefix](std::string s) {
+    for (size_t at; (at = s.find(prefix)) != std::string::npos;) s.erase(at, prefix.size());
+    return s;
+  };
+  return [h, inRoot](const httplib::Request& req, httplib::Response& res) {
     try {
       h(req, res);
     } catch (const SceneError& e) {
-      json j = {{"error", e.what()}, {"file", e.file()}};
+      json j = {{"error", inRoot(e.what())}, {"file", inRoot(e.file())}};
       if (e.line() > 0) j["line"] = e.line(), j["column"] = e.column();
       sendJson(res, 400, j);
     } catch (const BadRequest& e) {

@@ -205,7 +205,7 @@ json ViewSession::setCamera(const json& body) {
       e.set.push_back(
           {std::string("camera.") + k, sceneNumber(numberField(body, k)), origin + " (" + k + ")"});
   adopt(editSceneText(text_, sceneName(), e));
-  return {{"generation", generation_}, {"camera", cameraJson()}};
+  return {{"generation", generation_}, {"camera", cameraJson()}, {"yaml", text_}};
 }
 
 json ViewSession::edit(const SceneTextEdit& e) {

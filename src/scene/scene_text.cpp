@@ -27,29 +27,29 @@ bool allScalars(const YAML::Node& n) {
   return true;
 }
 
-// Flow style for the short things people write on one line.
-bool flowStyle(const YAML::Node& n) {
+// Flow style for the short things people write on one line; a section (depth 1) is a block.
+bool flowStyle(const YAML::Node& n, int depth) {
   if (n.IsSequence()) return n.size() <= 16 && allScalars(n);
-  if (n.IsMap()) return n.size() <= 4 && allScalars(n);
+  if (n.IsMap()) return depth > 1 && n.size() <= 4 && allScalars(n);
   return false;
 }
 
-void emit(YAML::Emitter& out, const YAML::Node& n) {
+void emit(YAML::Emitter& out, const YAML::Node& n, int depth = 0) {
   if (n.IsScalar()) {
     out << n.Scalar();
   } else if (n.IsNull() || !n.IsDefined()) {
     out << YAML::Null;
   } else if (n.IsSequence()) {
-    out << (flowStyle(n) ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
-    for (const auto& item : n) emit(out, item);
+    out << (flowStyle(n, depth) ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
+    for (const auto& item : n) emit(out, item, depth + 1);
     out << YAML::EndSeq;
   } else {
-    out << (flowStyle(n) ? YAML::Flow : YAML::Block) << YAML::BeginMap;
+    out << (flowStyle(n, depth) ? YAML::Flow : YAML::Block) << YAML::BeginMap;
     for (const auto& item : n) {
       out << YAML::Key;
-      emit(out, item.first);
+      emit(out, item.first, depth + 1);
       out << YAML::Value;
-      emit(out, item.second);
+      emit(out, item.second, depth + 1);
     }
     out << YAML::EndMap;
   }

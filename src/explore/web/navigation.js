@@ -52,7 +52,7 @@
     const result = await RM.input('camera', body);
     if (!result || !result.camera) return;
     if (!interacting && !sendCameraNow.busy()) RM.camera = Object.assign(RM.camera || {}, result.camera);
-    RM.cameraChanged(result.camera);
+    RM.cameraChanged(result.camera, result.yaml);
   }, (a, b) => Object.assign(a, b));
 
   const VIEW_KEYS = ['position', 'target', 'up', 'fov', 'focus_distance', 'aperture'];

@@ -432,10 +432,10 @@
   RM.scene = scene;
 
   // --- keeping the page's STATE in step with camera moves ------------------------------------
-  // A camera call returns only the camera, while the server also writes it into the scene's YAML.
-  // The page does the same to its copy: the camera's fields and the camera keys in the text, so
-  // that the Scene tab shows the view as it is (and applying the text does not undo a move).
-  RM.cameraChanged = function (camera) {
+  // A camera call returns the camera and the scene's YAML as the server now holds it; the page
+  // puts both into its STATE, so that the Scene tab shows the view as it is (and applying the
+  // text does not undo a move).
+  RM.cameraChanged = function (camera, yaml) {
     const state = RM.state;
     if (!state) return;
     state.camera = Object.assign(state.camera || {}, camera);
@@ -444,25 +444,9 @@
       if (field) field.value = value;
     }
     updateControls(state.fields || [], false);
-    state.yaml = withCamera(state.yaml || '', camera);
+    if (typeof yaml === 'string') state.yaml = yaml;
     scene.show(state);
   };
-
-  // The YAML text with the camera section's keys replaced by the camera's values, where those
-  // keys are written on a line of their own (`  position: [1, 2, 3]`) as the server writes them.
-  function withCamera(yaml, camera) {
-    const lines = yaml.split('\n');
-    const start = lines.findIndex((line) => /^camera:\s*(#.*)?$/.test(line));
-    if (start < 0) return yaml;
-    for (let i = start + 1; i < lines.length && !/^[^\s#]/.test(lines[i]); i++) {
-      const m = /^(\s+)([a-z_]+):(\s*)([^#]*?)(\s*#.*)?$/.exec(lines[i]);
-      if (!m || !(m[2] in camera)) continue;
-      const v = camera[m[2]];
-      const text = Array.isArray(v) ? `[${v.map(yamlNumber).join(', ')}]` : typeof v === 'number' ? yamlNumber(v) : null;
-      if (text !== null) lines[i] = `${m[1]}${m[2]}: ${text}${m[5] || ''}`;
-    }
-    return lines.join('\n');
-  }
 
   RM.stateListeners.push((state) => {
     showFields(state);
