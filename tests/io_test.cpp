@@ -126,6 +126,57 @@ TEST(ImageIo, PngRowsDeflateToTheSubFilteredRows) {
                   .empty());
 }
 
+// pngSamples' 8-bit values (found among the steps of the transfer function, without a pow a
+// value) are pngSample(display.encoded(colour), 8) exactly: for every transfer function and tone
+// map, over 3 million colours spread evenly over the floats of [0, 1.25], with NaN, negatives and
+// the values on either side of every step.
+TEST(ImageIo, EightBitSamplesAreTheDirectForm) {
+  const int w = 1024, h = 1024;
+  rm::FilmRegion film(w, h);
+  uint32_t bits = 0;
+  const uint32_t last = 0x3fa00000u;  // 1.25f
+  const uint32_t stride = last / (w * h * 3) + 1;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      rm::FilmPixel& p = film.at(x, y);
+      p.weight = 1.0f;
+      p.hits = (x % 3) ? 1.0f : 0.5f;
+      for (int c = 0; c < 3; ++c, bits += stride) {
+        float v;
+        std::memcpy(&v, &bits, sizeof v);
+        p.color[c] = v;
+      }
+    }
+  film.at(0, 0).color[0] = NAN;
+  film.at(1, 0).color[1] = -1.0;
+  film.at(2, 0).color[2] = INFINITY;
+  for (float gamma : {0.0f, 2.2f, 1.0f, 1.8f})
+    for (rm::ToneMap tone : {rm::ToneMap::None, rm::ToneMap::Aces})
+      for (bool alpha : {false, true}) {
+        rm::io::ImageOptions o;
+        o.display.gamma = gamma;
+        o.display.toneMap = tone;
+        o.display.exposure = tone == rm::ToneMap::Aces ? 1.7f : 1.0f;
+        o.alpha = alpha;
+        const std::vector<uint16_t> fast = rm::io::pngSamples(film, o, 2);
+        const int channels = alpha ? 4 : 3;
+        size_t differ = 0;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) {
+            const rm::FilmPixel& p = film.at(x, y);
+            const float a = p.hits / p.weight;
+            const rm::Vec3f d =
+                o.display.encoded(rm::meanColor(p) * (alpha && a > 0.0f ? 1.0f / a : 1.0f));
+            const uint16_t* v = &fast[(static_cast<size_t>(y) * w + x) * channels];
+            differ += v[0] != rm::io::pngSample(d.x, 8) || v[1] != rm::io::pngSample(d.y, 8) ||
+                      v[2] != rm::io::pngSample(d.z, 8) ||
+                      (alpha && v[3] != rm::io::pngSample(a, 8));
+          }
+        EXPECT_EQ(differ, 0u) << "gamma " << gamma << ", tone map " << static_cast<int>(tone)
+                              << (alpha ? ", alpha" : "");
+      }
+}
+
 TEST(ImageIo, Png16KeepsSixteenBits) {
   const fs::path d = tempDir();
   const std::string path = (d / "b.png").string();

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <optional>
 
 #include "io/file_names.h"
 #include "schedule/parallel_for.h"
@@ -26,6 +28,76 @@ void pngRow(const FilmRegion& film, const ImageOptions& o, int y, float* out) {
     const Vec3f d = o.display.encoded(c * k);
     v[0] = d.x, v[1] = d.y, v[2] = d.z;
     if (o.alpha) v[3] = alpha;
+  }
+}
+
+// The 8-bit sample of a display-linear value t, pngSample(display.encode(t), 8), without the
+// transfer function's pow for every value: the 255 values of t where the sample steps up are
+// found once, by bisection over the floats of [0, 1] with those same two functions, so the
+// result is the same (both are monotonic); tests/io_test.cpp checks it against the direct form.
+class EightBitEncoder {
+ public:
+  explicit EightBitEncoder(const Display& display) : display_(display) {
+    auto sample = [&](uint32_t bits) {
+      float t;
+      std::memcpy(&t, &bits, sizeof t);
+      return pngSample(display_.encode(t), 8);
+    };
+    const uint32_t one = 0x3f800000u;  // 1.0f: floats of [0, 1] in the order of their bits
+    for (unsigned k = 1; k <= 255; ++k) {
+      uint32_t lo = 0, hi = one;  // the first t with sample(t) >= k lies in (lo, hi]
+      if (sample(hi) < k) {
+        steps_[k - 1] = INFINITY;
+        continue;
+      }
+      if (sample(lo) >= k) {
+        steps_[k - 1] = 0.0f;
+        continue;
+      }
+      while (hi - lo > 1) {
+        const uint32_t mid = lo + (hi - lo) / 2;
+        (sample(mid) >= k ? hi : lo) = mid;
+      }
+      std::memcpy(&steps_[k - 1], &hi, sizeof hi);
+    }
+    bucketStarts();
+  }
+  uint16_t operator()(float t) const {
+    if (!(t >= 0.0f && t <= 1.0f)) return static_cast<uint16_t>(pngSample(display_.encode(t), 8));
+    // The steps at or below the bucket's start, then the few inside the bucket up to t.
+    const int bucket = std::min(kBuckets - 1, static_cast<int>(t * kBuckets));  // exact scaling
+    int k = first_[bucket];
+    while (k < 255 && t >= steps_[k]) ++k;
+    return static_cast<uint16_t>(k);
+  }
+
+ private:
+  static constexpr int kBuckets = 4096;
+  void bucketStarts() {
+    for (int i = 0; i < kBuckets; ++i) {
+      const float start = static_cast<float>(i) / kBuckets;
+      first_[i] = static_cast<uint8_t>(std::upper_bound(steps_, steps_ + 255, start) - steps_);
+    }
+  }
+  Display display_;
+  float steps_[255];
+  uint8_t first_[kBuckets];  // the sample at each bucket's start
+};
+
+// A row of 8-bit samples, as pngRow and pngSample make them.
+void pngRow8(const FilmRegion& film, const ImageOptions& o, const EightBitEncoder& encode, int y,
+             uint16_t* out) {
+  const schedule::Rect& r = film.rect();
+  const int channels = o.alpha ? 4 : 3;
+  for (int x = 0; x < film.width(); ++x) {
+    const FilmPixel& p = film.at(r.x0 + x, r.y0 + y);
+    const Vec3f c = meanColor(p);
+    uint16_t* v = out + static_cast<size_t>(x) * channels;
+    const float alpha = p.weight > 0.0f ? p.hits / p.weight : 0.0f;
+    const float k = o.alpha && alpha > 0.0f ? 1.0f / alpha : 1.0f;
+    const Vec3f t = o.display.toneMapped(c * k);
+    v[0] = encode(t.x), v[1] = encode(t.y), v[2] = encode(t.z);
+    if (o.alpha) v[3] = static_cast<uint16_t>(pngSample(alpha, 8));
   }
 }
 
@@ -172,10 +244,16 @@ std::vector<uint16_t> pngSamples(const FilmRegion& film, const ImageOptions& o, 
   std::vector<uint16_t> out(rowValues * static_cast<size_t>(film.height()));
   constexpr int kRows = 16;  // a band of rows a task
   const int bands = (film.height() + kRows - 1) / kRows;
+  std::optional<EightBitEncoder> eightBits;
+  if (o.bitDepth == 8) eightBits.emplace(o.display);
   schedule::parallelFor(bands, threads, [&](int64_t band) {
     std::vector<float> row(rowValues);
     const int y1 = std::min(film.height(), static_cast<int>(band + 1) * kRows);
     for (int y = static_cast<int>(band) * kRows; y < y1; ++y) {
+      if (eightBits) {
+        pngRow8(film, o, *eightBits, y, out.data() + static_cast<size_t>(y) * rowValues);
+        continue;
+      }
       pngRow(film, o, y, row.data());
       for (size_t i = 0; i < rowValues; ++i)
         out[static_cast<size_t>(y) * rowValues + i] =
