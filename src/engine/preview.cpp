@@ -80,8 +80,10 @@ uint64_t PreviewSession::show(std::shared_ptr<const CompiledScene> scene) {
   pending_ = std::move(scene);
   pendingInput_ = Clock::now();
   cancel_ = true;  // the generation in flight stops at its next task
+  ++generation_;
   wake_.notify_all();
-  return ++generation_;
+  framed_.notify_all();  // a hand-off of the one in flight ends
+  return generation_;
 }
 
 bool PreviewSession::waitFrame(uint64_t after, std::chrono::milliseconds timeout,
@@ -90,7 +92,19 @@ bool PreviewSession::waitFrame(uint64_t after, std::chrono::milliseconds timeout
   if (!framed_.wait_for(lock, timeout, [&] { return stop_ || latest_.seq > after; })) return false;
   if (latest_.seq <= after) return false;
   out = latest_;
+  if (latest_.seq > taken_) {
+    taken_ = latest_.seq;
+    framed_.notify_all();
+  }
   return true;
+}
+
+void PreviewSession::handOff(uint64_t generation) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const uint64_t seq = latest_.seq;
+  const auto stopped = [&] { return stop_ || generation != generation_; };
+  framed_.wait_for(lock, options_.handoff, [&] { return stopped() || taken_ >= seq; });
+  framed_.wait_for(lock, options_.handoffDraw, stopped);
 }
 
 PreviewFrame PreviewSession::latest() const {
@@ -165,6 +179,8 @@ void PreviewSession::renderGeneration(uint64_t generation,
     msPerPixel_ = ms / (static_cast<double>(r.width) * r.height);
     publish(generation, scene, film, *reduced, static_cast<double>(r.width) / s.width, 1, s.spp, ms,
             input, false);
+    handOff(generation);
+    if (cancel_) return;
   }
   const RenderJob job = wholeImageJob(whole);
   FilmRegion film = filmFor(job);

@@ -47,6 +47,10 @@ struct PreviewOptions {
   // The largest image the preview renders (3840 x 2160): a larger scene's preview is scaled down
   // to it (its film takes 64 bytes a pixel).
   double maxPixels = 3840.0 * 2160.0;
+  // After the reduced frame the preview leaves the cores to the viewer for a moment: it waits
+  // until the frame is taken (waitFrame), at most `handoff`, then `handoffDraw` more, so that the
+  // frame is decoded and drawn before the whole image's render takes every core.
+  std::chrono::milliseconds handoff{40}, handoffDraw{8};
 };
 
 // The reduced-resolution scene of a preview: each side divided by `divisor` (at least 1 pixel),
@@ -79,6 +83,7 @@ class PreviewSession {
 
  private:
   void run();
+  void handOff(uint64_t generation);
   void renderGeneration(uint64_t generation, const std::shared_ptr<const CompiledScene>& scene,
                         std::chrono::steady_clock::time_point input);
   void publish(uint64_t generation, const std::shared_ptr<const CompiledScene>& whole,
@@ -98,6 +103,7 @@ class PreviewSession {
   std::shared_ptr<const CompiledScene> current_;
   std::chrono::steady_clock::time_point pendingInput_;
   uint64_t generation_ = 0, rendering_ = 0;
+  uint64_t taken_ = 0;  // the newest frame a waitFrame returned
   bool stop_ = false;
   std::atomic<bool> cancel_{false};
   PreviewFrame latest_;

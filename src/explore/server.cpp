@@ -88,6 +88,9 @@ void serve(const ServerOptions& options, const std::atomic<bool>& stop,
   // connections (closed after 5 s).
   server.new_task_queue = [] { return new httplib::ThreadPool(64); };
   server.set_keep_alive_timeout(5);
+  // A frame's headers and body go as two writes: without this, Nagle's algorithm holds the body
+  // until the browser acknowledges the headers, which it delays by up to 40 ms.
+  server.set_tcp_nodelay(true);
   server.set_payload_max_length(kMaxBody);
   server.set_read_timeout(5, 0);
   server.set_keep_alive_max_count(1000);
