@@ -176,6 +176,24 @@ TEST(ExploreScene, FieldsComeFromTheParserAndTheRegistry) {
   const SceneField* width = find("render.width");
   ASSERT_TRUE(width);
   EXPECT_EQ(width->kind, SceneField::Int);
+  EXPECT_TRUE(width->given);
+  // Keys the parser asks for that the text leaves out: not set, with what they would be read as.
+  const SceneField* spp = find("render.spp");
+  ASSERT_TRUE(spp);
+  EXPECT_FALSE(spp->given);
+  EXPECT_EQ(spp->kind, SceneField::Int);
+  EXPECT_TRUE(spp->value.empty());
+  const SceneField* tone = find("render.tone_map");
+  ASSERT_TRUE(tone);
+  EXPECT_EQ(tone->kind, SceneField::Choice);
+  EXPECT_NE(std::find(tone->choices.begin(), tone->choices.end(), "aces"), tone->choices.end());
+  const SceneField* intensity = find("lights[0].intensity");
+  ASSERT_TRUE(intensity);
+  EXPECT_FALSE(intensity->given);
+  EXPECT_EQ(intensity->kind, SceneField::Float);
+  EXPECT_TRUE(intensity->hasMin);
+  EXPECT_FALSE(find("camera.aperture"));  // the text has no camera map to ask it of
+  EXPECT_FALSE(find("object.mandelbulb.power") == nullptr);
 }
 
 TEST(ExploreScene, KeysNoEditCanNameAreLeftOut) {

@@ -54,9 +54,13 @@ json valueJson(const SceneField& f) {
 json fieldsJson(const std::vector<SceneField>& fields) {
   json out = json::array();
   for (const SceneField& f : fields) {
-    json j = {{"key", f.key},          {"group", f.group},
-              {"label", f.label},      {"kind", fieldKindName(f.kind)},
-              {"value", valueJson(f)}, {"doc", f.doc}};
+    json j = {{"key", f.key},
+              {"group", f.group},
+              {"label", f.label},
+              {"kind", fieldKindName(f.kind)},
+              {"value", f.given ? valueJson(f) : json(nullptr)},
+              {"given", f.given},
+              {"doc", f.doc}};
     if (f.hasMin) j["min"] = f.min;
     if (f.hasMax) j["max"] = f.max;
     if (!f.defaultValue.empty()) {

@@ -3,7 +3,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
+#include <functional>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <utility>
 
@@ -45,9 +48,14 @@ void setRange(SceneField& f, float lo, float hi) {
   f.max = hi;
 }
 
+// What the parser reads the value at an edit's key path as, when the text does not give it (null:
+// not a value a control could set).
+using Probe = std::function<std::optional<parsing::ValueHint>(const std::string& key)>;
+
 class FieldWalker {
  public:
-  explicit FieldWalker(const Hints& hints) : hints_(hints) {}
+  FieldWalker(const Hints& hints, const parsing::AskedKeys& asked, Probe probe)
+      : hints_(hints), asked_(asked), probe_(std::move(probe)) {}
   std::vector<SceneField> fields;
 
   // `label`: the value's own key, or its list's and its number ("steps #2").
@@ -65,6 +73,7 @@ class FieldWalker {
         else
           walk(kv.second, at, group, named);
       }
+      absentFields(n, path, group, {});
     } else if (n.IsSequence() && !hinted(n)) {
       for (size_t i = 0; i < n.size(); ++i)
         walk(n[i], path + "[" + std::to_string(i) + "]", group,
@@ -89,12 +98,18 @@ class FieldWalker {
                   const std::string& label) {
     auto h = hints_.find({n.Mark().line, n.Mark().column});
     if (h == hints_.end()) return;  // read by the parser as something not edited here
+    fields.push_back(fieldOf(h->second, path, group, label, yamlText(n)));
+  }
+
+  static SceneField fieldOf(const parsing::ValueHint& v, const std::string& path,
+                            const std::string& group, const std::string& label,
+                            const std::string& value) {
     SceneField f;
     f.key = path;
     f.group = group;
     f.label = label;
-    f.value = yamlText(n);
-    const parsing::ValueHint& v = h->second;
+    f.value = value;
+    f.given = !value.empty();
     switch (v.kind) {
       case parsing::ValueHint::Float:
         f.kind = SceneField::Float;
@@ -117,7 +132,24 @@ class FieldWalker {
         break;
     }
     setRange(f, v.lo, v.hi);
-    fields.push_back(std::move(f));
+    return f;
+  }
+
+  // The keys the parser asked the map for that the text leaves out, each a value a control can
+  // set (what the parser reads it as, from a probe); the shapes' own parameters are elsewhere.
+  void absentFields(const YAML::Node& map, const std::string& path, const std::string& group,
+                    const std::set<std::string>& skip) {
+    auto asked = asked_.find({map.Mark().line, map.Mark().column});
+    if (asked == asked_.end()) return;
+    std::set<std::string> seen;
+    for (const std::string& key : asked->second) {
+      const YAML::Node& view = map;
+      if (!seen.insert(key).second || skip.count(key) || view[key] || shapeNamed(key) ||
+          !editableKey(key) || key == "union" || key == "intersection" || key == "subtraction")
+        continue;
+      const std::string at = path + "." + key;
+      if (const auto hint = probe_(at)) fields.push_back(fieldOf(*hint, at, group, key, ""));
+    }
   }
 
   // Every parameter of a shape, from its table, given or not; the node's other keys as values.
@@ -150,23 +182,81 @@ class FieldWalker {
     for (const auto& kv : n)
       if (kv.first.IsScalar() && editableKey(kv.first.Scalar()) && !params.count(kv.first.Scalar()))
         walk(kv.second, path + "." + kv.first.Scalar(), group, kv.first.Scalar());
+    absentFields(n, path, group, params);
   }
 
   const Hints& hints_;
+  const parsing::AskedKeys& asked_;
+  Probe probe_;
 };
+
+}  // namespace
+
+namespace {
+
+YAML::Node loadText(parsing::Reader& r, const std::string& text) {
+  return limits::loadYamlDocument(
+      text, "the file", [&r](const YAML::Mark& at, const std::string& what) { r.fail(at, what); });
+}
+
+// The key path with its list indices left out, for the probes' cache: lights[1].intensity is read
+// as lights[0].intensity is.
+std::string pathShape(const std::string& key) {
+  std::string out;
+  bool inIndex = false;
+  for (char c : key) {
+    if (c == '[') inIndex = true;
+    if (!inIndex) out += c;
+    if (c == ']') inIndex = false, out += "[]";
+  }
+  return out;
+}
+
+// What the parser reads `key` as: the scene read once more with the key set (to a list, which no
+// reader takes for a file name), its value's hint recorded before the value is checked. Cached
+// by the key's shape: the answer depends on the parser, not on the scene.
+std::optional<parsing::ValueHint> probeKey(const std::string& text, const std::string& file,
+                                           const std::string& key) {
+  static std::mutex mutex;
+  static std::map<std::string, std::optional<parsing::ValueHint>> cache;
+  const std::string shape = pathShape(key);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = cache.find(shape);
+    if (it != cache.end()) return it->second;
+  }
+  parsing::Reader r(file);
+  std::vector<parsing::ValueHint> hints;
+  r.recordHints(&hints);
+  try {
+    YAML::Node root = loadText(r, text);
+    parsing::applyEdits(root, {{key, "[0]", "probe"}}, r);
+    parsing::SceneParser(r).parse(root);
+  } catch (const std::exception&) {  // the value is wrong for it, as expected
+  }
+  std::optional<parsing::ValueHint> found;
+  for (const parsing::ValueHint& h : hints)
+    if (h.edited) {
+      found = h;
+      break;
+    }
+  std::lock_guard<std::mutex> lock(mutex);
+  cache.emplace(shape, found);
+  return found;
+}
 
 }  // namespace
 
 std::vector<SceneField> sceneFields(const std::string& text, const std::string& file) {
   parsing::Reader r(file);
   std::vector<parsing::ValueHint> recorded;
-  r.recordHints(&recorded);
-  YAML::Node root = limits::loadYamlDocument(
-      text, "the file", [&r](const YAML::Mark& at, const std::string& what) { r.fail(at, what); });
+  parsing::AskedKeys asked;
+  r.recordHints(&recorded, &asked);
+  YAML::Node root = loadText(r, text);
   parsing::SceneParser(r).parse(root);
   Hints hints;
   for (parsing::ValueHint& h : recorded) hints.emplace(std::make_pair(h.line, h.column), h);
-  FieldWalker w(hints);
+  FieldWalker w(hints, asked, [&](const std::string& key) { return probeKey(text, file, key); });
   // The sections in the order of the panel; the animation section is the keyframes' business.
   for (const char* section : {"object", "camera", "lights", "materials", "environment", "render"}) {
     const YAML::Node& view = root;

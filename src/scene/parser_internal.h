@@ -63,7 +63,11 @@ struct ValueHint {
   int line = -1, column = -1;  // 0-based, as YAML::Mark
   float lo = kNoMin, hi = kNoMax;
   std::vector<std::string> choices;
+  bool edited = false;  // the value came from an edit (not the text)
 };
+
+// The keys the parser asked for in each map it read (given or not), keyed by the map's position.
+using AskedKeys = std::map<std::pair<int, int>, std::vector<std::string>>;
 
 // Reads the values of one scene file (and of the edits applied to it); every error is a
 // SceneError at the position of what it is about.
@@ -130,8 +134,15 @@ class Reader {
     return c;
   }
 
-  // Records what each value is read as into `hints` (null: records nothing).
-  void recordHints(std::vector<ValueHint>* hints) { hints_ = hints; }
+  // Records what each value is read as into `hints`, and the keys asked for in each map into
+  // `asked` (null: records nothing).
+  void recordHints(std::vector<ValueHint>* hints, AskedKeys* asked = nullptr) {
+    hints_ = hints;
+    asked_ = asked;
+  }
+  void noteAsked(const YAML::Node& map, const std::string& key) {
+    if (asked_ && map.IsMap()) (*asked_)[{map.Mark().line, map.Mark().column}].push_back(key);
+  }
 
   const std::string& file() const { return file_; }
   // The origins of edits whose values were read as integers.
@@ -151,6 +162,7 @@ class Reader {
   std::vector<std::string> origins_;
   mutable std::set<std::string> integerOrigins_;
   std::vector<ValueHint>* hints_ = nullptr;
+  AskedKeys* asked_ = nullptr;
 };
 
 // A node's path for a message, its middle elided when deep nesting makes it long.

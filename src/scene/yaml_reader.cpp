@@ -206,6 +206,7 @@ void Reader::hint(const YAML::Node& n, ValueHint::Kind kind, float lo, float hi,
   h.lo = lo;
   h.hi = hi;
   if (choices) h.choices = *choices;
+  h.edited = fromEdit(n);
   hints_->push_back(std::move(h));
 }
 
@@ -240,6 +241,7 @@ MapReader::MapReader(Reader& r, const YAML::Node& node, std::string what)
 
 std::optional<YAML::Node> MapReader::get(const std::string& key) {
   asked_.push_back(key);
+  r_.noteAsked(node_, key);
   auto it = entries_.find(key);
   if (it == entries_.end()) return std::nullopt;
   used_.insert(key);

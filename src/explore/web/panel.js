@@ -190,6 +190,31 @@
     return { nodes: [box], set: (v, force) => (!force && typing(box)) || (box.value = String(v ?? '')), editing: () => typing(box) };
   }
 
+  // A value the scene leaves to the parser's default: empty boxes (or a "(default)" choice) until
+  // one is given; then the field comes back set and gets its usual control.
+  function unsetControl(field) {
+    if (field.kind === 'choice' || field.kind === 'bool') {
+      const options = field.kind === 'bool' ? ['true', 'false'] : (field.choices || []);
+      const select = el('select', {}, el('option', { value: '' }, '(default)'),
+        ...options.map((c) => el('option', { value: c }, c)));
+      select.addEventListener('change', () => select.value && RM.setValue(field.key, select.value));
+      return { nodes: [select], set: () => {}, editing: () => false };
+    }
+    const count = field.kind === 'vec3' || field.kind === 'color' ? 3 : 1;
+    const boxes = Array.from({ length: count }, () => {
+      const box = numberBox(0, count === 1 ? field : null, field.kind === 'int' ? 1 : 'any');
+      box.value = '';
+      box.placeholder = 'default';
+      return box;
+    });
+    const send = () => {
+      const v = boxes.map((b) => parseFloat(b.value));
+      if (v.every(Number.isFinite)) RM.setValue(field.key, yamlValue(field, count === 1 ? v[0] : v));
+    };
+    boxes.forEach((b) => b.addEventListener('change', send));
+    return { nodes: boxes, set: () => {}, editing: () => boxes.some(typing) };
+  }
+
   const MAKERS = {
     float: floatControl, int: intControl, vec3: vectorControl, color: vectorControl,
     bool: boolControl, choice: choiceControl, text: textControl,
@@ -208,10 +233,12 @@
   }
 
   function fieldRow(field, labelText = field.label) {
-    const maker = MAKERS[field.kind] || textControl;
+    const unset = field.value === null || field.value === undefined;
+    const maker = unset ? unsetControl : MAKERS[field.kind] || textControl;
     const control = maker(field);
     const hasDefault = field.default !== undefined && field.default !== null;
-    const tip = [field.doc, hasDefault ? `default: ${showValue(field, field.default)}` : '', field.key]
+    const unsetNote = field.value === null ? 'not set: the default applies until a value is given' : '';
+    const tip = [field.doc, unsetNote, hasDefault ? `default: ${showValue(field, field.default)}` : '', field.key]
       .filter(Boolean).join('\n');
     const label = el('label', { className: 'label', title: tip }, labelText);
     const reset = el('button', { className: 'reset small', textContent: '\u21ba' });
@@ -223,7 +250,7 @@
       reset.title = 'No default';
       reset.classList.add('invisible');
     }
-    const row = el('div', { className: `field kind-${field.kind}` }, label,
+    const row = el('div', { className: `field kind-${field.kind}${unset ? ' unset' : ''}` }, label,
       el('div', { className: 'control' }, ...control.nodes), reset);
     row.dataset.key = field.key;
     row.title = '';
@@ -304,7 +331,7 @@
 
   function showFields(state) {
     const fields = state.fields || [];
-    const shape = JSON.stringify(fields.map((f) => [f.key, f.kind, f.group, f.label, f.min, f.max, f.choices, f.default]));
+    const shape = JSON.stringify(fields.map((f) => [f.key, f.kind, f.group, f.label, f.min, f.max, f.choices, f.default, f.value === null]));
     if (shape !== signature) {
       signature = shape;
       buildControls(fields);
