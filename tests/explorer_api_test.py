@@ -106,6 +106,20 @@ try:
           "a material named m[1 opens, without a control")
     call("POST", "/api/sessions/%s/yaml" % S2, {"yaml": text})
 
+    # Messages cut inside a character, bodies that are not UTF-8: still JSON answers.
+    st, _, _, j = call("POST", "/api/sessions/%s/camera" % S2, raw="\u00e9".encode())
+    check(st == 400 and j and "error" in j, "a body that is not JSON text is a JSON 400 (%d)" % st)
+    st, _, _, j = call("POST", "/api/sessions/%s/set" % S2,
+                       {"edits": [{"key": "camera.fov", "value": "a" + "\u00e9" * 30}]})
+    check(st == 400 and j and "fov" in j["error"], "a cut message is still a JSON 400 (%d)" % st)
+    # An alias bomb below the limits is refused quickly (the scene is read before it is written).
+    levels = ["a0: &a0 [x, x, x, x, x, x, x, x, x]"] + [
+        "a%d: &a%d [%s]" % (i, i, ", ".join(["*a%d" % (i - 1)] * 4)) for i in range(1, 9)]
+    started = time.time()
+    st, _, _, j = call("POST", "/api/sessions/%s/yaml" % S2, {"yaml": "\n".join(levels) + "\n" + text})
+    check(st == 400 and time.time() - started < 3, "a wide alias tree is refused within seconds "
+          "(%d, %.1f s)" % (st, time.time() - started))
+
     # Scene errors with line and column; the scene stays as it was.
     st, _, _, j = call("POST", "/api/sessions/%s/yaml" % S,
                        {"yaml": "render: {width: 64}\ncamera:\n  fov: 500\n"})

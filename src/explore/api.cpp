@@ -17,7 +17,9 @@ namespace {
 
 void sendJson(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  // Text that is not UTF-8 (a message cut inside a character, a file's name) is replaced, not
+  // thrown.
+  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
 }
 
 void ok(httplib::Response& res, const json& body) { sendJson(res, 200, body); }

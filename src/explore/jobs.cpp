@@ -89,10 +89,15 @@ void Jobs::watch(Job& job, int errFd) {
     }
   }
   close(errFd);
+  // Waited for without reaping it, so that its id stays its own until it is marked finished
+  // (cancel() signals it only while it is running).
+  siginfo_t info{};
+  while (waitid(P_PID, job.pid, &info, WEXITED | WNOWAIT) < 0 && errno == EINTR) {
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
   int status = 0;
   while (waitpid(job.pid, &status, 0) < 0 && errno == EINTR) {
   }
-  std::lock_guard<std::mutex> lock(mutex_);
   const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   job.state = ok ? "done" : job.cancelled ? "cancelled" : "failed";
   if (ok) job.progress = 1.0;

@@ -14,6 +14,7 @@
 #include "io/image_output.h"
 #include "render/camera.h"
 #include "scene/fields.h"
+#include "scene/input_limits.h"
 #include "scene/presets.h"
 
 namespace rm::explore {
@@ -115,7 +116,15 @@ std::string ViewSession::sceneName() const {
 // The one file a scene names, its environment map, must lie inside the root: the parser would
 // read it from anywhere.
 void ViewSession::checkFiles(const std::string& text) const {
-  const YAML::Node root = YAML::Load(text);
+  // With the input limits (the parser reports what else is wrong).
+  YAML::Node root;
+  try {
+    root = limits::loadYamlDocument(
+        text, "the scene",
+        [](const YAML::Mark&, const std::string& what) -> void { throw std::runtime_error(what); });
+  } catch (const std::runtime_error&) {
+    return;
+  }
   if (!root.IsMap() || !root["environment"] || !root["environment"].IsMap()) return;
   YAML::Node map = root["environment"]["map"];
   if (map && map.IsMap()) map = map["file"];
@@ -142,9 +151,9 @@ void ViewSession::adopt(const std::string& text) {
   const std::string name = sceneName();
   // Errors point into the text as given (the user's, in the scene editor); the text kept is the
   // same tree written out again.
-  std::string normal = normalisedSceneText(text, name);  // the input limits, first
-  checkFiles(normal);
+  checkFiles(text);  // before the parser reads the map
   Scene scene = parseScene(text, name);
+  std::string normal = normalisedSceneText(text, name);
   auto compiled = std::shared_ptr<const CompiledScene>(compileScene(scene));
   text_ = std::move(normal);
   scene_ = std::move(scene);
