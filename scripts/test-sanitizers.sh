@@ -16,3 +16,6 @@ python3 bench/fuzz-scenes.py --raymarch build-debug/raymarch --count 500 --seed 
 # --count 20000 for the long run (docs/fuzzing.md).
 python3 bench/fuzz-inputs.py --raymarch build-debug/raymarch --python build/venv/bin/python \
   --count 300 --seed 1 --timeout 60  # (-O0 with sanitizers: an alias bomb's refusal takes seconds)
+# The explorer's server against hostile requests, for a short slice (bench/fuzz-explorer.py runs
+# longer ones: docs/fuzzing.md).
+python3 bench/fuzz-explorer.py --raymarch build-debug/raymarch --seconds 30 --seed 1
