@@ -325,13 +325,16 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
 endif()
 
 # The explorer: its server through the HTTP API (the guards, files, limits, the final render's
-# bytes), and its page in headless Chromium (skipped where chromium, chromedriver or selenium are
-# missing). Not in the sanitizer build (the renders at -O0 are too slow for the page's timing).
+# bytes; in the sanitizer build too), and its page in headless Chromium (skipped where chromium,
+# chromedriver or selenium are missing; not in the sanitizer build, too slow for the page).
+find_package(Python3 COMPONENTS Interpreter)
+add_test(NAME ExplorerApi COMMAND ${Python3_EXECUTABLE}
+         ${CMAKE_CURRENT_SOURCE_DIR}/explorer_api_test.py $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR})
+set_tests_properties(ExplorerApi PROPERTIES TIMEOUT 300)
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set_tests_properties(ExplorerApi PROPERTIES ENVIRONMENT "RM_SLOW_BUILD=1")
+endif()
 if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
-  find_package(Python3 COMPONENTS Interpreter)
-  add_test(NAME ExplorerApi COMMAND ${Python3_EXECUTABLE}
-           ${CMAKE_CURRENT_SOURCE_DIR}/explorer_api_test.py $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR})
-  set_tests_properties(ExplorerApi PROPERTIES TIMEOUT 300)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/explorer_browser_test.py)
     add_test(NAME ExplorerBrowser COMMAND /usr/bin/python3
              ${CMAKE_CURRENT_SOURCE_DIR}/explorer_browser_test.py $<TARGET_FILE:raymarch>

@@ -8,6 +8,7 @@ usage: explorer_api_test.py RAYMARCH SOURCE_DIR"""
 import http.client, json, os, re, shutil, signal, subprocess, sys, tempfile, time
 
 RAYMARCH, SOURCE = sys.argv[1], sys.argv[2]
+SLOW = 5 if os.environ.get("RM_SLOW_BUILD") else 1  # the sanitizer build runs at -O0
 failures = []
 
 
@@ -117,7 +118,7 @@ try:
         "a%d: &a%d [%s]" % (i, i, ", ".join(["*a%d" % (i - 1)] * 4)) for i in range(1, 9)]
     started = time.time()
     st, _, _, j = call("POST", "/api/sessions/%s/yaml" % S2, {"yaml": "\n".join(levels) + "\n" + text})
-    check(st == 400 and time.time() - started < 3, "a wide alias tree is refused within seconds "
+    check(st == 400 and time.time() - started < 3 * SLOW, "a wide alias tree is refused within seconds "
           "(%d, %.1f s)" % (st, time.time() - started))
 
     # Scene errors with line and column; the scene stays as it was.
