@@ -310,7 +310,6 @@ target_link_libraries(raymarch_explore PUBLIC raymarch_scene raymarch_animator r
 
 add_executable(raymarch
   src/cli/contact_sheet.cpp
-  src/cli/explore_command.cpp
   src/cli/frame_selection.cpp
   src/cli/info_command.cpp
   src/cli/main.cpp
@@ -328,13 +327,20 @@ add_executable(raymarch
   src/cli/stats_output.cpp
 )
 target_link_libraries(raymarch PRIVATE raymarch_scene raymarch_animator raymarch_backends raymarch_io
-                      raymarch_explore raymarch_mpi CLI11::CLI11)
+                      raymarch_mpi CLI11::CLI11)
+# `raymarch explore` runs the explorer's own program, so that only it loads the web server's
+# libraries (cpp-httplib, which Debian builds with OpenSSL and brotli: about 11 million
+# instructions at every start); building raymarch builds it too.
+add_executable(raymarch-explore src/cli/explore_main.cpp src/cli/explore_command.cpp
+                                src/cli/help_format.cpp src/cli/signals.cpp)
+target_link_libraries(raymarch-explore PRIVATE raymarch_explore CLI11::CLI11)
+add_dependencies(raymarch raymarch-explore)
 # One version for --version and the images' metadata: the project's.
 target_compile_definitions(raymarch PRIVATE RAYMARCH_VERSION="${PROJECT_VERSION}")
 
 # cmake --install: the program, its documentation and example scenes.
 include(GNUInstallDirs)
-install(TARGETS raymarch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS raymarch raymarch-explore RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples FILES_MATCHING PATTERN "*.yaml"

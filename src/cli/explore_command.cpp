@@ -25,9 +25,7 @@ namespace rm::cli {
 namespace fs = std::filesystem;
 
 CLI::App* ExploreCommand::add(CLI::App& app) {
-  app_ = app.add_subcommand(
-      "explore",
-      "Explore a scene in the browser: fly through it, change it live, set keyframes, render");
+  app_ = app.add_subcommand("explore", kDescription);
   app_->add_option("scene", scene_,
                    "The scene file (.yaml) to open; without one, the built-in Mandelbulb");
   app_->add_option("--port", port_, "The port to listen on; 0: any free one")
@@ -63,10 +61,11 @@ std::string readText(const fs::path& p) {
   return ss.str();
 }
 
-std::string ownPath() {
+// The raymarch program beside this one, for the background renders.
+std::string renderProgram() {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("raymarch") : self.string();
+  return ec ? std::string("raymarch") : (self.parent_path() / "raymarch").string();
 }
 
 }  // namespace
@@ -97,7 +96,7 @@ int ExploreCommand::run() {
     o.scene = rel.generic_string();
   }
   parseScene(o.sceneText, scene_.empty() ? "<built-in default scene>" : scene_);  // say now
-  o.program = ownPath();
+  o.program = renderProgram();
   if (listen_ != "127.0.0.1" && listen_ != "localhost" && listen_ != "::1")
     std::fprintf(stderr,
                  "raymarch explore: warning: listening on %s: other machines on the network can "

@@ -1,8 +1,12 @@
 // The raymarch command line: render, validate, bench. A thin layer over the engine library; every
 // failure ends in a one-line message and a documented exit status (exit_codes.h).
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iterator>
 #include <string>
 #include <vector>
@@ -60,6 +64,20 @@ int fail(int status, const std::string& message) {
   return status;
 }
 
+// `raymarch explore ...`: the explorer's program beside this one, with the same arguments.
+int runExplorer(char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string program =
+      ((ec ? std::filesystem::path(argv[0]).parent_path() : self.parent_path()) /
+       "raymarch-explore")
+          .string();
+  argv[0] = const_cast<char*>(program.c_str());
+  execv(program.c_str(), argv);
+  return fail(kExitUsage, "explore: cannot run " + program + " (" + std::strerror(errno) +
+                              "); build it: cmake --build build --target raymarch-explore");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -81,10 +99,11 @@ int main(int argc, char** argv) {
   ValidateCommand validate;
   ScalingCommand scaling;
   InfoCommand info;
-  ExploreCommand explore;
   CLI::App* renderApp = render.add(app);
   CLI::App* validateApp = validate.add(app);
-  CLI::App* exploreApp = explore.add(app);
+  // Listed here; run by its own program (explore_command.h), before anything is parsed.
+  app.add_subcommand("explore", ExploreCommand::kDescription);
+  if (argc > 1 && std::strcmp(argv[1], "explore") == 0) return runExplorer(argv);
   CLI::App* bench = app.add_subcommand(
       "bench", "Benchmarks: how the render scales with threads and decomposition strategies");
   bench->require_subcommand(1);
@@ -123,7 +142,6 @@ int main(int argc, char** argv) {
   try {
     if (*renderApp) return render.run();
     if (*validateApp) return validate.run();
-    if (*exploreApp) return explore.run();
     if (*scalingApp) return scaling.run();
     if (*infoApp) return info.run();
     return fail(kExitUsage, "no command given (see raymarch --help)");
