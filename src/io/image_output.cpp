@@ -15,18 +15,22 @@
 namespace rm::io {
 namespace {
 
+// A pixel's display-linear colour and its coverage (alpha). With alpha the colour is straight:
+// divided by the coverage (the sky was rendered black).
+Vec3f toneMappedPixel(const FilmPixel& p, const ImageOptions& o, float& alpha) {
+  alpha = p.weight > 0.0f ? p.hits / p.weight : 0.0f;
+  const float k = o.alpha && alpha > 0.0f ? 1.0f / alpha : 1.0f;
+  return o.display.toneMapped(meanColor(p) * k);
+}
+
 void pngRow(const FilmRegion& film, const ImageOptions& o, int y, float* out) {
   const schedule::Rect& r = film.rect();
   const int channels = o.alpha ? 4 : 3;
   for (int x = 0; x < film.width(); ++x) {
-    const FilmPixel& p = film.at(r.x0 + x, r.y0 + y);
-    const Vec3f c = meanColor(p);
+    float alpha;
+    const Vec3f t = toneMappedPixel(film.at(r.x0 + x, r.y0 + y), o, alpha);
     float* v = out + static_cast<size_t>(x) * channels;
-    // With alpha the colour is straight: divided by the coverage (the sky was rendered black).
-    const float alpha = p.weight > 0.0f ? p.hits / p.weight : 0.0f;
-    const float k = o.alpha && alpha > 0.0f ? 1.0f / alpha : 1.0f;
-    const Vec3f d = o.display.encoded(c * k);
-    v[0] = d.x, v[1] = d.y, v[2] = d.z;
+    v[0] = o.display.encode(t.x), v[1] = o.display.encode(t.y), v[2] = o.display.encode(t.z);
     if (o.alpha) v[3] = alpha;
   }
 }
@@ -90,12 +94,9 @@ void pngRow8(const FilmRegion& film, const ImageOptions& o, const EightBitEncode
   const schedule::Rect& r = film.rect();
   const int channels = o.alpha ? 4 : 3;
   for (int x = 0; x < film.width(); ++x) {
-    const FilmPixel& p = film.at(r.x0 + x, r.y0 + y);
-    const Vec3f c = meanColor(p);
+    float alpha;
+    const Vec3f t = toneMappedPixel(film.at(r.x0 + x, r.y0 + y), o, alpha);
     uint16_t* v = out + static_cast<size_t>(x) * channels;
-    const float alpha = p.weight > 0.0f ? p.hits / p.weight : 0.0f;
-    const float k = o.alpha && alpha > 0.0f ? 1.0f / alpha : 1.0f;
-    const Vec3f t = o.display.toneMapped(c * k);
     v[0] = encode(t.x), v[1] = encode(t.y), v[2] = encode(t.z);
     if (o.alpha) v[3] = static_cast<uint16_t>(pngSample(alpha, 8));
   }
