@@ -163,6 +163,20 @@ add_library(raymarch_assets STATIC
 target_include_directories(raymarch_assets PUBLIC src)
 target_link_libraries(raymarch_assets PUBLIC raymarch_kernel PRIVATE OpenEXR::OpenEXR)
 
+# Mandelbulber settings files (.fract) read as scene text: the scene reader's front end for them.
+add_library(raymarch_import STATIC
+  src/import/fract_file.cpp
+  src/import/fract_import.cpp
+  src/import/fract_scene.cpp
+  src/import/fract_values.cpp
+  src/import/formula_map.cpp
+  src/import/formula_names.cpp
+  src/import/formulas_basic.cpp
+  src/import/formulas_more.cpp
+)
+target_include_directories(raymarch_import PUBLIC src)
+target_link_libraries(raymarch_import PUBLIC raymarch_kernel)
+
 # Scene files: YAML parsing, overrides, compilation into the flat program.
 add_library(raymarch_scene STATIC
   src/scene/input_limits.cpp
@@ -182,7 +196,7 @@ add_library(raymarch_scene STATIC
   ${CMAKE_BINARY_DIR}/generated/default_scene.cpp
 )
 target_link_libraries(raymarch_scene PUBLIC raymarch_kernel raymarch_anim raymarch_assets
-                      PRIVATE yaml-cpp)
+                      PRIVATE raymarch_import yaml-cpp)
 
 # An animated scene, frame by frame: the edits of its tracks and camera moves, read by the parser.
 # Above the scene library (src/animator), as raymarch_anim (src/anim) is below it.
@@ -316,6 +330,7 @@ add_executable(raymarch
   src/cli/outputs.cpp
   src/cli/progress.cpp
   src/cli/render_command.cpp
+  src/cli/import_command.cpp
   src/cli/render_options.cpp
   src/cli/help_format.cpp
   src/cli/render_sequence.cpp
@@ -326,7 +341,7 @@ add_executable(raymarch
   src/cli/signals.cpp
   src/cli/stats_output.cpp
 )
-target_link_libraries(raymarch PRIVATE raymarch_scene raymarch_animator raymarch_backends raymarch_io
+target_link_libraries(raymarch PRIVATE raymarch_scene raymarch_import raymarch_animator raymarch_backends raymarch_io
                       raymarch_mpi CLI11::CLI11)
 # `raymarch explore` runs the explorer's own program, so that only it loads the web server's
 # libraries (cpp-httplib, which Debian builds with OpenSSL and brotli: about 11 million

@@ -24,6 +24,7 @@ add_executable(raymarch_tests
   flop_count_test.cpp
   explore_guard_test.cpp
   explore_test.cpp
+  fract_import_test.cpp
 )
 target_link_libraries(raymarch_tests PRIVATE ZLIB::ZLIB raymarch_scene raymarch_animator raymarch_cluster raymarch_backends raymarch_cpu
                       raymarch_gpu raymarch_hybrid raymarch_io raymarch_explore raymarch_assets OpenEXR::OpenEXR GTest::gtest_main)

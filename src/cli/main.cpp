@@ -15,6 +15,7 @@
 #include "cli/exit_codes.h"
 #include "cli/explore_command.h"
 #include "cli/help_format.h"
+#include "cli/import_command.h"
 #include "cli/info_command.h"
 #include "cli/render_command.h"
 #include "cli/scaling.h"
@@ -28,7 +29,7 @@ namespace {
 using namespace rm;
 using namespace rm::cli;
 
-constexpr const char* kCommands[] = {"render", "validate", "explore", "bench", "info"};
+constexpr const char* kCommands[] = {"render", "validate", "import", "explore", "bench", "info"};
 
 // Under mpirun every rank reads the same command line: rank 0 alone reports its mistakes.
 bool quietRank() {
@@ -101,6 +102,8 @@ int main(int argc, char** argv) {
   InfoCommand info;
   CLI::App* renderApp = render.add(app);
   CLI::App* validateApp = validate.add(app);
+  ImportCommand import;
+  CLI::App* importApp = import.add(app);
   // Listed here; run by its own program (explore_command.h), before anything is parsed.
   app.add_subcommand("explore", ExploreCommand::kDescription);
   if (argc > 1 && std::strcmp(argv[1], "explore") == 0) return runExplorer(argv);
@@ -113,20 +116,21 @@ int main(int argc, char** argv) {
   // No command, or an unknown one: say which there are (CLI11 would say "A subcommand is
   // required").
   if (argc == 1)
-    return fail(kExitUsage,
-                "no command given; the commands are render, validate, explore, bench and info (see "
-                "raymarch "
-                "--help)");
+    return fail(
+        kExitUsage,
+        "no command given; the commands are render, validate, import, explore, bench and info (see "
+        "raymarch "
+        "--help)");
   if (argv[1][0] != '-') {
     bool known = false;
     for (const char* c : kCommands) known = known || std::strcmp(argv[1], c) == 0;
     if (!known)
-      return fail(
-          kExitUsage,
-          std::string("unknown command '") + argv[1] + "'" +
-              didYouMean(argv[1],
-                         std::vector<std::string>(std::begin(kCommands), std::end(kCommands))) +
-              "; the commands are render, validate, explore, bench and info (see raymarch --help)");
+      return fail(kExitUsage,
+                  std::string("unknown command '") + argv[1] + "'" +
+                      didYouMean(argv[1], std::vector<std::string>(std::begin(kCommands),
+                                                                   std::end(kCommands))) +
+                      "; the commands are render, validate, import, explore, bench and info (see "
+                      "raymarch --help)");
   }
   try {
     app.parse(argc, argv);
@@ -142,6 +146,7 @@ int main(int argc, char** argv) {
   try {
     if (*renderApp) return render.run();
     if (*validateApp) return validate.run();
+    if (*importApp) return import.run();
     if (*scalingApp) return scaling.run();
     if (*infoApp) return info.run();
     return fail(kExitUsage, "no command given (see raymarch --help)");

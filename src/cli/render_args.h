@@ -46,6 +46,7 @@ struct RenderArgs {
   std::string output = "render.png";
   std::vector<std::string> set;
   std::string width, height;
+  bool strict = false;  // Mandelbulber files: import notes are errors
   std::string shorthand[std::size(kShorthands)];
   double scale = 0.0;
   bool preview = false, alpha = false, quiet = false, stats = false, allowNonFinite = false;

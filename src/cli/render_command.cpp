@@ -3,6 +3,8 @@
 // (render_args.h); `raymarch validate`. The options are in render_options.cpp.
 #include "cli/render_command.h"
 
+#include "cli/import_command.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -80,7 +82,9 @@ Scene readScene(const RenderArgs& a, const std::vector<SceneEdit>& frameEdits) {
   source.builtin = a.scene.empty();
   if (!source.builtin)
     source.text = *a.sceneText, source.file = a.scene == "-" ? "<stdin>" : a.scene;
-  return rm::readScene(source, p, frameEdits);
+  Scene scene = rm::readScene(source, p, frameEdits);
+  reportImportNotes(scene, a.strict);
+  return scene;
 }
 
 RenderCommand::RenderCommand() : args_(std::make_unique<RenderArgs>()) {}
@@ -278,7 +282,10 @@ int ValidateCommand::run() {
   int bad = 0;
   for (const std::string& f : files_) {
     try {
-      compileScene(loadScene(f, edits));
+      const Scene scene = loadScene(f, edits);
+      compileScene(scene);
+      if (strict_) reportImportNotes(scene, true);
+      for (const std::string& n : scene.importNotes) std::fprintf(stderr, "note: %s\n", n.c_str());
       std::printf("%s: ok\n", f.c_str());
     } catch (const SceneError& e) {
       std::fprintf(stderr, "%s\n", e.what());

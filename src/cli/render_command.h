@@ -42,6 +42,7 @@ class ValidateCommand {
 
  private:
   std::vector<std::string> files_, set_;
+  bool strict_ = false;
 };
 
 }  // namespace rm::cli

@@ -98,6 +98,9 @@ void addSceneValues(CLI::App* cmd, RenderArgs& a) {
     cmd->add_option(kShorthands[i].option, a.shorthand[i],
                     std::string(kShorthands[i].help) + " (" + kShorthands[i].key + ")")
         ->type_name(kShorthands[i].type);
+  cmd->add_flag("--strict", a.strict,
+                "Mandelbulber files (.fract): fail on settings the import leaves out or "
+                "approximates, instead of printing them");
   cmd->add_flag("--preview", a.preview,
                 "Quick look: half the scene's width and height (unless a size is given) and 1 "
                 "sample per pixel, with "
@@ -247,6 +250,8 @@ CLI::App* ValidateCommand::add(CLI::App& parent) {
   cmd->add_option("--set", set_, "Change a scene value first, as render --set does")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);  // one KEY=VALUE each: CLI11 would split a value starting '['
+  cmd->add_flag("--strict", strict_,
+                "Mandelbulber files: fail on settings the import leaves out or approximates");
   cmd->footer(kExitCodesHelp);
   return cmd;
 }

@@ -11,6 +11,7 @@
 
 #include <yaml-cpp/depthguard.h>
 
+#include "import/fract_import.h"
 #include "scene/input_limits.h"
 #include "scene/parser_internal.h"
 
@@ -493,8 +494,43 @@ int SceneParser::materialRef(const YAML::Node& n, const std::string& what, Scene
 
 }  // namespace parsing
 
+namespace {
+
+void remapLines(SceneNode& n, const std::vector<int>& lines) {
+  const int src = n.line > 0 && n.line <= static_cast<int>(lines.size())
+                      ? lines[static_cast<size_t>(n.line - 1)]
+                      : 0;
+  n.line = src > 0 ? src : 1;
+  n.column = 1;
+  for (SceneNode& c : n.children) remapLines(c, lines);
+}
+
+Scene parseImported(const std::string& text, const std::string& file,
+                    const std::vector<SceneEdit>& edits) {
+  fract::FractImport im;
+  try {
+    im = fract::importFract(text, file);
+  } catch (const fract::FractError& e) {
+    throw SceneError(file, e.line(), e.column(), e.message());
+  }
+  parsing::Reader r(file);
+  r.setSourceLines(&im.sourceLines);
+  YAML::Node root = limits::loadYamlDocument(
+      im.yaml, "the file",
+      [&r](const YAML::Mark& at, const std::string& what) { r.fail(at, what); });
+  parsing::applyEdits(root, edits, r);
+  parsing::SceneParser p(r);
+  Scene s = p.parse(root);
+  remapLines(s.root, im.sourceLines);
+  s.importNotes = fract::noteLines(im, file);
+  return s;
+}
+
+}  // namespace
+
 Scene parseScene(const std::string& text, const std::string& file,
                  const std::vector<SceneEdit>& edits) {
+  if (fract::isFractFile(file, text)) return parseImported(text, file, edits);
   parsing::Reader r(file);
   YAML::Node root = limits::loadYamlDocument(
       text, "the file", [&r](const YAML::Mark& at, const std::string& what) { r.fail(at, what); });

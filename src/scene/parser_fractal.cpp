@@ -7,6 +7,7 @@
 #include "core/suggest.h"
 #include "scene/fractal_library.h"
 #include "scene/parser_internal.h"
+#include "sdf/fractals/iteration_program.h"
 
 namespace rm::parsing {
 
@@ -31,7 +32,8 @@ YAML::Node SceneParser::withFormula(const ShapeEntry& shape, const YAML::Node& n
   }
   YAML::Node merged = YAML::Load(f->yaml);
   r_.noteEdited(merged, "the built-in formula '" + id + "'");
-  std::vector<std::string> known = {"formula", "estimate", "steps"};
+  std::vector<std::string> known = {"formula", "estimate", "steps", "gradient",
+                                    "estimate_constants"};
   for (int i = 0; i < shape.paramCount; ++i) known.emplace_back(shape.params[i].name);
   for (auto it = n.begin(); it != n.end(); ++it) {
     const std::string key = r_.key(it->first, path);
@@ -51,6 +53,98 @@ YAML::Node SceneParser::withFormula(const ShapeEntry& shape, const YAML::Node& n
   return merged;
 }
 
+namespace {
+
+// A formula step's keys (sdf/fractals/mandelbulber/step_api.h) through the parser's checks.
+class FormulaArgs : public mbf::StepArgs {
+ public:
+  FormulaArgs(Reader& r, MapReader& m, const YAML::Node& value, std::string at)
+      : r_(r), m_(m), value_(value), at_(std::move(at)) {}
+  float number(const char* key, float def, float lo, float hi) override {
+    auto v = m_.get(key);
+    return v ? r_.number(*v, at_ + "." + key, lo, hi) : def;
+  }
+  int integer(const char* key, int def, int lo, int hi) override {
+    auto v = m_.get(key);
+    return v ? r_.integer(*v, at_ + "." + key, lo, hi) : def;
+  }
+  Vec3f vec3(const char* key, Vec3f def) override {
+    auto v = m_.get(key);
+    return v ? r_.vec3(*v, at_ + "." + key) : def;
+  }
+  bool flag(const char* key, bool def) override {
+    auto v = m_.get(key);
+    return v ? r_.word(*v, at_ + "." + key, {"true", "false"}) == "true" : def;
+  }
+  [[noreturn]] void fail(const std::string& what) override { r_.fail(value_, at_ + ": " + what); }
+
+ private:
+  Reader& r_;
+  MapReader& m_;
+  const YAML::Node& value_;
+  std::string at_;
+};
+
+template <class... S>
+void formulaKinds(mbf::StepList<S...>, std::vector<std::pair<std::string, int>>& out) {
+  int k = 0;
+  ((out.emplace_back(S::kName, iter::kFormulaOps + k++)), ...);
+}
+
+template <class... S>
+void encodeFormula(mbf::StepList<S...>, int k, mbf::StepArgs& a, std::vector<float>& q) {
+  int at = 0;
+  ((at++ == k ? (q.assign(S::kFloats, 0.0f), S::encode(a, q.data())) : void()), ...);
+}
+
+// The parameters a built-in step takes in the pool.
+constexpr int kBuiltInFloats = 11;
+
+bool sameRange(const ProgramStep& a, const ProgramStep& b) {
+  return a.repeat == 1 && b.repeat == 1 && a.first == b.first && a.last == b.last &&
+         a.every == b.every && a.run == b.run;
+}
+
+// A step and the constant added after it, over the same iterations, are one fused step: the
+// power map and + k p (Mandelbulb), the quaternion square and + c (Julia set), a scale about the
+// origin and + k p (z = s z + k p, the Mandelbox's form), and a sphere fold before that.
+void fuse(std::vector<ProgramStep>& steps) {
+  using namespace iter;
+  std::vector<ProgramStep> out;
+  for (ProgramStep& st : steps) {
+    ProgramStep* prev = out.empty() ? nullptr : &out.back();
+    if (prev != nullptr && sameRange(*prev, st)) {
+      if (st.op == kAddC && prev->op == kMandelbulb) {
+        prev->op = kMandelbulbAddC;
+        prev->q[1] = st.q[0];
+        continue;
+      }
+      if (st.op == kJuliaC && prev->op == kQuaternionSquare) {
+        prev->op = kQuaternionJuliaC;
+        std::copy(st.q.begin(), st.q.begin() + 4, prev->q.begin());
+        continue;
+      }
+      if (st.op == kAddC && prev->op == kScale && prev->q[1] == 0.0f && prev->q[2] == 0.0f &&
+          prev->q[3] == 0.0f) {
+        prev->op = kScaleAddC;
+        prev->q[1] = st.q[0];
+        ProgramStep* before = out.size() > 1 ? &out[out.size() - 2] : nullptr;
+        if (before != nullptr && before->op == kSphereFold && sameRange(*before, *prev)) {
+          before->op = kSphereScaleAddC;
+          before->q[3] = prev->q[0];
+          before->q[4] = prev->q[1];
+          out.pop_back();
+        }
+        continue;
+      }
+    }
+    out.push_back(std::move(st));
+  }
+  steps = std::move(out);
+}
+
+}  // namespace
+
 // An iteration program (`fractal`): its estimate and its steps, encoded as
 // src/sdf/fractals/iteration_program.h reads them. Without `steps`, the Mandelbox's.
 std::vector<float> SceneParser::iterationProgram(MapReader& m, const std::string& path) {
@@ -58,11 +152,17 @@ std::vector<float> SceneParser::iterationProgram(MapReader& m, const std::string
   std::vector<float> out(kProgramFloats, 0.0f);
   out[0] = kLinear;
   if (auto v = m.get("estimate")) {
-    static const std::vector<std::string> kEstimates = {"linear", "log",      "box",
-                                                        "sphere", "kleinian", "plane"};
+    static const std::vector<std::string> kEstimates = {
+        "linear", "log", "box", "sphere", "kleinian", "plane", "max_axis", "jos_kleinian"};
     const std::string e = r_.word(*v, path + ".estimate", kEstimates);
     for (size_t i = 0; i < kEstimates.size(); ++i)
       if (e == kEstimates[i]) out[0] = static_cast<float>(i);
+  }
+  if (auto v = m.get("gradient"))
+    out[4] = r_.word(*v, path + ".gradient", {"true", "false"}) == "true" ? 1.0f : 0.0f;
+  if (auto v = m.get("estimate_constants")) {
+    const auto c = r_.vector(*v, path + ".estimate_constants", 3);
+    out[5] = c[0], out[6] = c[1], out[7] = c[2];
   }
   auto list = m.get("steps");
   YAML::Node steps;
@@ -80,88 +180,76 @@ std::vector<float> SceneParser::iterationProgram(MapReader& m, const std::string
   } else {
     steps = YAML::Load("[{box_fold: {}}, {sphere_fold: {}}, {scale: {factor: 2}}, {add_c: {}}]");
   }
-  int count = 0;
-  for (size_t k = 0; k < steps.size(); ++k) {
-    float* st = out.data() + kProgramHead + count * kStepFloats;
-    programStep(steps[k], path + ".steps[" + std::to_string(k) + "]", st);
-    // A step and the constant added after it, over the same iterations, are one fused step:
-    // the power map and + k p (Mandelbulb), the quaternion square and + c (Julia set).
-    float* prev = st - kStepFloats;
-    const bool sameRange = count > 0 && prev[1] == 1.0f && st[1] == 1.0f && prev[2] == st[2] &&
-                           prev[3] == st[3] && prev[4] == st[4];
-    if (sameRange && st[0] == float(kAddC) && prev[0] == float(kMandelbulb)) {
-      prev[0] = float(kMandelbulbAddC);
-      prev[kStepParams + 1] = st[kStepParams];
-      std::fill(st, st + kStepFloats, 0.0f);
-      continue;
-    }
-    if (sameRange && st[0] == float(kJuliaC) && prev[0] == float(kQuaternionSquare)) {
-      prev[0] = float(kQuaternionJuliaC);
-      std::copy(st + kStepParams, st + kStepParams + 4, prev + kStepParams);
-      std::fill(st, st + kStepFloats, 0.0f);
-      continue;
-    }
-    // A scale about the origin directly followed by add_c, over the same iterations, is one
-    // fused step (z = s z + k p): the Mandelbox's form, a step fewer an iteration.
-    if (count > 0 && st[0] == float(kAddC) && prev[0] == float(kScale) && prev[1] == 1.0f &&
-        st[1] == 1.0f && prev[2] == st[2] && prev[3] == st[3] && prev[4] == st[4] &&
-        prev[kStepParams + 1] == 0.0f && prev[kStepParams + 2] == 0.0f &&
-        prev[kStepParams + 3] == 0.0f) {
-      prev[0] = float(kScaleAddC);
-      prev[kStepParams + 1] = st[kStepParams];
-      std::fill(st, st + kStepFloats, 0.0f);
-      // And a sphere fold just before it: the Mandelbox's whole iteration after the box fold.
-      float* before = prev - kStepFloats;
-      if (count > 1 && before[0] == float(kSphereFold) && before[1] == 1.0f &&
-          before[2] == prev[2] && before[3] == prev[3] && before[4] == prev[4]) {
-        before[0] = float(kSphereScaleAddC);
-        before[kStepParams + 3] = prev[kStepParams];
-        before[kStepParams + 4] = prev[kStepParams + 1];
-        std::fill(prev, prev + kStepFloats, 0.0f);
-        --count;
-      }
-      continue;
-    }
-    ++count;
+  std::vector<ProgramStep> program;
+  for (size_t k = 0; k < steps.size(); ++k)
+    program.push_back(programStep(steps[k], path + ".steps[" + std::to_string(k) + "]"));
+  fuse(program);
+  int pool = 0;
+  for (size_t k = 0; k < program.size(); ++k) {
+    const ProgramStep& st = program[k];
+    float* e = out.data() + kEntries + static_cast<int>(k) * kEntryFloats;
+    e[0] = static_cast<float>(st.op);
+    e[1] = static_cast<float>(st.repeat);
+    e[2] = static_cast<float>(st.first);
+    e[3] = static_cast<float>(st.last);
+    e[4] = static_cast<float>(st.every);
+    e[5] = static_cast<float>(st.run);
+    e[kEntryParams] = static_cast<float>(pool);
+    if (pool + static_cast<int>(st.q.size()) > kPoolFloats)
+      r_.fail(*list, path + ".steps: the steps' parameters take more than " +
+                         std::to_string(kPoolFloats) + " numbers; use fewer steps");
+    std::copy(st.q.begin(), st.q.end(), out.begin() + kPool + pool);
+    pool += static_cast<int>(st.q.size());
   }
-  out[1] = static_cast<float>(count);
+  out[1] = static_cast<float>(program.size());
   return out;
 }
 
-// One step of an iteration program into st: its kind, the iterations it runs on, its parameters.
-void SceneParser::programStep(const YAML::Node& n, const std::string& what, float* st) {
+// One step of an iteration program: its kind, the iterations it runs on, its parameters.
+ProgramStep SceneParser::programStep(const YAML::Node& n, const std::string& what) {
   std::string kind;
   YAML::Node value;
-  const int op = stepHead(n, what, st, kind, value);
+  ProgramStep st;
+  st.op = stepHead(n, what, st, kind, value);
   const std::string at = what + "." + kind;
   MapReader p(r_, value, at);
-  if (!foldStep(op, p, value, at, st + iter::kStepParams))
-    transformStep(op, p, value, at, st + iter::kStepParams);
+  if (st.op >= iter::kFormulaOps) {
+    FormulaArgs a(r_, p, value, at);
+    encodeFormula(mbf::Steps{}, st.op - iter::kFormulaOps, a, st.q);
+  } else {
+    st.q.assign(kBuiltInFloats, 0.0f);
+    if (!foldStep(st.op, p, value, at, st.q.data()))
+      transformStep(st.op, p, value, at, st.q.data());
+  }
   p.finish();
+  return st;
 }
 
 // A step's kind (its one key of the kinds' table) and the keys beside it (repeat, iterations,
-// every) into st[0..4]; returns the kind's code, with its name and value in kind and value.
-int SceneParser::stepHead(const YAML::Node& n, const std::string& what, float* st,
+// every, run) into st; returns the kind's code, with its name and value in kind and value.
+int SceneParser::stepHead(const YAML::Node& n, const std::string& what, ProgramStep& st,
                           std::string& kind, YAML::Node& value) {
   using namespace iter;
-  static const std::vector<std::pair<std::string, int>> kKinds = {
-      {"box_fold", kBoxFold},
-      {"sphere_fold", kSphereFold},
-      {"abs_fold", kAbsFold},
-      {"plane_fold", kPlaneFold},
-      {"rotate", kRotate},
-      {"scale", kScale},
-      {"translate", kTranslate},
-      {"menger_fold", kMengerFold},
-      {"sierpinski_fold", kSierpinskiFold},
-      {"octahedral_fold", kOctahedralFold},
-      {"mandelbulb", kMandelbulb},
-      {"add_c", kAddC},
-      {"julia_c", kJuliaC},
-      {"quaternion_square", kQuaternionSquare},
-      {"invert", kInvert},
-      {"mod_fold", kModFold}};
+  static const std::vector<std::pair<std::string, int>> kKinds = [] {
+    std::vector<std::pair<std::string, int>> k = {{"box_fold", kBoxFold},
+                                                  {"sphere_fold", kSphereFold},
+                                                  {"abs_fold", kAbsFold},
+                                                  {"plane_fold", kPlaneFold},
+                                                  {"rotate", kRotate},
+                                                  {"scale", kScale},
+                                                  {"translate", kTranslate},
+                                                  {"menger_fold", kMengerFold},
+                                                  {"sierpinski_fold", kSierpinskiFold},
+                                                  {"octahedral_fold", kOctahedralFold},
+                                                  {"mandelbulb", kMandelbulb},
+                                                  {"add_c", kAddC},
+                                                  {"julia_c", kJuliaC},
+                                                  {"quaternion_square", kQuaternionSquare},
+                                                  {"invert", kInvert},
+                                                  {"mod_fold", kModFold}};
+    formulaKinds(mbf::Steps{}, k);
+    return k;
+  }();
   if (!n.IsMap())
     r_.fail(n, what + ": expected a step (a map such as {box_fold: {limit: 1}}), got " +
                    Reader::show(n));
@@ -183,20 +271,16 @@ int SceneParser::stepHead(const YAML::Node& n, const std::string& what, float* s
     r_.fail(n, what + ": expected a step kind, one of: " + list);
   }
   m.get(kind);
-  st[0] = static_cast<float>(op);
-  st[1] = 1.0f;
-  st[2] = 1.0f;
-  st[3] = 1000.0f;
-  st[4] = 1.0f;
-  if (auto v = m.get("repeat")) st[1] = static_cast<float>(r_.integer(*v, what + ".repeat", 1, 16));
+  if (auto v = m.get("repeat")) st.repeat = r_.integer(*v, what + ".repeat", 1, 16);
   if (auto v = m.get("iterations")) {
     const auto r = r_.vector(*v, what + ".iterations", 2, 1.0f, 1000.0f);
     if (r[0] != std::floor(r[0]) || r[1] != std::floor(r[1]) || r[1] < r[0])
       r_.fail(*v,
               what + ".iterations: expected [first, last], whole numbers from 1, first <= last");
-    st[2] = r[0], st[3] = r[1];
+    st.first = static_cast<int>(r[0]), st.last = static_cast<int>(r[1]);
   }
-  if (auto v = m.get("every")) st[4] = static_cast<float>(r_.integer(*v, what + ".every", 1, 1000));
+  if (auto v = m.get("every")) st.every = r_.integer(*v, what + ".every", 1, 1000);
+  if (auto v = m.get("run")) st.run = r_.integer(*v, what + ".run", 1, 1000);
   m.finish();
   return op;
 }
@@ -273,7 +357,7 @@ bool SceneParser::foldStep(int op, MapReader& p, const YAML::Node& value, const 
 }
 
 // The parameters of the other steps into q.
-void SceneParser::transformStep(int op, MapReader& p, const YAML::Node& value,
+void SceneParser::transformStep(int& op, MapReader& p, const YAML::Node& value,
                                 const std::string& at, float* q) {
   using namespace iter;
   switch (op) {
@@ -317,9 +401,23 @@ void SceneParser::transformStep(int op, MapReader& p, const YAML::Node& value,
     case kMandelbulb:
       q[0] = stepNumber(p, at, "power", 8.0f, 2.0f, 64.0f);
       break;
-    case kAddC:
-      q[0] = stepNumber(p, at, "scale", 1.0f, -100.0f, 100.0f);
+    case kAddC: {
+      // derivative: false leaves dr as the step before set it (Mandelbulber's formulas add
+      // their 1 themselves); then the scale may differ per axis.
+      auto d = p.get("derivative");
+      const bool plain = d && r_.word(*d, at + ".derivative", {"true", "false"}) == "false";
+      auto v = p.get("scale");
+      if (plain) {
+        const Vec3f k = v && v->IsSequence()
+                            ? r_.vec3(*v, at + ".scale", -100.0f, 100.0f)
+                            : Vec3f(v ? r_.number(*v, at + ".scale", -100.0f, 100.0f) : 1.0f);
+        q[0] = k.x, q[1] = k.y, q[2] = k.z;
+        op = kAddCPlain;
+        return;
+      }
+      q[0] = v ? r_.number(*v, at + ".scale", -100.0f, 100.0f) : 1.0f;
       break;
+    }
     case kJuliaC: {
       auto v = p.get("c");
       if (!v) r_.fail(value, at + ": expected c, the constant: [x, y, z] or [x, y, z, w]");
@@ -335,3 +433,29 @@ void SceneParser::transformStep(int op, MapReader& p, const YAML::Node& value,
 }
 
 }  // namespace rm::parsing
+
+namespace rm::mbf {
+
+// Mandelbulber's SetRotation2: M = Rz Ry Rx (angles in degrees), applied as M v.
+std::array<float, 9> mandelbulberRotation(Vec3f degrees) {
+  const double k = 3.14159265358979323846 / 180.0;
+  const double cx = std::cos(degrees.x * k), sx = std::sin(degrees.x * k);
+  const double cy = std::cos(degrees.y * k), sy = std::sin(degrees.y * k);
+  const double cz = std::cos(degrees.z * k), sz = std::sin(degrees.z * k);
+  const double rz[9] = {cz, -sz, 0, sz, cz, 0, 0, 0, 1};
+  const double ry[9] = {cy, 0, sy, 0, 1, 0, -sy, 0, cy};
+  const double rx[9] = {1, 0, 0, 0, cx, -sx, 0, sx, cx};
+  const auto mul = [](const double* a, const double* b, double* o) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        o[i * 3 + j] = a[i * 3] * b[j] + a[i * 3 + 1] * b[3 + j] + a[i * 3 + 2] * b[6 + j];
+  };
+  double t[9], m[9];
+  mul(rz, ry, t);
+  mul(t, rx, m);
+  std::array<float, 9> out{};
+  for (int i = 0; i < 9; ++i) out[static_cast<size_t>(i)] = static_cast<float>(m[i]);
+  return out;
+}
+
+}  // namespace rm::mbf

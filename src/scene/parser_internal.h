@@ -37,6 +37,14 @@ constexpr float kMaxColor = 1e6f;
 
 class Reader;
 
+// One step of an iteration program as the parser reads it, before it is fused with its
+// neighbours and encoded (parser_fractal.cpp).
+struct ProgramStep {
+  int op = 0;
+  int repeat = 1, first = 1, last = 1000, every = 1, run = 1;
+  std::vector<float> q;  // its parameters
+};
+
 // A YAML map whose keys are checked: every key must be asked for, or finish() reports it.
 class MapReader {
  public:
@@ -74,8 +82,17 @@ using AskedKeys = std::map<std::pair<int, int>, std::vector<std::string>>;
 class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
+  // For scene text made from another file (an imported .fract): the source line of each line
+  // of the text (from 0), which errors name instead.
+  void setSourceLines(const std::vector<int>* lines) { sourceLines_ = lines; }
 
   [[noreturn]] void fail(const YAML::Mark& m, const std::string& what) const {
+    if (sourceLines_ != nullptr) {
+      const int src = m.line >= 0 && m.line < static_cast<int>(sourceLines_->size())
+                          ? (*sourceLines_)[static_cast<size_t>(m.line)]
+                          : 0;
+      throw SceneError(file_, src > 0 ? src : 1, 1, "as imported, " + what);
+    }
     throw SceneError(file_, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what);
   }
   [[noreturn]] void fail(const YAML::Node& n, const std::string& what) const;
@@ -155,6 +172,7 @@ class Reader {
             const std::vector<std::string>* choices = nullptr) const;
 
   std::string file_;
+  const std::vector<int>* sourceLines_ = nullptr;
   std::vector<std::pair<YAML::Node, YAML::Mark>> nullValues_;
   // The nodes of edits' values, each with its edit's origin (an index into origins_: a value of
   // N nodes costs N entries, not N copies of its text).
@@ -207,11 +225,11 @@ class SceneParser {
   // Iteration programs (parser_fractal.cpp).
   YAML::Node withFormula(const ShapeEntry& shape, const YAML::Node& n, const std::string& path);
   std::vector<float> iterationProgram(MapReader& m, const std::string& path);
-  void programStep(const YAML::Node& n, const std::string& what, float* st);
-  int stepHead(const YAML::Node& n, const std::string& what, float* st, std::string& kind,
+  ProgramStep programStep(const YAML::Node& n, const std::string& what);
+  int stepHead(const YAML::Node& n, const std::string& what, ProgramStep& st, std::string& kind,
                YAML::Node& value);
   bool foldStep(int op, MapReader& p, const YAML::Node& value, const std::string& at, float* q);
-  void transformStep(int op, MapReader& p, const YAML::Node& value, const std::string& at,
+  void transformStep(int& op, MapReader& p, const YAML::Node& value, const std::string& at,
                      float* q);
   float stepNumber(MapReader& p, const std::string& at, const char* key, float def,
                    float lo = kNoMin, float hi = kNoMax, bool excl = false);

@@ -72,6 +72,9 @@ struct Scene {
   std::vector<Material> materials;  // materials[0] is the default material
   SceneNode root;
   std::optional<anim::Animation> animation;  // the `animation` section, if any
+  // For a scene imported from a Mandelbulber file: what the import left out or approximated, a
+  // line each ("FILE:LINE: KEY: ..."), for the command line to print.
+  std::vector<std::string> importNotes;
   // The origins (SceneEdit::origin) of the edits whose values were read as integers.
   std::vector<std::string> integerOrigins;
 };
@@ -87,7 +90,8 @@ struct SceneEdit {
   std::string origin;
 };
 
-// Throws SceneError. `file` names the source in messages.
+// Throws SceneError. `file` names the source in messages. A Mandelbulber settings file (named
+// .fract, or starting as one) is imported first (src/import/fract_import.h).
 Scene parseScene(const std::string& text, const std::string& file,
                  const std::vector<SceneEdit>& edits = {});
 // path "-" reads standard input (named "<stdin>" in messages).

@@ -31,6 +31,7 @@
 
 #include "sdf/fractals/bound.h"
 #include "sdf/fractals/folds.h"
+#include "sdf/fractals/mandelbulber/steps.h"
 #include "sdf/shape.h"
 
 namespace rm {
@@ -62,10 +63,22 @@ enum StepOp : int {
   kQuaternionJuliaC = 18,  // p0..3: c: quaternion_square then julia_c, fused
   kInvert = 19,            // p0: radius^2 (z = z r^2 / |z|^2, the sphere inversion)
   kModFold = 20,           // p0..2: period per axis (0: none), p3..5: 1 / period
-  kStepOpCount = 21,
+  kAddCPlain = 21,         // p0..2: k per axis (z += k p; dr unchanged: the formula step before
+                           // added its 1, as Mandelbulber's formulas do)
+  kStepOpCount = 22,
 };
 
-enum Estimate : int { kLinear = 0, kLog = 1, kBox = 2, kSphere = 3, kKleinian = 4, kPlane = 5 };
+enum Estimate : int {
+  kLinear = 0,
+  kLog = 1,
+  kBox = 2,
+  kSphere = 3,
+  kKleinian = 4,
+  kPlane = 5,
+  kMaxAxis = 6,      // max |z_i| / dr (Mandelbulber's "max axis")
+  kJosKleinian = 7,  // min(z.y, a) / max(dr, b), z.y first folded to min(z.y, v - z.y) if v > 0
+  kEstimateCount = 8,
+};
 
 // The orbit's components: 3 (z), 4 (z, w: a quaternion step), or 4 with the derivative carried
 // squared (quaternion programs whose steps all scale it: no square root an iteration).
@@ -75,14 +88,22 @@ enum OrbitKind : int { k3 = 0, k4 = 1, k4Squared = 2 };
 template <int kOp>
 using Op = std::integral_constant<int, kOp>;
 
-constexpr int kMaxSteps = 16;
-// A step: op, repeat, first, last, every, then 11 parameters.
-constexpr int kStepFloats = 16;
-constexpr int kStepParams = 5;  // where its parameters start
+constexpr int kMaxSteps = 24;
+// A step's entry: op, repeat, first, last, every, run, and where its parameters start in the
+// program's pool of parameters; one spare.
+constexpr int kEntryFloats = 8;
+constexpr int kEntryParams = 6;  // the offset of its parameters in the pool
 // The program: estimate, step count, whether any step uses the fourth component and whether the
-// bound is a cube (both filled by prepare()), then kMaxSteps steps.
-constexpr int kProgramHead = 4;
-constexpr int kProgramFloats = kProgramHead + kMaxSteps * kStepFloats;
+// bound is a cube (both filled by prepare()), whether the estimate is by the gradient of |z|
+// (Mandelbulber's delta DE), the Jos-Kleinian estimate's three constants; then kMaxSteps
+// entries, then the pool.
+constexpr int kProgramHead = 8;
+constexpr int kPoolFloats = 512;
+constexpr int kEntries = kProgramHead;
+constexpr int kPool = kProgramHead + kMaxSteps * kEntryFloats;
+constexpr int kProgramFloats = kPool + kPoolFloats;
+// Op codes from this one on are the formula steps of sdf/fractals/mandelbulber/steps.h.
+constexpr int kFormulaOps = mbf::kFirstOp;
 
 }  // namespace iter
 
@@ -143,16 +164,21 @@ struct IterationProgram {
       setBound<true>(prm + kBound, prm[4], features);
     else
       setBound<false>(prm + kBound, prm[3] > 0.0f ? prm[3] : -1.0f, features);
-    bool w = false, adds = false;
+    bool w = false, adds = false, formula = false;
     for (int k = 0; k < static_cast<int>(prog[1]); ++k) {
-      const float* st = prog + iter::kProgramHead + k * iter::kStepFloats;
+      const float* st = prog + iter::kEntries + k * iter::kEntryFloats;
+      const float* sp = prog + iter::kPool + static_cast<int>(st[iter::kEntryParams]);
       const int op = static_cast<int>(st[0]);
       w = w || op == iter::kQuaternionSquare || op == iter::kQuaternionJuliaC ||
-          (op == iter::kJuliaC && st[iter::kStepParams + 3] != 0.0f);
+          (op == iter::kJuliaC && sp[3] != 0.0f) ||
+          (op >= iter::kFormulaOps && mbf::usesW(op - iter::kFormulaOps));
       adds = adds || op == iter::kAddC || op == iter::kScaleAddC || op == iter::kSphereScaleAddC ||
-             op == iter::kMandelbulbAddC;
+             op == iter::kMandelbulbAddC || op == iter::kAddCPlain;
+      formula = formula || op >= iter::kFormulaOps;
     }
-    prog[2] = static_cast<float>(!w ? iter::k3 : adds ? iter::k4 : iter::k4Squared);
+    // The derivative squared only for programs whose steps all multiply it (no formula step:
+    // those add to it).
+    prog[2] = static_cast<float>(!w ? iter::k3 : (adds || formula) ? iter::k4 : iter::k4Squared);
   }
   static float boundingRadius(const float* prm) {
     return prm[kProgram + 3] != 0.0f ? boundRadius<true>(prm + kBound)
@@ -189,7 +215,7 @@ struct IterationProgram {
   }
   template <bool kW, bool kD2, class F>
   RM_HD RM_INLINE static void step(int op, const float* s, Vec3<F>& z, F& w, F& dr,
-                                   const Vec3<F>& p) {
+                                   const Vec3<F>& p, int i) {
     switch (op) {
       case iter::kBoxFold: {
         const F lx(s[0]), ly(s[1]), lz(s[2]);
@@ -292,6 +318,9 @@ struct IterationProgram {
         z = fma(p, F(s[0]), z);
         dr = dr + F(::fabsf(s[0]));
         break;
+      case iter::kAddCPlain:  // z += k p, the derivative left as the formula step before set it
+        z = Vec3<F>(fma(p.x, F(s[0]), z.x), fma(p.y, F(s[1]), z.y), fma(p.z, F(s[2]), z.z));
+        break;
       case iter::kScaleAddC:
         z = fma(z, F(s[0]), p * F(s[1]));
         if (kW) w = w * F(s[0]);
@@ -320,14 +349,18 @@ struct IterationProgram {
         break;
       }
       default:
+        if (op >= iter::kFormulaOps) mbf::apply<kW>(op - iter::kFormulaOps, s, z, w, dr, p, i - 1);
         break;
     }
   }
 
   template <bool kInfo, class F>
   RM_HD static F estimate(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
-    // bailout at its largest (1e9): no escape test, every point runs every iteration.
     const int orbit = static_cast<int>(prm[kProgram + 2]);
+    if (prm[kProgram + 4] != 0.0f)  // by the gradient of |z|: no derivative to carry
+      return orbit == iter::k3 ? gradient<kInfo, false>(p, prm, info)
+                               : gradient<kInfo, true>(p, prm, info);
+    // bailout at its largest (1e9): no escape test, every point runs every iteration.
     if (prm[1] >= kNoMax) {
       if (orbit == iter::k3) return iterate<kInfo, false, false, false>(p, prm, info);
       if (orbit == iter::k4) return iterate<kInfo, true, false, false>(p, prm, info);
@@ -339,11 +372,18 @@ struct IterationProgram {
   }
 
   // The orbit loop: body(z, w, dr, i) applies iteration i's steps; without an escape test every
-  // lane runs every iteration, with one each lane keeps its orbit from where it escaped.
+  // lane runs every iteration, with one each lane keeps its orbit from where it escaped. With
+  // cap, a lane runs at most *cap iterations (the gradient's neighbours run as many as the point).
   template <bool kInfo, bool kW, bool kEscape, class F, class Body>
   RM_HD RM_INLINE static void run(int iterations, const F& bailout2, Vec3<F>& z, F& w, F& dr,
-                                  fold::Escape<kInfo, F>& orbit, const Body& body) {
+                                  fold::Escape<kInfo, F>& orbit, const F* cap, const Body& body) {
     for (int i = 1; i <= iterations; ++i) {
+      if constexpr (kEscape) {
+        if (cap != nullptr) {
+          orbit.active = orbit.active & (F(static_cast<float>(i)) <= *cap);
+          if (none(orbit.active)) break;
+        }
+      }
       Vec3<F> zn = z;
       F wn = w, drn = dr;
       body(zn, wn, drn, i);
@@ -362,41 +402,45 @@ struct IterationProgram {
     }
   }
 
+  // The orbit of p: z, w and dr after the program's iterations.
   template <bool kInfo, bool kW, bool kD2, bool kEscape, class F>
-  RM_HD static F iterate(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
+  RM_HD static void orbitOf(const Vec3<F>& p, const float* prm, Vec3<F>& z, F& w, F& dr,
+                            fold::Escape<kInfo, F>& orbit, const F* cap) {
     const int iterations = static_cast<int>(prm[0]);
     const F bailout2(prm[1] * prm[1]);
     const float* prog = prm + kProgram;
-    const int mode = static_cast<int>(prog[0]);
     const int steps = static_cast<int>(prog[1]);
     // The steps decoded once, not once an iteration.
     int op[iter::kMaxSteps], repeat[iter::kMaxSteps], first[iter::kMaxSteps], last[iter::kMaxSteps],
-        every[iter::kMaxSteps];
+        every[iter::kMaxSteps], span[iter::kMaxSteps];
+    const float* sp[iter::kMaxSteps];
     for (int k = 0; k < steps; ++k) {
-      const float* st = prog + iter::kProgramHead + k * iter::kStepFloats;
+      const float* st = prog + iter::kEntries + k * iter::kEntryFloats;
       op[k] = static_cast<int>(st[0]);
       repeat[k] = static_cast<int>(st[1]);
       first[k] = static_cast<int>(st[2]);
       last[k] = static_cast<int>(st[3]);
       every[k] = static_cast<int>(st[4]);
+      span[k] = static_cast<int>(st[5]);
+      sp[k] = prog + iter::kPool + static_cast<int>(st[iter::kEntryParams]);
     }
-    Vec3<F> z = p;
-    F w(0.0f), dr(1.0f);
-    fold::Escape<kInfo, F> orbit;
+    z = p;
+    w = F(0.0f);
+    dr = F(1.0f);
     // Programs of one step, or two, that run every iteration once (the built-ins' forms, and most
     // single-formula fractals) run a loop with those steps fixed at compile time: no dispatch.
     bool uniform = steps <= 2;
     for (int k = 0; k < steps; ++k)
-      uniform =
-          uniform && repeat[k] == 1 && first[k] == 1 && last[k] >= iterations && every[k] == 1;
-    const float* sp0 = prog + iter::kProgramHead + iter::kStepParams;
-    const float* sp1 = sp0 + iter::kStepFloats;
+      uniform = uniform && repeat[k] == 1 && first[k] == 1 && last[k] >= iterations &&
+                every[k] == 1 && span[k] >= 1;
+    const float* sp0 = steps > 0 ? sp[0] : prog;
+    const float* sp1 = steps > 1 ? sp[1] : prog;
     const auto fixed = [&](auto a, auto b) {
-      run<kInfo, kW, kEscape>(iterations, bailout2, z, w, dr, orbit,
-                              [&](Vec3<F>& zn, F& wn, F& drn, int) {
-                                step<kW, kD2>(decltype(a)::value, sp0, zn, wn, drn, p);
+      run<kInfo, kW, kEscape>(iterations, bailout2, z, w, dr, orbit, cap,
+                              [&](Vec3<F>& zn, F& wn, F& drn, int i) {
+                                step<kW, kD2>(decltype(a)::value, sp0, zn, wn, drn, p, i);
                                 if (decltype(b)::value != iter::kNone)
-                                  step<kW, kD2>(decltype(b)::value, sp1, zn, wn, drn, p);
+                                  step<kW, kD2>(decltype(b)::value, sp1, zn, wn, drn, p, i);
                               });
     };
     bool done = false;
@@ -420,38 +464,89 @@ struct IterationProgram {
     }
     if (!done)
       run<kInfo, kW, kEscape>(
-          iterations, bailout2, z, w, dr, orbit, [&](Vec3<F>& zn, F& wn, F& drn, int i) {
+          iterations, bailout2, z, w, dr, orbit, cap, [&](Vec3<F>& zn, F& wn, F& drn, int i) {
             for (int k = 0; k < steps; ++k) {
-              if (i < first[k] || i > last[k] || (every[k] > 1 && (i - first[k]) % every[k] != 0))
-                continue;
-              const float* sp =
-                  prog + iter::kProgramHead + k * iter::kStepFloats + iter::kStepParams;
-              for (int r = 0; r < repeat[k]; ++r) step<kW, kD2>(op[k], sp, zn, wn, drn, p);
+              if (i < first[k] || i > last[k] || (i - first[k]) % every[k] >= span[k]) continue;
+              for (int r = 0; r < repeat[k]; ++r) step<kW, kD2>(op[k], sp[k], zn, wn, drn, p, i);
             }
           });
+  }
+
+  template <bool kInfo, bool kW, bool kD2, bool kEscape, class F>
+  RM_HD static F iterate(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
+    Vec3<F> z;
+    F w, dr;
+    fold::Escape<kInfo, F> orbit;
+    orbitOf<kInfo, kW, kD2, kEscape>(p, prm, z, w, dr, orbit, static_cast<const F*>(nullptr));
     orbit.report(info);
-    const F factor(prm[5]);
     const F adr = kD2 ? sqrt(max(dr, F(1e-30f))) : max(abs(dr), F(1e-30f));
-    switch (mode) {
+    return fromOrbit<kW>(z, w, adr, prm) * F(prm[5]);
+  }
+
+  // The estimate from the orbit's end and the derivative's magnitude g.
+  template <bool kW, class F>
+  RM_HD static F fromOrbit(Vec3<F> z, const F& w, const F& g, const float* prm) {
+    const float* prog = prm + kProgram;
+    switch (static_cast<int>(prog[0])) {
       case iter::kLog: {
         const F r = sqrt(kW ? fma(w, w, dot(z, z)) : dot(z, z));
-        return F(0.5f) * log(max(r, F(1e-30f))) * r / adr * factor;
+        return F(0.5f) * log(max(r, F(1e-30f))) * r / g;
       }
       case iter::kBox: {
         const Vec3<F> q = abs(z) - Vec3<F>(prm[2]);
-        return (length(max(q, F(0.0f))) + min(maxComponent(q), F(0.0f))) / adr * factor;
+        return (length(max(q, F(0.0f))) + min(maxComponent(q), F(0.0f))) / g;
       }
       case iter::kSphere:
-        return (length(z) - F(prm[2])) / adr * factor;
+        return (length(z) - F(prm[2])) / g;
       case iter::kKleinian: {  // Knighty's: a thin slab about the plane z = 0, size thick
         const F rxy = sqrt(fma(z.x, z.x, z.y * z.y));
-        return max(rxy - F(prm[2]), abs(rxy * z.z) / max(length(z), F(1e-30f))) / adr * factor;
+        return max(rxy - F(prm[2]), abs(rxy * z.z) / max(length(z), F(1e-30f))) / g;
       }
       case iter::kPlane:  // the distance to the plane z = 0
-        return abs(z.z) / adr * factor;
+        return abs(z.z) / g;
+      case iter::kMaxAxis:
+        return maxComponent(abs(z)) / g;
+      case iter::kJosKleinian: {
+        if (prog[5] > 0.0f) z.y = min(z.y, F(prog[5]) - z.y);
+        return min(z.y, F(prog[6])) / max(g, F(prog[7]));
+      }
       default:
-        return length(z) / adr * factor;
+        return length(z) / g;
     }
+  }
+
+  // Mandelbulber's delta DE: the gradient of |z| after the iterations, by forward differences
+  // (the neighbours run as many iterations as the point), and r / (2 |grad r|) or, for the log
+  // estimate, r log r / (2 |grad r|).
+  template <bool kInfo, bool kW, class F>
+  RM_HD static F gradient(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
+    Vec3<F> z;
+    F w, dr;
+    fold::Escape<true, F> orbit;
+    orbitOf<true, kW, false, true>(p, prm, z, w, dr, orbit, static_cast<const F*>(nullptr));
+    if (kInfo) orbit.report(info);
+    const auto radius = [](const Vec3<F>& a, const F& b) {
+      return sqrt(kW ? fma(b, b, dot(a, a)) : dot(a, a));
+    };
+    const F r = radius(z, w);
+    const F h = F(1e-4f) * max(length(p), F(1.0f));
+    F g2(0.0f);
+    for (int a = 0; a < 3; ++a) {
+      const Vec3<F> q(a == 0 ? p.x + h : p.x, a == 1 ? p.y + h : p.y, a == 2 ? p.z + h : p.z);
+      Vec3<F> zq;
+      F wq, drq;
+      fold::Escape<true, F> o;
+      orbitOf<true, kW, false, true>(q, prm, zq, wq, drq, o, &orbit.count);
+      const F d = (radius(zq, wq) - r) / h;
+      g2 = fma(d, d, g2);
+    }
+    const F g = max(sqrt(g2), F(1e-30f)) * F(2.0f);
+    const int mode = static_cast<int>(prm[kProgram]);
+    const F base = mode == iter::kLog ? log(max(r, F(1e-30f))) * r
+                   : (mode == iter::kKleinian || mode == iter::kJosKleinian)
+                       ? fromOrbit<kW>(z, w, F(0.5f), prm)
+                       : r;
+    return base / g * F(prm[5]);
   }
 };
 

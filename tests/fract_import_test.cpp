@@ -1,0 +1,137 @@
+// The Mandelbulber settings-file importer (src/import/): the file format's corner cases, the
+// hybrid sequence's iteration ranges, the camera, and hostile files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "import/fract_import.h"
+#include "scene/scene.h"
+
+namespace {
+
+using rm::fract::FractError;
+using rm::fract::importFract;
+
+const std::string kHead =
+    "# Mandelbulber settings file\n# version 2.20\n# only modified parameters\n";
+
+std::string fract(const std::string& main, const std::string& fractal1 = "") {
+  return kHead + "[main_parameters]\n" + main + "[fractal_1]\n" + fractal1;
+}
+
+// The error's "line:column: message" for a file that must fail.
+std::string failure(const std::string& text) {
+  try {
+    importFract(text, "t.fract");
+  } catch (const FractError& e) {
+    return std::to_string(e.line()) + ":" + std::to_string(e.column()) + ": " + e.message();
+  }
+  return "no error";
+}
+
+bool hasNote(const rm::fract::FractImport& im, const std::string& key) {
+  for (const auto& n : im.notes)
+    if (n.key == key) return true;
+  return false;
+}
+
+TEST(FractImport, ReadsTheMainValuesWithDecimalCommas) {
+  const auto s = rm::parseScene(fract("formula_1 8;\nimage_width 320;\nimage_height 200;\n"
+                                      "camera 1,5 -2 0,25;\ntarget 0 0 0;\ncamera_top 0 0 1;\n"
+                                      "fov 1;\ndetail_level 2;\n"),
+                                "t.fract");
+  EXPECT_EQ(s.settings.width, 320);
+  EXPECT_EQ(s.settings.height, 200);
+  EXPECT_FLOAT_EQ(s.camera.position.x, 1.5f);
+  EXPECT_FLOAT_EQ(s.camera.position.z, 0.25f);
+  // fov 1 spans the height at distance 1: 2 atan(1/2) vertically.
+  EXPECT_NEAR(s.camera.fovDegrees, 2.0 * std::atan(0.5) * 180.0 / M_PI, 1e-4);
+  EXPECT_FLOAT_EQ(s.settings.epsilon, 0.5f);  // detail level 2: half a pixel
+}
+
+TEST(FractImport, DefaultsStandForWhatTheFileLeavesOut) {
+  // Only the formula: Mandelbulber's default camera (3, -6, 2) looking at the origin, 800 x 600.
+  const auto s = rm::parseScene(fract("formula_1 8;\n"), "t.fract");
+  EXPECT_EQ(s.settings.width, 800);
+  EXPECT_EQ(s.settings.height, 600);
+  EXPECT_FLOAT_EQ(s.camera.position.y, -6.0f);
+  EXPECT_NEAR(s.camera.forward.x, -3.0 / 7.0, 1e-5);
+}
+
+TEST(FractImport, KeysItCannotUseAreReportedOneEach) {
+  const auto im =
+      importFract(fract("formula_1 8;\nsome_future_setting 3;\nfile_destination /tmp/x;\n",
+                        "mandelbox_scale 2,5;\nnot_a_mandelbox_key 1;\n"),
+                  "t.fract");
+  EXPECT_TRUE(hasNote(im, "some_future_setting"));
+  EXPECT_TRUE(hasNote(im, "[fractal_1] not_a_mandelbox_key"));
+  EXPECT_FALSE(hasNote(im, "[fractal_1] mandelbox_scale"));
+  // A setting about files, not the picture, is listed apart.
+  ASSERT_EQ(im.unused.size(), 1u);
+  EXPECT_EQ(im.unused[0], "file_destination");
+  EXPECT_NE(im.yaml.find("mandelbox: {scale: 2.5"), std::string::npos);
+}
+
+TEST(FractImport, StrictTurnsNotesIntoErrorsAtTheCommandLine) {
+  // The scene records the notes; the command line decides (tests/cli_behaviour.sh).
+  const auto s = rm::parseScene(fract("formula_1 8;\nunknown_thing 1;\n"), "t.fract");
+  ASSERT_FALSE(s.importNotes.empty());
+  EXPECT_NE(s.importNotes[0].find("t.fract:5: unknown_thing"), std::string::npos);
+}
+
+TEST(FractImport, BadFilesFailAtTheirLineAndColumn) {
+  EXPECT_EQ(failure("hello\n"),
+            "1:1: expected a Mandelbulber settings file, which starts with "
+            "the line '# Mandelbulber settings file'");
+  EXPECT_EQ(failure(fract("formula_1 8\n")).substr(0, 5), "5:12:");
+  EXPECT_NE(failure(fract("formula_1 8;\nformula_1 8;\n")).find("given twice"), std::string::npos);
+  EXPECT_EQ(failure(fract("formula_1 8;\ncamera 1 2;\n")).substr(0, 7), "6:8: ca");
+  EXPECT_NE(failure(fract("formula_1 8;\nimage_width abc;\n")).find("expected a number"),
+            std::string::npos);
+  EXPECT_NE(failure(kHead + "formula_1 8;\n").find("before the first section"), std::string::npos);
+  EXPECT_NE(failure(fract("formula_1 8;\nx\x01y 1;\n")).find("control character"),
+            std::string::npos);
+  EXPECT_NE(failure(fract("formula_1 8;\nbackground_color_1 fffff 0 0;\n")).find("hexadecimal"),
+            std::string::npos);
+  EXPECT_NE(failure("Mandelbulber 1.21\nsomething\n").find("Mandelbulber 1"), std::string::npos);
+}
+
+TEST(FractImport, AnUnknownFormulaIsAnErrorNamingIt) {
+  const std::string e = failure(fract("formula_1 1234567;\n"));
+  EXPECT_NE(e.find("formula_1: Mandelbulber's formula 1234567"), std::string::npos) << e;
+  EXPECT_EQ(e.substr(0, 5), "5:11:");
+}
+
+TEST(FractImport, ANewerVersionIsNotedAndMissingSectionsAreDefaults) {
+  const std::string text =
+      "# Mandelbulber settings file\n# version 2.31\n[main_parameters]\n"
+      "formula_1 8;\n";
+  const auto im = importFract(text, "t.fract");
+  EXPECT_TRUE(hasNote(im, "version"));
+  EXPECT_NE(im.yaml.find("mandelbox: {scale: 2,"), std::string::npos);
+}
+
+TEST(FractImport, TheHybridSequenceBecomesIterationRanges) {
+  // Slots 1 and 2 in turn, two iterations of slot 2 each time: 1, 2 2, 1, 2 2, ...
+  const auto im = importFract(fract("formula_1 8;\nformula_2 8;\nhybrid_fractal_enable true;\n"
+                                    "formula_iterations_2 2;\nN 12;\n",
+                                    "mandelbox_scale 2;\n[fractal_2]\nmandelbox_scale 3;\n"),
+                              "t.fract");
+  EXPECT_NE(im.yaml.find("{mandelbox: {scale: 2, "), std::string::npos);
+  EXPECT_NE(im.yaml.find("iterations: [1, 10], every: 3}"), std::string::npos) << im.yaml;
+  EXPECT_NE(im.yaml.find("iterations: [2, 12], every: 3, run: 2}"), std::string::npos) << im.yaml;
+}
+
+TEST(FractImport, ErrorsFromTheSceneReaderNameTheFractLine) {
+  // A value the importer passes on but the scene refuses: its .fract line is named.
+  try {
+    rm::parseScene(fract("formula_1 8;\nimage_width 0;\n"), "t.fract");
+    FAIL() << "no error";
+  } catch (const rm::SceneError& e) {
+    EXPECT_EQ(e.line(), 6);
+    EXPECT_NE(std::string(e.what()).find("render.width"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
