@@ -76,15 +76,20 @@ TEST(FractImport, KeysItCannotUseAreReportedOneEach) {
 TEST(FractImport, StrictTurnsNotesIntoErrorsAtTheCommandLine) {
   // The scene records the notes; the command line decides (tests/cli_behaviour.sh).
   const auto s = rm::parseScene(fract("formula_1 8;\nunknown_thing 1;\n"), "t.fract");
-  ASSERT_FALSE(s.importNotes.empty());
-  EXPECT_NE(s.importNotes[0].find("t.fract:5: unknown_thing"), std::string::npos);
+  bool found = false;
+  for (const std::string& n : s.importNotes)
+    found = found || n.find("t.fract:5: unknown_thing: left out") != std::string::npos;
+  EXPECT_TRUE(found);
 }
 
 TEST(FractImport, BadFilesFailAtTheirLineAndColumn) {
   EXPECT_EQ(failure("hello\n"),
             "1:1: expected a Mandelbulber settings file, which starts with "
             "the line '# Mandelbulber settings file'");
-  EXPECT_EQ(failure(fract("formula_1 8\n")).substr(0, 5), "5:12:");
+  // A line that is no setting is skipped, as Mandelbulber skips it, and reported.
+  EXPECT_EQ(failure(fract("formula_1 8;\nsome words here\n")), "no error");
+  EXPECT_TRUE(hasNote(importFract(fract("formula_1 8;\nsome words here\n"), "t.fract"),
+                      "'some words here'"));
   EXPECT_NE(failure(fract("formula_1 8;\nformula_1 8;\n")).find("given twice"), std::string::npos);
   EXPECT_EQ(failure(fract("formula_1 8;\ncamera 1 2;\n")).substr(0, 7), "6:8: ca");
   EXPECT_NE(failure(fract("formula_1 8;\nimage_width abc;\n")).find("expected a number"),

@@ -30,7 +30,6 @@ struct Vec3 {
 };
 
 using Vec3f = Vec3<float>;
-using Vec3d = Vec3<double>;
 
 template <class F>
 RM_HD inline Vec3<F> operator*(F s, const Vec3<F>& v) {

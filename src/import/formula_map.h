@@ -12,6 +12,8 @@
 
 namespace rm::fract {
 
+using Vec3d = Vec3<double>;
+
 // One [fractal_N] section, with Mandelbulber's default for every key a file leaves out ("only
 // modified parameters"). A key the mapping never reads but the file sets is reported as
 // ignored; approximate() reports one that is read but not reproduced exactly.
@@ -22,6 +24,9 @@ class FormulaKeys {
   virtual int integer(const std::string& key, int def) = 0;
   virtual Vec3d vec3(const std::string& key, Vec3d def) = 0;
   virtual bool flag(const std::string& key, bool def) = 0;
+  // A choice Mandelbulber writes as its number or, in newer files, its word ("fold_cube"):
+  // words[i] is choice i.
+  virtual int choice(const std::string& key, const std::vector<std::string>& words, int def) = 0;
   // Whether the file sets the key (in this section).
   virtual bool has(const std::string& key) const = 0;
   virtual void approximate(const std::string& key, const std::string& how) = 0;

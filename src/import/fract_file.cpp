@@ -107,14 +107,13 @@ FractFile readFractFile(const std::string& text, const std::string& file) {
     if (current->name == "frames" || current->name == "keyframes") continue;
     size_t k = 0;
     while (k < line.size() && keyChar(line[k])) ++k;
-    if (k == 0 || k == line.size() || (line[k] != ' ' && line[k] != '\t'))
-      throw FractError(file, lineNo, indent + static_cast<int>(k),
-                       "expected 'key value;', got '" + line.substr(0, 80) + "'");
     const std::string key = line.substr(0, k);
-    std::string value = trim(line.substr(k));
-    if (value.empty() || value.back() != ';')
-      throw FractError(file, lineNo, indent + static_cast<int>(line.size()),
-                       "expected ';' at the end of the value of '" + key + "'");
+    std::string value = k < line.size() ? trim(line.substr(k)) : std::string();
+    if (k == 0 || k == line.size() || (line[k] != ' ' && line[k] != '\t') || value.empty() ||
+        value.back() != ';') {
+      out.skipped.emplace_back(lineNo, line.substr(0, 60));
+      continue;
+    }
     value = trim(value.substr(0, value.size() - 1));
     auto found = current->keys.find(key);
     if (found != current->keys.end())

@@ -7,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rm::fract {
@@ -42,6 +43,9 @@ struct FractFile {
   std::string version;  // "2.20", from "# version 2.20"; empty if the file has none
   int versionLine = 0;
   std::vector<FractSection> sections;
+  // Lines that are no `key value;` (a description typed into the file): skipped, as Mandelbulber
+  // skips them, with their line numbers.
+  std::vector<std::pair<int, std::string>> skipped;
   const FractSection* section(const std::string& name) const;
 };
 
@@ -49,7 +53,7 @@ struct FractFile {
 // given a file of another name.
 bool looksLikeFract(const std::string& text);
 
-// Throws FractError: not a Mandelbulber 2 file, a line that is no `key value;`, a key given
+// Throws FractError: not a Mandelbulber 2 file, a setting before the first section, a key given
 // twice in a section, a file or line over the limits, bytes that are not text.
 FractFile readFractFile(const std::string& text, const std::string& file);
 

@@ -121,6 +121,73 @@ std::vector<std::string> noteLines(const FractImport& im, const std::string& fil
 
 namespace {
 
+// Files of older versions, as Mandelbulber 2.20 reads them (cSettings::Compatibility and
+// Compatibility2, src/settings.cpp): keys renamed since, values whose meaning changed.
+void upgrade(FractFile& f, double version) {
+  const auto rename = [](std::string& k, const std::string& from, const std::string& to) {
+    const size_t at = k.find(from);
+    if (at != std::string::npos) k.replace(at, from.size(), to);
+  };
+  for (FractSection& sec : f.sections) {
+    std::map<std::string, FractValue> keys;
+    std::vector<std::string> order;
+    for (const std::string& key : sec.order) {
+      std::string k = key;
+      FractValue v = sec.keys.at(key);
+      if (version <= 2.01) {
+        rename(k, "aux_light_predefined", "aux_light");
+        if (k == "volumetric_light_intensity_0") k = "main_light_volumetric_intensity";
+        if (k == "volumetric_light_enabled_0") k = "main_light_volumetric_enabled";
+        rename(k, "volumetric_light", "aux_light_volumetric");
+      }
+      if (version <= 2.04 && k == "fractal_constant_factor" &&
+          v.text.find(' ') == std::string::npos)
+        v.text = v.text + " " + v.text + " " + v.text;
+      if (version <= 2.06 && k == "linear_DE_mode") k = "delta_DE_function", v.text = "1";
+      if (version <= 2.071) {
+        for (const char* name :
+             {"shading", "specular", "transparency_of_surface", "transparency_of_interior",
+              "transparency_index_of_refraction", "transparency_interior_color",
+              "fresnel_reflectance", "coloring_random_seed", "coloring_saturation",
+              "coloring_speed", "coloring_palette_size", "coloring_palette_offset",
+              "surface_color_palette", "fractal_coloring_algorithm",
+              "fractal_coloring_sphere_radius", "fractal_coloring_line_direction"})
+          if (k == name) k = std::string("mat1_") + name;
+        if (k == "reflect") k = "mat1_reflectance";
+        if (k == "fractal_color") k = "mat1_use_colors_from_palette";
+      }
+      if (version < 2.09 && k == "delta_DE_function")
+        v.text = v.text == "0" ? "2" : v.text == "2" ? "0" : v.text;
+      if (version < 2.12) rename(k, "gpu_", "opencl_");
+      if (keys.count(k) != 0) continue;  // an old name beside its new one: the new one stands
+      keys[k] = v;
+      order.push_back(k);
+    }
+    sec.keys = std::move(keys);
+    sec.order = std::move(order);
+  }
+  FractSection* main = nullptr;
+  for (FractSection& sec : f.sections)
+    if (sec.name == "main_parameters") main = &sec;
+  if (main == nullptr) return;
+  const auto set = [&](const std::string& k, const std::string& v) {
+    if (main->keys.count(k) == 0) main->order.push_back(k);
+    main->keys[k] = FractValue{v, main->keys.count(k) ? main->keys[k].line : main->line, 1};
+  };
+  auto function = main->keys.find("delta_DE_function");
+  if (version <= 2.06 && function != main->keys.end() && function->second.text != "1")
+    set("delta_DE_function", "2");
+  auto method = main->keys.find("delta_DE_method");
+  if (version < 2.20 && (method == main->keys.end() || method->second.text == "0"))
+    set("delta_DE_function", "0");
+  if (version <= 2.06)
+    for (FractSection& sec : f.sections)
+      if (sec.name.rfind("fractal_", 0) == 0 && sec.keys.count("IFS_rotation_enabled") == 0) {
+        sec.keys["IFS_rotation_enabled"] = FractValue{"true", sec.line, 1};
+        sec.order.push_back("IFS_rotation_enabled");
+      }
+}
+
 // The slots' formulas and their keys, each slot's steps with its constant after them.
 std::vector<Slot> readSlots(const FractFile& f, SectionValues& m, std::vector<ImportNote>& notes,
                             std::vector<std::unique_ptr<SectionValues>>& sections, bool hybrid) {
@@ -342,6 +409,7 @@ bool nonPicture(const std::string& k) {
                                     "stop_at",
                                     "formula_code",
                                     "image_detached",
+                                    "legacy_coordinate",
                                     "random_lights_",
                                     "target_",
                                     "UI_",
@@ -354,10 +422,13 @@ bool nonPicture(const std::string& k) {
 }  // namespace
 
 FractImport importFract(const std::string& text, const std::string& file) {
-  const FractFile f = readFractFile(text, file);
+  FractFile f = readFractFile(text, file);
   FractImport im;
+  double version = 2.20;
   if (!f.version.empty()) {
     double v = 0.0;
+    if (parseNumber(f.version, v)) version = v;
+    upgrade(f, version);
     if (parseNumber(f.version, v) && v >= 2.21)
       im.notes.push_back(ImportNote{
           f.versionLine, "version",
@@ -388,6 +459,9 @@ FractImport importFract(const std::string& text, const std::string& file) {
       im.notes.push_back(ImportNote{sections[s]->line(k),
                                     "[fractal_" + std::to_string(s + 1) + "] " + k, "not imported",
                                     true});
+  for (const auto& skipped : f.skipped)
+    im.notes.push_back(ImportNote{skipped.first, "'" + skipped.second + "'",
+                                  "not a setting ('key value;'): skipped", true});
   for (const FractSection& s : f.sections)
     if (s.name != "main_parameters" && s.name.rfind("fractal_", 0) != 0) {
       if (s.name == "frames" || s.name == "keyframes")

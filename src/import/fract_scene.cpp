@@ -15,6 +15,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
+const std::vector<std::string> kPerspectives = {"three_point", "fish_eye", "equirectangular",
+                                                "fish_eye_cut"};
 
 double srgbToLinear(double c) {
   c = std::clamp(c, 0.0, 1.0);
@@ -50,6 +52,12 @@ Frame cameraFrame(SectionValues& m) {
     const double d = m.number("camera_distance_to_target", 7.0);
     const Vec3d dir(-std::sin(r.x) * std::cos(r.y), std::cos(r.x) * std::cos(r.y), std::sin(r.y));
     f.target = f.position + dir * d;
+  }
+  const Vec3d towards = f.target - f.position;
+  if (dot(towards, towards) < 1e-30) {  // Mandelbulber looks along +y, turned by the rotation
+    const Vec3d r = m.vec3("camera_rotation", Vec3d(26.565, -16.60154, 0.0)) * kDeg;
+    f.target = f.position +
+               Vec3d(-std::sin(r.x) * std::cos(r.y), std::cos(r.x) * std::cos(r.y), std::sin(r.y));
   }
   f.forward = normalised(f.target - f.position);
   Vec3d top = m.vec3("camera_top", Vec3d(-0.1277753, 0.2555506, 0.958314));
@@ -89,7 +97,7 @@ void writeRender(SectionValues& m, SceneWriter& out) {
             aa ? "antialiasing_size" : "");
   const double detail = m.number("detail_level", 1.0);
   const bool constant = m.flag("constant_DE_threshold", false);
-  const int perspective = m.integer("perspective_type", 0);
+  const int perspective = m.choice("perspective_type", kPerspectives, 0);
   if (constant) {
     out.line("  epsilon_mode: absolute", m.line("constant_DE_threshold"));
     out.entry(2, "epsilon", num(std::max(1e-9, m.number("DE_thresh", 0.01))), m, "DE_thresh");
@@ -123,7 +131,7 @@ void writeRender(SectionValues& m, SceneWriter& out) {
 
 void writeCamera(SectionValues& m, SceneWriter& out) {
   const Frame f = cameraFrame(m);
-  const int perspective = m.integer("perspective_type", 0);
+  const int perspective = m.choice("perspective_type", kPerspectives, 0);
   double fov = m.number("fov", 1.0);
   out.line("camera:");
   out.entry(2, "position", vec(f.position), m, "camera");

@@ -95,6 +95,21 @@ bool SectionValues::flag(const std::string& key, bool def) {
   fail(*v, key + ": expected true or false, got '" + v->text.substr(0, 60) + "'");
 }
 
+int SectionValues::choice(const std::string& key, const std::vector<std::string>& words, int def) {
+  const FractValue* v = find(key);
+  if (v == nullptr) return def;
+  for (size_t i = 0; i < words.size(); ++i)
+    if (v->text == words[i]) return static_cast<int>(i);
+  double x = 0.0;
+  if (parseNumber(v->text, x) && x == std::floor(x) && x >= 0.0 &&
+      x < static_cast<double>(words.size()))
+    return static_cast<int>(x);
+  std::string list;
+  for (const std::string& w : words) list += (list.empty() ? "" : ", ") + w;
+  fail(*v,
+       key + ": expected one of " + list + " (or its number), got '" + v->text.substr(0, 60) + "'");
+}
+
 Vec3d SectionValues::colour(const std::string& key, Vec3d def) {
   const FractValue* v = find(key);
   if (v == nullptr) return def;

@@ -24,6 +24,7 @@ class SectionValues : public FormulaKeys {
   int integer(const std::string& key, int def) override;
   Vec3d vec3(const std::string& key, Vec3d def) override;
   bool flag(const std::string& key, bool def) override;
+  int choice(const std::string& key, const std::vector<std::string>& words, int def) override;
   bool has(const std::string& key) const override;
   void approximate(const std::string& key, const std::string& how) override;
   void skip(const std::string& key) override { used_.insert(key); }
