@@ -78,7 +78,7 @@ TEST(FractImport, StrictTurnsNotesIntoErrorsAtTheCommandLine) {
   const auto s = rm::parseScene(fract("formula_1 8;\nunknown_thing 1;\n"), "t.fract");
   bool found = false;
   for (const std::string& n : s.importNotes)
-    found = found || n.find("t.fract:5: unknown_thing: left out") != std::string::npos;
+    found = found || n.find("t.fract:6: unknown_thing: left out") != std::string::npos;
   EXPECT_TRUE(found);
 }
 

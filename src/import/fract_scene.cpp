@@ -54,7 +54,9 @@ Frame cameraFrame(SectionValues& m) {
     f.target = f.position + dir * d;
   }
   const Vec3d towards = f.target - f.position;
-  if (dot(towards, towards) < 1e-30) {  // Mandelbulber looks along +y, turned by the rotation
+  const double scale = std::max(1.0, std::sqrt(dot(f.position, f.position)));
+  // On the camera (or too near for single precision): along +y turned by the rotation.
+  if (dot(towards, towards) < 1e-10 * scale * scale) {
     const Vec3d r = m.vec3("camera_rotation", Vec3d(26.565, -16.60154, 0.0)) * kDeg;
     f.target = f.position +
                Vec3d(-std::sin(r.x) * std::cos(r.y), std::cos(r.x) * std::cos(r.y), std::sin(r.y));
