@@ -386,7 +386,7 @@ memory)
   [ ! -e big.png ] || fail "an image was written"
   ;;
 commands)
-  expect 2 "^raymarch: unknown command 'frobnicate'; the commands are render, validate, explore, bench and info" "$R" frobnicate
+  expect 2 "^raymarch: unknown command 'frobnicate'; the commands are render, validate, import, explore, bench and info" "$R" frobnicate
   expect 2 "^raymarch: no command given" "$R"
   # A mistyped command or option: the nearest one is suggested.
   expect 2 "^raymarch: unknown command 'rendr' \(did you mean 'render'\?\)" "$R" rendr
@@ -876,6 +876,46 @@ explore_options)
   kill -INT $pid
   wait $pid || fail "SIGINT: exit status $?: $(cat err.txt)"
   grep -q "stopped" err.txt || fail "no stop message: $(cat err.txt)"
+  ;;
+mandelbulber_files)
+  # A Mandelbulber settings file: render and validate read it, import writes its scene file;
+  # what it leaves out is a note, an error with --strict; a bad file names its line and column.
+  cat >box.fract <<'FRACT'
+# Mandelbulber settings file
+# version 2.20
+# only modified parameters
+[main_parameters]
+camera 3 -6 2;
+target 0 0 0;
+formula_1 8;
+image_width 24;
+image_height 16;
+volumetric_fog_enabled true;
+[fractal_1]
+mandelbox_scale -1,5;
+FRACT
+  expect 0 "box.fract:10: volumetric_fog_enabled: left out" "$R" validate box.fract
+  expect 0 "box.fract: ok" "$R" validate box.fract
+  expect 1 "box.fract.*--strict: .* left out or approximated" "$R" validate --strict box.fract
+  expect 0 "" "$R" render box.fract -o box.png --threads 1 -q
+  [ -s box.png ] || fail "no image"
+  expect 1 "--strict" "$R" render box.fract --strict -o strict.png --threads 1 -q
+  [ ! -e strict.png ] || fail "--strict wrote an image"
+  expect 0 "wrote box.yaml" "$R" import box.fract -o box.yaml
+  grep -q "mandelbox: {scale: -1.5," box.yaml || fail "no Mandelbox step: $(cat box.yaml)"
+  grep -q "^#   box.fract:10: volumetric_fog_enabled" box.yaml || fail "no notes in the file"
+  "$R" render box.yaml -o from_yaml.png --threads 1 -q || fail "the imported scene does not render"
+  same_pixels box.png from_yaml.png || fail "the .fract and its import render differently"
+  expect 0 "fractal:  # formula_1: mandelbox \(8\)" "$R" import box.fract
+  expect 2 "is the settings file itself" "$R" import box.fract -o box.fract
+  grep -q "^formula_1 8;" box.fract || fail "the settings file was touched"
+  sed 's/formula_1 8;/formula_1 999;/' box.fract >unknown.fract
+  expect 1 "unknown.fract:7:11: .*formula_1: Mandelbulber's formula 999" "$R" validate unknown.fract
+  sed 's/image_width 24;/image_width 2x4;/' box.fract >bad.fract
+  expect 1 "bad.fract:8:13: .*image_width: expected a number" "$R" render bad.fract -o bad.png -q
+  [ ! -e bad.png ] || fail "a bad file wrote an image"
+  printf 'not a settings file\n' >plain.fract
+  expect 1 "plain.fract:1:1: .*Mandelbulber settings file" "$R" import plain.fract
   ;;
 *)
   fail "no such case"

@@ -351,8 +351,13 @@ void writeFractal(const FractFile& f, SectionValues& m, std::vector<ImportNote>&
                      "the hybrid's sequence needs " + std::to_string(steps.size()) +
                          " steps, more than the " + std::to_string(kMaxProgramSteps) +
                          " an iteration program holds");
+  std::string which;
+  for (size_t k = 0; k < slots.size(); ++k)
+    if (slots[k].map != nullptr)
+      which += (which.empty() ? "" : ", ") + std::string("formula_") + std::to_string(k + 1) +
+               ": " + slots[k].map->name + " (" + std::to_string(slots[k].id) + ")";
   out.line("object:");
-  out.line("  fractal:");
+  out.line("  fractal:  # " + which, slots[0].line);
   out.entry(4, "iterations", std::to_string(iterations), m, "N");
   out.entry(4, "bailout", num(std::clamp(bailout, 1.0, 1e9)), m, m.has("bailout") ? "bailout" : "");
   out.entry(4, "estimate", estimateWord(estimate, hybrid), m, "");
