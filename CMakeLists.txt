@@ -318,7 +318,7 @@ add_library(raymarch_explore STATIC
   src/explore/server.cpp
   ${CMAKE_BINARY_DIR}/generated/web_assets.cpp
 )
-target_link_libraries(raymarch_explore PUBLIC raymarch_scene raymarch_animator raymarch_backends
+target_link_libraries(raymarch_explore PUBLIC raymarch_scene raymarch_import raymarch_animator raymarch_backends
                       raymarch_io nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::HTTPLIB PkgConfig::TURBOJPEG yaml-cpp)
 

@@ -2235,8 +2235,8 @@ TEST(IterationProgram, BadStepsAreRefusedWithTheirPlace) {
                 .find("expected one of linear, log, box, sphere, kleinian, plane"),
             std::string::npos);
   std::string many = "{fractal: {steps: [";
-  for (int i = 0; i < 17; ++i) many += std::string(i ? ", " : "") + "{abs_fold: {}}";
-  EXPECT_NE(sceneError(many + "]}}").find("at most 16 steps"), std::string::npos);
+  for (int i = 0; i < 25; ++i) many += std::string(i ? ", " : "") + "{abs_fold: {}}";
+  EXPECT_NE(sceneError(many + "]}}").find("at most 24 steps"), std::string::npos);
 }
 
 // The steps invert, mod_fold and box_fold (one limit per axis) and the kleinian and plane
@@ -2309,6 +2309,12 @@ TEST(IterationProgram, FixedLoopsAreTheInterpretingLoop) {
        "{quaternion_square: {}, iterations: [1, 6]}, {julia_c: {c: [-0.291, -0.399, 0.339, "
        "0.437]}, iterations: [1, 6]}",
        1.2},
+      // A formula step and its constant (an imported Mandelbulber formula), and alone.
+      {"bailout: 100, estimate: linear",
+       "{mandelbox: {scale: -1.7, folding_value: 1.8}, iterations: [1, 6]}, {add_c: {scale: "
+       "[1, 1.2, 1], derivative: false}, iterations: [1, 6]}",
+       4.0},
+      {"bailout: 100, estimate: linear", "{mandelbox: {scale: 2.1}, iterations: [1, 6]}", 4.0},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.steps);

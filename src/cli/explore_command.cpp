@@ -1,5 +1,7 @@
 #include "cli/explore_command.h"
 
+#include "import/fract_import.h"
+
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
@@ -95,7 +97,13 @@ int ExploreCommand::run() {
       throw UsageError("the scene '" + scene_ + "' is outside --root '" + o.root.string() + "'");
     o.scene = rel.generic_string();
   }
-  parseScene(o.sceneText, scene_.empty() ? "<built-in default scene>" : scene_);  // say now
+  std::string shown = scene_.empty() ? "<built-in default scene>" : scene_;
+  try {  // a Mandelbulber file opens as its imported scene, saved beside it as NAME.yaml
+    if (!scene_.empty() && fract::toSceneText(o.sceneText, o.scene)) shown = o.scene;
+  } catch (const fract::FractError& e) {
+    throw SceneError(scene_, e.line(), e.column(), e.message());
+  }
+  parseScene(o.sceneText, shown);  // say now
   o.program = renderProgram();
   if (listen_ != "127.0.0.1" && listen_ != "localhost" && listen_ != "::1")
     std::fprintf(stderr,

@@ -1,5 +1,7 @@
 #include "explore/view_session.h"
 
+#include "import/fract_import.h"
+
 #include <turbojpeg.h>
 #include <yaml-cpp/yaml.h>
 
@@ -233,8 +235,14 @@ json ViewSession::replaceText(const std::string& text) {
   return stateLocked();
 }
 
-json ViewSession::open(const std::string& text, const std::string& file) {
+json ViewSession::open(const std::string& fileText, const std::string& fileName) {
   std::lock_guard<std::mutex> lock(mutex_);
+  std::string text = fileText, file = fileName;
+  try {
+    fract::toSceneText(text, file);  // a Mandelbulber file opens as its imported scene
+  } catch (const fract::FractError& e) {
+    throw SceneError(fileName, e.line(), e.column(), e.message());
+  }
   const std::string before = file_;
   file_ = file;
   try {

@@ -106,6 +106,18 @@ bool isFractFile(const std::string& path, const std::string& text) {
   return endsWith(path, ".fract") || looksLikeFract(text);
 }
 
+bool toSceneText(std::string& text, std::string& name) {
+  if (!isFractFile(name, text)) return false;
+  text = importFract(text, name).yaml;
+  const size_t dot = name.rfind('.');
+  const size_t slash = name.find_last_of('/');
+  name =
+      (dot != std::string::npos && (slash == std::string::npos || dot > slash) ? name.substr(0, dot)
+                                                                               : name) +
+      ".yaml";
+  return true;
+}
+
 std::vector<std::string> noteLines(const FractImport& im, const std::string& file) {
   std::vector<std::string> out;
   for (const ImportNote& n : im.notes)

@@ -31,6 +31,11 @@ bool isFractFile(const std::string& path, const std::string& text);
 // Throws FractError (with the .fract file's line and column).
 FractImport importFract(const std::string& text, const std::string& file);
 
+// For readers that keep a scene's text (the explorer): a Mandelbulber file's text becomes its
+// imported scene text and its name NAME.yaml (so that saving never writes over the .fract); any
+// other text is left alone. Returns whether it converted. Throws FractError.
+bool toSceneText(std::string& text, std::string& name);
+
 // The notes as lines for a terminal: "FILE:LINE: KEY: what".
 std::vector<std::string> noteLines(const FractImport& im, const std::string& file);
 

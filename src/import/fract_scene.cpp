@@ -150,6 +150,9 @@ void writeCamera(SectionValues& m, SceneWriter& out) {
   // Mandelbulber's fov spans the image's height at distance 1.
   const double degrees = std::clamp(2.0 * std::atan(fov / 2.0) / kDeg, 0.1, 179.0);
   out.entry(2, "fov", num(std::round(degrees * 1e6) / 1e6), m, "fov");
+  // Mandelbulber's old coordinate system draws the picture's rows from the bottom up.
+  if (m.flag("legacy_coordinate_system", false))
+    out.entry(2, "flip_vertical", "true", m, "legacy_coordinate_system");
   if (m.flag("DOF_enabled", false)) {
     const double focus = m.number("DOF_focus", 6.0);
     out.entry(2, "focus_distance", num(std::max(1e-6, focus)), m, "DOF_focus");

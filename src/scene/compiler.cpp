@@ -233,6 +233,7 @@ std::unique_ptr<CompiledScene> compileScene(const Scene& scene) {
   cam.forward = normalize(c.forward);
   cam.right = normalize(cross(cam.forward, c.up));
   cam.up = cross(cam.right, cam.forward);
+  if (c.flipVertical) cam.up = -cam.up;  // the picture mirrored top to bottom
   cam.tanHalfFov = std::tan(c.fovDegrees * 0.5f * 3.14159265f / 180.0f);
   cam.aperture = c.aperture;
   cam.focusDistance = c.focusDistance;

@@ -275,6 +275,8 @@ void SceneParser::camera(const YAML::Node& n, CameraSpec& c) {
             std::string("camera: 'up' must not be parallel to the viewing direction") +
                 (u ? "" : " (up defaults to [0, 0, 1]; give another 'up')"));
   if (auto v = m.get("fov")) c.fovDegrees = r_.number(*v, "camera.fov", 0.0f, 179.0f, true);
+  if (auto v = m.get("flip_vertical"))
+    c.flipVertical = r_.word(*v, "camera.flip_vertical", {"false", "true"}) == "true";
   if (auto v = m.get("aperture")) c.aperture = r_.number(*v, "camera.aperture", 0.0f);
   if (auto v = m.get("focus_distance"))
     c.focusDistance = r_.number(*v, "camera.focus_distance", 0.0f, kNoMax, true);

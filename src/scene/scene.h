@@ -57,6 +57,7 @@ struct CameraSpec {
   float aperture = 0.0f;
   float focusDistance = 4.0f;
   bool fromDirection = false;      // given as `direction` (else by `target`, or the default)
+  bool flipVertical = false;       // the picture mirrored top to bottom (`flip_vertical`)
   Vec3f target{0.0f, 0.0f, 0.0f};  // the point looked at (with `direction`: 1 unit ahead)
 };
 

@@ -456,6 +456,14 @@ struct IterationProgram {
           fixed(Op<iter::kMandelbulbAddC>(), Op<iter::kNone>()), done = true;
         else if (a == iter::kBoxFold && b == iter::kSphereScaleAddC)
           fixed(Op<iter::kBoxFold>(), Op<iter::kSphereScaleAddC>()), done = true;
+        else if (a >= iter::kFormulaOps && (b == iter::kAddCPlain || b == iter::kNone))
+          // A formula step alone or followed by its constant: most imported single formulas.
+          done = mbf::withStep(a - iter::kFormulaOps, [&](auto k) {
+            if (b == iter::kNone)
+              fixed(Op<iter::kFormulaOps + decltype(k)::value>(), Op<iter::kNone>());
+            else
+              fixed(Op<iter::kFormulaOps + decltype(k)::value>(), Op<iter::kAddCPlain>());
+          });
       }
       if constexpr (kW && kD2 && kEscape) {
         if (a == iter::kQuaternionJuliaC && b == iter::kNone)

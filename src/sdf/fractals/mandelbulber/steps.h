@@ -3,6 +3,9 @@
 // header in this folder, and one line in Steps below (keep the order: it is the step's code).
 #pragma once
 
+#include <type_traits>
+#include <utility>
+
 #include "sdf/fractals/mandelbulber/mandelbox.h"
 
 namespace rm::mbf {
@@ -44,6 +47,17 @@ template <bool kW, class F>
 RM_HD RM_INLINE void apply(int k, const float* q, Vec3<F>& z, F& w, F& dr, const Vec3<F>& c,
                            int i) {
   detail::applyList<kW>(Steps{}, k, q, z, w, dr, c, i);
+}
+
+// Calls body(std::integral_constant<int, k>()) for step k of the list (a compile-time index, for
+// loops with the step fixed); false if k is not in the list.
+template <class Body, int... K>
+RM_HD RM_INLINE bool withStepIn(int k, const Body& body, std::integer_sequence<int, K...>) {
+  return ((k == K ? (body(std::integral_constant<int, K>()), true) : false) || ...);
+}
+template <class Body>
+RM_HD RM_INLINE bool withStep(int k, const Body& body) {
+  return withStepIn(k, body, std::make_integer_sequence<int, Steps::kCount>());
 }
 
 // Whether step k can give the orbit a fourth component.
