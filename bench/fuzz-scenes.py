@@ -15,8 +15,15 @@ deleted, duplicated or swapped, characters deleted, inserted or flipped, YAML sp
 (anchors and aliases, self-references, tags, quotes, nulls, flow brackets), keys renamed, nesting
 deepened, and random --set options on the command line.
 
+With --fract, the files mutated are Mandelbulber settings files instead (tests/mandelbulber/
+and, with --fract-dir DIR, the .fract files there, such as /usr/share/mandelbulber2/examples),
+by the mutations above that apply to their text and their own: numbers written with decimal
+commas or out of range, formula numbers at random (known, unknown, huge), the hybrid mode and
+iteration counts switched, colours that are not hexadecimal, section headers broken, keys given
+twice, control bytes, and very long lines.
+
 Usage: bench/fuzz-scenes.py [--raymarch build-debug/raymarch] [--count 5000] [--seed 1]
-                            [--jobs 2] [--keep DIR]
+                            [--jobs 2] [--keep DIR] [--fract [--fract-dir DIR]]
 Prints a summary (counts by outcome, the slowest runs, every failure with its file kept in --keep).
 Python 3 standard library only.
 """
@@ -113,6 +120,83 @@ def mutate(text, rng):
     return text
 
 
+FRACT_VALUE = re.compile(r"^([A-Za-z0-9_]+) (.*);$", re.M)
+
+
+def mutate_fract(text, rng):
+    ops = rng.choice([1, 1, 2, 3])
+    for _ in range(ops):
+        kind = rng.choice(["scale", "number", "number", "formula", "formula", "hybrid", "value",
+                           "delete_line", "dup_line", "swap_lines", "char", "section", "control",
+                           "long", "comma"])
+        lines = text.split("\n")
+        values = list(FRACT_VALUE.finditer(text))
+        if kind in ("scale", "number", "char", "delete_line", "dup_line", "swap_lines"):
+            text = mutate_once(text, rng, kind)
+        elif kind == "formula":
+            n = rng.choice([0, 1, 2, 3, 4, 5, 7, 8, 10, 11, 16, 19, 37, 61, 103, 132, 1055,
+                            rng.randrange(2000), 99999999999, -1])
+            slot = rng.randrange(1, 10)
+            text = re.sub(r"^formula_%d .*;$" % slot, "", text, flags=re.M)
+            text = text.replace("[main_parameters]\n", "[main_parameters]\nformula_%d %d;\n" % (slot, n), 1)
+        elif kind == "hybrid":
+            extra = rng.choice(["hybrid_fractal_enable true;", "N %d;" % rng.choice([0, 1, 7, 999, 5000]),
+                                "formula_iterations_%d %d;" % (rng.randrange(1, 10), rng.randrange(-2, 40)),
+                                "repeat_from %d;" % rng.randrange(-1, 12), "boolean_operators true;",
+                                "julia_mode true;", "delta_DE_method 1;", "delta_DE_function 9;",
+                                "perspective_type fish_eye;", "legacy_coordinate_system true;"])
+            text = text.replace("[main_parameters]\n", "[main_parameters]\n" + extra + "\n", 1)
+        elif kind == "value" and values:
+            m = rng.choice(values)
+            new = rng.choice(["", "abc", "ffff ffff", "1 2", "1 2 3 4", "true", "nan", "1e999",
+                              "fffff 0 0", "-0", "0,0,0", ";", "x" * 300])
+            text = text[:m.start(2)] + new + text[m.end(2):]
+        elif kind == "comma" and values:
+            m = rng.choice(values)
+            text = text[:m.start(2)] + m.group(2).replace(".", ",") + text[m.end(2):]
+        elif kind == "section" and lines:
+            i = rng.randrange(len(lines))
+            lines.insert(i, rng.choice(["[fractal_1]", "[main_parameters]", "[", "[]", "[frames]",
+                                        "[fractal_99]", "# Mandelbulber settings file"]))
+            text = "\n".join(lines)
+        elif kind == "control" and text:
+            i = rng.randrange(len(text))
+            text = text[:i] + rng.choice(["\x00", "\x01", "\x7f", "\xff", "\r"]) + text[i:]
+        elif kind == "long":
+            text += "\nsome_key " + "7" * rng.choice([100, 70000]) + ";\n"
+    return text
+
+
+def mutate_once(text, rng, kind):
+    lines = text.split("\n")
+    if kind == "scale":
+        matches = list(NUMBER.finditer(text))
+        if matches:
+            m = rng.choice(matches)
+            v = float(m.group(0)) * rng.choice([-1, 1]) * 10 ** rng.uniform(-3, 3)
+            text = text[:m.start()] + f"{v:.6g}" + text[m.end():]
+    elif kind == "number":
+        matches = list(NUMBER.finditer(text))
+        if matches:
+            m = rng.choice(matches)
+            text = text[:m.start()] + rng.choice(EXTREMES) + text[m.end():]
+    elif kind == "delete_line" and len(lines) > 1:
+        del lines[rng.randrange(len(lines))]
+        text = "\n".join(lines)
+    elif kind == "dup_line" and lines:
+        i = rng.randrange(len(lines))
+        lines.insert(i, lines[i])
+        text = "\n".join(lines)
+    elif kind == "swap_lines" and len(lines) > 1:
+        i, j = rng.randrange(len(lines)), rng.randrange(len(lines))
+        lines[i], lines[j] = lines[j], lines[i]
+        text = "\n".join(lines)
+    elif kind == "char" and text:
+        i = rng.randrange(len(text))
+        text = text[:i] + chr(rng.randint(32, 126)) + text[i + 1:]
+    return text
+
+
 def random_sets(rng):
     sets = []
     for _ in range(rng.choice([0, 0, 0, 1, 2])):
@@ -129,14 +213,14 @@ SANITIZER = re.compile(r"AddressSanitizer|LeakSanitizer|runtime error:|Undefined
 
 def run_one(args, index, source, text, extra):
     work = tempfile.mkdtemp(prefix=f"fuzz{index}-", dir=args.tmp)
-    scene = os.path.join(work, "scene.yaml")
+    scene = os.path.join(work, "scene.fract" if args.fract else "scene.yaml")
     with open(scene, "w", errors="replace") as f:
         f.write(text)
     out = os.path.join(work, "out")
     os.mkdir(out)
     cmd = [args.raymarch, "render", scene, "--width", "24", "--height", "18", "--spp", "1",
            "--threads", "1", "-q", "-o", os.path.join(out, "x.png"), "--stats-json",
-           os.path.join(out, "x.json")] + extra
+           os.path.join(out, "x.json")] + (["--max-steps", "200"] if args.fract else []) + extra
     t0 = time.monotonic()
     try:
         p = subprocess.run(cmd, capture_output=True, timeout=args.timeout)
@@ -164,7 +248,7 @@ def run_one(args, index, source, text, extra):
     kept = None
     if problems and args.keep:
         os.makedirs(args.keep, exist_ok=True)
-        kept = os.path.join(args.keep, f"case{index}.yaml")
+        kept = os.path.join(args.keep, f"case{index}" + (".fract" if args.fract else ".yaml"))
         shutil.copy(scene, kept)
     shutil.rmtree(work, ignore_errors=True)
     return {"index": index, "source": source, "rc": rc, "seconds": seconds, "problems": problems,
@@ -189,17 +273,27 @@ def main():
     ap.add_argument("--timeout", type=float, default=10.0)
     ap.add_argument("--keep", help="copy each failing scene here")
     ap.add_argument("--tmp", default=None)
+    ap.add_argument("--fract", action="store_true", help="mutate Mandelbulber settings files")
+    ap.add_argument("--fract-dir", help="with --fract: also the .fract files under this folder")
     args = ap.parse_args()
     if not os.path.isfile(args.raymarch):
         ap.error(f"no raymarch at {args.raymarch} (build it: bash scripts/test-sanitizers.sh)")
     args.tmp = args.tmp or tempfile.mkdtemp(prefix="raymarch-fuzz-")
-    sources = sorted(glob.glob(os.path.join(REPO, "examples", "*.yaml")))
-    texts = {s: open(s).read() for s in sources}
+    if args.fract:
+        sources = sorted(glob.glob(os.path.join(REPO, "tests", "mandelbulber", "*.fract")))
+        if args.fract_dir:
+            sources += sorted(glob.glob(os.path.join(args.fract_dir, "**", "*.fract"), recursive=True))
+    else:
+        sources = sorted(glob.glob(os.path.join(REPO, "examples", "*.yaml")))
+    texts = {s: open(s, errors="replace").read() for s in sources}
     rng = random.Random(args.seed)
     cases = []
     for i in range(args.count):
         src = sources[i % len(sources)]
-        cases.append((i, os.path.basename(src), mutate(texts[src], rng), random_sets(rng)))
+        if args.fract:
+            cases.append((i, os.path.basename(src), mutate_fract(texts[src], rng), []))
+        else:
+            cases.append((i, os.path.basename(src), mutate(texts[src], rng), random_sets(rng)))
     t0 = time.monotonic()
     results = []
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
@@ -213,7 +307,8 @@ def main():
     statuses = collections.Counter(str(r["rc"]) for r in results)
     failures = [r for r in results if r["problems"]]
     errors = collections.Counter(category(r["first"]) for r in results if r["rc"] == 1)
-    print(f"fuzz run: {len(results)} mutated scenes from {len(sources)} examples, seed {args.seed}, "
+    what = "Mandelbulber files" if args.fract else "scenes"
+    print(f"fuzz run: {len(results)} mutated {what} from {len(sources)} examples, seed {args.seed}, "
           f"{args.raymarch}, {wall:.0f} s")
     print("exit statuses: " + ", ".join(f"{k}: {v}" for k, v in sorted(statuses.items())))
     slow = sorted(results, key=lambda r: -r["seconds"])[:3]

@@ -11,6 +11,10 @@ ctest --preset debug -j2
 # A short fuzz run of mutated example scenes under the same build (fixed seed: the same 500 files
 # each time; bench/fuzz-scenes.py --count 6000 --seed N for a longer one).
 python3 bench/fuzz-scenes.py --raymarch build-debug/raymarch --count 500 --seed 1
+# And of Mandelbulber settings files (the importer): tests/mandelbulber's, mutated (add
+# --fract-dir /usr/share/mandelbulber2/examples and a larger --count for the long run).
+python3 bench/fuzz-scenes.py --raymarch build-debug/raymarch --fract --count 200 --seed 1 \
+  --timeout 30
 # The same for the inputs beside the scene file (--set values and key paths, animation sections
 # and --frames specs, environment-map files, the Python API's arguments); bench/fuzz-inputs.py
 # --count 20000 for the long run (docs/fuzzing.md).
