@@ -25,6 +25,8 @@ add_executable(raymarch_tests
   explore_guard_test.cpp
   explore_test.cpp
   fract_import_test.cpp
+  mandelbulber_formulas_b_test.cpp
+  mandelbulber_formulas_b_more_test.cpp
 )
 target_link_libraries(raymarch_tests PRIVATE ZLIB::ZLIB raymarch_scene raymarch_animator raymarch_cluster raymarch_backends raymarch_cpu
                       raymarch_gpu raymarch_hybrid raymarch_io raymarch_explore raymarch_assets OpenEXR::OpenEXR GTest::gtest_main)

@@ -5,12 +5,18 @@
 // hybrid sequence.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
 #include "core/vec.h"
 
 namespace rm::fract {
+
+// A file uses a formula's setting that the steps cannot reproduce at all.
+struct FormulaUnsupported {
+  std::string key, why;
+};
 
 // One [fractal_N] section, with Mandelbulber's default for every key a file leaves out ("only
 // modified parameters"). A key the mapping never reads but the file sets is reported as
@@ -22,6 +28,18 @@ class FormulaKeys {
   virtual int integer(const std::string& key, int def) = 0;
   virtual Vec3d vec3(const std::string& key, Vec3d def) = 0;
   virtual bool flag(const std::string& key, bool def) = 0;
+  // One of Mandelbulber's enumerations, which files write as its index or as its word
+  // (words[index]). This default reads the index only.
+  virtual int choice(const std::string& key, int def, const std::vector<std::string>& words) {
+    (void)words;
+    return integer(key, def);
+  }
+  // A four-component value (Mandelbulber's 4D keys, such as transf_addition_constant_0000). This
+  // default knows the default only: a file that sets the key is refused.
+  virtual std::array<double, 4> vec4(const std::string& key, std::array<double, 4> def) {
+    if (has(key)) throw FormulaUnsupported{key, "four-component values are not read yet"};
+    return def;
+  }
   // Whether the file sets the key (in this section).
   virtual bool has(const std::string& key) const = 0;
   virtual void approximate(const std::string& key, const std::string& how) = 0;
@@ -43,11 +61,12 @@ struct FormulaMapping {
   // Writes the formula's steps, each a YAML flow map such as "{mandelbox: {scale: 2}}", without
   // iteration ranges (the importer adds them). A mapping may fail with FormulaUnsupported.
   void (*steps)(FormulaKeys& keys, std::vector<std::string>& out);
-};
-
-// A file uses a formula's setting that the steps cannot reproduce at all.
-struct FormulaUnsupported {
-  std::string key, why;
+  // For the pseudo-Kleinian and Jos-Kleinian estimates, whose constants Mandelbulber takes from
+  // a formula's section: writes them as keys of the `fractal`, such as "size: 0.7" (the
+  // pseudo-Kleinian estimate's aux.pseudoKleinianDE, set by the formula every iteration) or
+  // "estimate_constants: [2, 0.05, 1]" (the Jos-Kleinian one's, from the first formula's
+  // section); nullptr where the formula has none.
+  void (*estimateKeys)(FormulaKeys& keys, std::vector<std::string>& out) = nullptr;
 };
 
 // A number as YAML writes it (shortest round trip), for mappings building step text.
