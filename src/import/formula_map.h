@@ -13,6 +13,8 @@
 
 namespace rm::fract {
 
+using Vec3d = Vec3<double>;
+
 // A file uses a formula's setting that the steps cannot reproduce at all.
 struct FormulaUnsupported {
   std::string key, why;
@@ -28,12 +30,9 @@ class FormulaKeys {
   virtual int integer(const std::string& key, int def) = 0;
   virtual Vec3d vec3(const std::string& key, Vec3d def) = 0;
   virtual bool flag(const std::string& key, bool def) = 0;
-  // One of Mandelbulber's enumerations, which files write as its index or as its word
-  // (words[index]). This default reads the index only.
-  virtual int choice(const std::string& key, int def, const std::vector<std::string>& words) {
-    (void)words;
-    return integer(key, def);
-  }
+  // A choice Mandelbulber writes as its number or, in newer files, its word ("fold_cube"):
+  // words[i] is choice i.
+  virtual int choice(const std::string& key, const std::vector<std::string>& words, int def) = 0;
   // A four-component value (Mandelbulber's 4D keys, such as transf_addition_constant_0000). This
   // default knows the default only: a file that sets the key is refused.
   virtual std::array<double, 4> vec4(const std::string& key, std::array<double, 4> def) {

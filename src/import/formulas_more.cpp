@@ -287,7 +287,7 @@ bool addCpixel(FormulaKeys& k, StepText& s, const char* name, const char* flagKe
                const char* scaleKey) {
   if (!part(k, s, name, {flagKey, false, startKey, 0, stopKey, 250})) return false;
   const std::string n(name);
-  const int order = k.choice(orderKey, 0, {"xyz", "xzy", "yxz", "yzx", "zxy", "zyx"});
+  const int order = k.choice(orderKey, {"xyz", "xzy", "yxz", "yzx", "zxy", "zyx"}, 0);
   if (order != 0) s.integer((n + "_order").c_str(), order);
   vector(k, s, (n + "_scale").c_str(), scaleKey, Vec3d(1.0));
   if (k.flag("transf_alternate_enabled_false", false))
@@ -349,7 +349,7 @@ void amazingSurfMod2(FormulaKeys& k, std::vector<std::string>& out) {
        "transf_stop_iterations_C", "aSurf3Folds_order_of_folds_3"}};
   for (int f = 0; f < 3; ++f) {
     if (!part(k, s, slots[f][0], {slots[f][1], f == 0, slots[f][2], 0, slots[f][3], 250})) continue;
-    const int type = k.choice(slots[f][4], 0, {"type1", "type2", "type3"});
+    const int type = k.choice(slots[f][4], {"type1", "type2", "type3"}, 0);
     if (type != 0) s.integer((std::string(slots[f][0]) + "_type").c_str(), type);
   }
   vector(k, s, "tglad_limit", "transf_addition_constant_111", Vec3d(1.0));
@@ -609,13 +609,13 @@ void mandelbulbKaliMulti(FormulaKeys& k, std::vector<std::string>& out) {
   if (abs && ax) s.flag("abs_x", true);
   if (abs && ay) s.flag("abs_y", true);
   if (abs && az) s.flag("abs_z", true);
-  const int order = k.choice("mandelbulbMulti_order_of_xyz", 0, kOrder);
+  const int order = k.choice("mandelbulbMulti_order_of_xyz", kOrder, 0);
   if (order != 0) s.integer("order", order);
-  if (k.choice("mandelbulbMulti_acos_or_asin", 0, kAcos) == 1) s.flag("asin", true);
-  if (k.choice("mandelbulbMulti_atan_or_atan2", 0, kAtan) == 1) s.flag("atan2", true);
-  const int order2 = k.choice("mandelbulbMulti_order_of_xyz_2", 0, kOrder);
-  const int asin2 = k.choice("mandelbulbMulti_acos_or_asin_A", 0, kAcos);
-  const int atan2 = k.choice("mandelbulbMulti_atan_or_atan2_A", 0, kAtan);
+  if (k.choice("mandelbulbMulti_acos_or_asin", kAcos, 0) == 1) s.flag("asin", true);
+  if (k.choice("mandelbulbMulti_atan_or_atan2", kAtan, 0) == 1) s.flag("atan2", true);
+  const int order2 = k.choice("mandelbulbMulti_order_of_xyz_2", kOrder, 0);
+  const int asin2 = k.choice("mandelbulbMulti_acos_or_asin_A", kAcos, 0);
+  const int atan2 = k.choice("mandelbulbMulti_atan_or_atan2_A", kAtan, 0);
   if (k.flag("transf_function_enabledx_false", false)) {
     s.integer("order2", order2);
     if (asin2 == 1) s.flag("asin2", true);
@@ -636,7 +636,7 @@ void mandelbulbKaliMulti(FormulaKeys& k, std::vector<std::string>& out) {
   }
   if (k.flag("transf_addCpixel_enabled_false", false)) {
     s.flag("add_c", true);
-    const int orderC = k.choice("mandelbulbMulti_order_of_xyz_C", 0, kOrder);
+    const int orderC = k.choice("mandelbulbMulti_order_of_xyz_C", kOrder, 0);
     if (orderC != 0) s.integer("add_c_order", orderC);
     vector(k, s, "add_c_scale", "transf_constant_multiplierC_111", Vec3d(1.0));
     if (k.flag("transf_alternate_enabled_false", false))
@@ -695,7 +695,7 @@ void sinAndCosMax(FormulaKeys& k, std::vector<std::string>& out) {
   number(k, s, "product_scale", "transf_scaleC_1", 1.0);
   flag(k, s, "divide", "transf_function_enabled_false", false);
   number(k, s, "scale", "transf_scale", 1.0);
-  const int combo = k.choice("combo4", 0, {"type1", "type2", "type3", "type4"});
+  const int combo = k.choice("combo4", {"type1", "type2", "type3", "type4"}, 0);
   if (k.flag("transf_function_enabledM_false", false)) s.integer("combine", combo + 1);
   deTweak(k, s, "de_offset", "analyticDE_offset_1", 1.0);
   out.push_back(s.str());
