@@ -456,6 +456,11 @@ void josKleinian(FormulaKeys& k, std::vector<std::string>& out) {
   number(k, s, "fold_value", "transf_folding_value", 2.0);
   number(k, s, "offset", "transf_offset", 0.0);
   vector(k, s, "box_size", "transf_offset_111", Vec3d(1.0));
+  // The estimate's constants (josKleinianConstants), read here too so that a file setting
+  // them is not told they were left out.
+  k.flag("transf_spheres_enabled", true);
+  k.number("analyticDE_tweak_005", 0.05);
+  k.number("analyticDE_offset_1", 1.0);
   out.push_back(s.str());
 }
 
