@@ -26,7 +26,8 @@ collections), in the order of their paths:
    command are the same (one that ran out of time is tried again with a longer --timeout);
    --refresh-mandelbulber renders them again, --mandelbulber-only renders only them, --cached
    takes only the examples already kept and starts no Mandelbulber.
-2. raymarch reads and renders the same file: `raymarch validate FILE.fract` says whether it reads
+2. raymarch reads and renders the same file, with the same settings switched off in a copy of it
+   (with --as-shipped, the file as it is): `raymarch validate FILE.fract` says whether it reads
    it (and the message when it does not; each note on a setting it ignored or approximated is a
    line on the error stream), then `raymarch render FILE.fract --width 256 --height 256 --spp 1
    --alpha --threads N -q -o X.png --stats-json X.json` (the program named by the environment's
@@ -57,6 +58,7 @@ import os
 import re
 import runpy
 import shutil
+import signal
 import statistics
 import subprocess
 import sys
@@ -77,11 +79,11 @@ MB_OVERRIDES = [
     'MC_soft_shadows_enable=0',
 ]
 # Mandelbulber 2.20's formula numbers (fractal_list.hpp's enum) and the names it gives them.
-FORMULA_NAMES = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'mandelbulber-formulas.txt')
+FORMULA_NAMES = os.path.join(ROOT, 'bench', 'mandelbulber-formulas.txt')
 
 
 # The CPU model (lscpu) and core count (nproc), as the explorer's latency benchmark reports them.
-machine = runpy.run_path(os.path.join(os.path.dirname(os.path.abspath(__file__)), 'explorer-latency.py'))['machine']
+machine = runpy.run_path(os.path.join(ROOT, 'bench', 'explorer-latency.py'))['machine']
 
 
 def formula_names():
@@ -128,20 +130,25 @@ def run_timed(command, timeout, env=None, log=None):
     log = log or os.devnull
     start = time.monotonic()
     with open(log, 'wb') as f:
-        proc = subprocess.Popen(command, stdout=f, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+        proc = subprocess.Popen(command, stdout=f, stderr=subprocess.STDOUT, env=env,
+                                start_new_session=True)
         status = None
-        while True:
-            pid, code, usage = os.wait4(proc.pid, os.WNOHANG)
-            if pid:
-                status = os.waitstatus_to_exitcode(code)
-                proc.returncode = status
-                break
-            if time.monotonic() - start > timeout:
-                os.killpg(proc.pid, 9)
-                _, code, usage = os.wait4(proc.pid, 0)
-                proc.returncode = -9
-                break
-            time.sleep(0.02)
+        try:
+            while True:
+                pid, code, usage = os.wait4(proc.pid, os.WNOHANG)
+                if pid:
+                    status = os.waitstatus_to_exitcode(code)
+                    break
+                if time.monotonic() - start > timeout:
+                    os.killpg(proc.pid, signal.SIGKILL)
+                    _, code, usage = os.wait4(proc.pid, 0)
+                    break
+                time.sleep(0.02)
+        except BaseException:  # interrupted: the renderer (in a session of its own) goes too
+            os.killpg(proc.pid, signal.SIGKILL)
+            os.wait4(proc.pid, 0)
+            raise
+        proc.returncode = status if status is not None else -signal.SIGKILL
     wall = time.monotonic() - start
     text = open(log, 'rb').read().decode('utf-8', 'replace') if log != os.devnull else ''
     return status, wall, usage.ru_utime + usage.ru_stime, text
@@ -152,11 +159,8 @@ def mb_seconds(text):
     found = re.findall(r'total time: ([0-9hms. ]+)', text)
     if not found:
         return None
-    seconds = 0.0
-    for part in found[-1].split():
-        value = float(re.sub(r'[hms]$', '', part) or 0)
-        seconds += value * (3600 if part.endswith('h') else 60 if part.endswith('m') and not part.endswith('ms') else 1)
-    return round(seconds, 2)
+    unit = {'h': 3600, 'm': 60, 's': 1}
+    return round(sum(float(part[:-1]) * unit[part[-1]] for part in found[-1].split() if part[-1] in unit), 2)
 
 
 _mb_version = None
@@ -199,19 +203,34 @@ def mandelbulber(args, path, rel, cache):
     if os.path.exists(png):
         os.remove(png)
     nice = ['nice', '-n', str(args.nice)] if args.nice else []
-    status, wall, cpu, text = run_timed(nice + command, args.timeout, dict(os.environ, QT_QPA_PLATFORM='offscreen'),
-                                        log)
+    env = dict(os.environ, QT_QPA_PLATFORM='offscreen')
+    status, wall, cpu, text = run_timed(nice + command, args.timeout, env, log)
     result = {
         'file': rel, 'sha256': digest, 'version': mb_version(args.mandelbulber), 'command': command,
         'nice': args.nice, 'threads': args.threads, 'timeout': args.timeout,
         'timed_out': status is None, 'exit_status': status,
         'rendered': status == 0 and os.path.exists(png), 'png': os.path.basename(png),
-        'render_seconds': mb_seconds(text), 'wall_seconds': round(wall, 2), 'cpu_seconds': round(cpu, 2),
+        'render_seconds': mb_seconds(text), 'wall_seconds': round(wall, 2),
+        'cpu_seconds': round(cpu, 2),
         'load': os.getloadavg()[0], 'date': time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime()),
     }
     with open(meta, 'w') as f:
         json.dump(result, f, indent=1)
     return result
+
+
+def with_overrides(path, out):
+    """A copy of the example with the settings MB_OVERRIDES switches off written into it, as a
+    .fract file says them ("DOF_enabled false;"), so that raymarch renders what Mandelbulber does."""
+    switched = [o.split('=')[0] for o in MB_OVERRIDES if o != 'clouds_enable=0']  # not in 2.20
+    keys = set(switched)
+    lines = [line for line in open(path, errors='replace').read().splitlines()
+             if line.split(' ', 1)[0] not in keys]
+    at = lines.index('[main_parameters]') + 1 if '[main_parameters]' in lines else len(lines)
+    lines[at:at] = [f'{key} false;' for key in switched]
+    with open(out, 'w') as f:
+        f.write('\n'.join(lines) + '\n')
+    return out
 
 
 def raymarch(args, path, rel, out):
@@ -222,10 +241,17 @@ def raymarch(args, path, rel, out):
     for f in (png, stats):
         if os.path.exists(f):
             os.remove(f)
-    result = {'file': rel, 'imported': False, 'rendered': False, 'import_error': None, 'render_error': None,
-              'notes': None, 'render_seconds': None, 'wall_seconds': None, 'png': None}
-    proc = subprocess.run([args.raymarch, 'validate', path], capture_output=True, text=True,
-                          timeout=args.timeout)
+    if not args.as_shipped:
+        path = with_overrides(path, os.path.join(out, name + '.fract'))
+    result = {'file': rel, 'imported': False, 'rendered': False, 'import_error': None,
+              'render_error': None, 'notes': None, 'render_seconds': None, 'wall_seconds': None,
+              'cpu_seconds': None, 'png': None}
+    try:
+        proc = subprocess.run([args.raymarch, 'validate', path], capture_output=True, text=True,
+                              timeout=args.timeout)
+    except subprocess.TimeoutExpired:
+        result['import_error'] = f'reading it took more than {args.timeout:g} s'
+        return result
     err = [line for line in proc.stderr.splitlines() if line.strip()]
     if proc.returncode != 0:
         result['import_error'] = ' '.join(err[-3:]) or f'exit status {proc.returncode}'
@@ -233,8 +259,9 @@ def raymarch(args, path, rel, out):
     result['imported'] = True
     result['notes'] = len(err)
     result['note_lines'] = err
-    command = [args.raymarch, 'render', path, '--width', str(SIZE), '--height', str(SIZE), '--spp', '1',
-               '--alpha', '--threads', str(args.threads), '-q', '-o', png, '--stats-json', stats]
+    command = [args.raymarch, 'render', path, '--width', str(SIZE), '--height', str(SIZE),
+               '--spp', '1', '--alpha', '--threads', str(args.threads), '-q', '-o', png,
+               '--stats-json', stats]
     status, wall, cpu, text = run_timed(command, args.timeout, log=os.path.join(out, name + '.log'))
     result['wall_seconds'], result['cpu_seconds'] = round(wall, 3), round(cpu, 3)
     if status is None:
@@ -364,9 +391,9 @@ def write_report(args, rows, summary, gallery, started):
     out = []
     w = out.append
     w('# Mandelbulber 2\'s example library in raymarch\n')
-    w(f'Every example file that Mandelbulber 2 ships ({summary["files"]} .fract files, CC-BY 4.0), rendered at '
-      f'{SIZE} x {SIZE}, one sample per pixel, by Mandelbulber and by raymarch, which reads the .fract file '
-      'itself. Made by `bench/mandelbulber-corpus.py`; its opening comment says how each number is taken.\n')
+    w(f'Example files that Mandelbulber 2 ships ({summary["files"]} .fract files, CC-BY 4.0), rendered '
+      f'at {SIZE} x {SIZE}, one sample per pixel, by Mandelbulber and by raymarch, which reads the .fract '
+      'file itself. Made by `bench/mandelbulber-corpus.py`; its opening comment says how each number is taken.\n')
     w('## Summary\n')
     w('| | examples |')
     w('|---|---:|')
@@ -381,10 +408,11 @@ def write_report(args, rows, summary, gallery, started):
     w('| median render time, Mandelbulber / raymarch | ' + (f'{ratio:.1f}x over the {summary["timed"]} '
       'examples within 5 %' if ratio else 'none to compare yet') + ' |')
     if summary['median_cpu_ratio']:
-        w(f'| median CPU time (user + system), Mandelbulber / raymarch | {summary["median_cpu_ratio"]:.1f}x |')
+        w('| median CPU time (user + system), Mandelbulber / raymarch | '
+          f'{summary["median_cpu_ratio"]:.1f}x |')
     w('')
-    w(f'Command: `{command}`, with raymarch {version} (commit {commit}) and {mb.get("version", "Mandelbulber")}; '
-      f'{args.threads} threads for each program.\n')
+    w(f'Command: `{command}`, with raymarch {version} (commit {commit}) and '
+      f'{mb.get("version", "Mandelbulber")}; {args.threads} threads for each program.\n')
     w(f'Machine: {model}, {cores} cores (nproc); load average {load} at the end; started {started}, '
       f'finished {time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}. The Mandelbulber renders are '
       'reused from earlier runs while the example file and the command are the same: each one\'s date and '
@@ -405,7 +433,8 @@ def write_report(args, rows, summary, gallery, started):
             author = collection(r['file'])
             credit = f'{author}\'s collection' if author else 'Mandelbulber 2\'s examples folder'
             w(f'**{os.path.basename(r["file"])[:-6]}** ({r["formula"]}; {credit}, CC-BY 4.0, from '
-              f'Mandelbulber 2\'s example library): masks differ on {r["mask_difference"]:.2f} % of the frame.\n')
+              f'Mandelbulber 2\'s example library): masks differ on {r["mask_difference"]:.2f} % '
+              'of the frame.\n')
             w(f'![{os.path.basename(r["file"])[:-6]}, Mandelbulber and raymarch]'
               f'(images/corpus/{r["gallery"]})\n')
     w('## Every example\n')
@@ -428,7 +457,8 @@ def write_report(args, rows, summary, gallery, started):
         ratio = ''
         if m['rendered'] and m['render_seconds'] and rm and rm['rendered'] and rm['render_seconds']:
             ratio = f'{m["render_seconds"] / rm["render_seconds"]:.1f}'
-        w(f'| {cell(r["file"], 120)} | {formula} | {read} | {drawn} | {diff} | {mb_time} | {rm_time} | {ratio} |')
+        w(f'| {cell(r["file"], 120)} | {formula} | {read} | {drawn} | {diff} | {mb_time} | {rm_time} '
+          f'| {ratio} |')
     w('')
     with open(args.report, 'w') as f:
         f.write('\n'.join(out))
@@ -442,11 +472,15 @@ def main():
     p.add_argument('--jobs', type=int, default=1,
                    help='examples at a time (default 1: each program already uses every core)')
     p.add_argument('--timeout', type=float, default=180, help='seconds each render may take (default 180)')
-    p.add_argument('--threads', type=int, default=machine()[1], help='threads for each program (default: nproc)')
+    p.add_argument('--threads', type=int, default=machine()[1],
+                   help='threads for each program (default: nproc)')
     p.add_argument('--nice', type=int, default=0, help='run Mandelbulber under nice -n N (default 0)')
     p.add_argument('--refresh-mandelbulber', action='store_true', help='render the Mandelbulber images again')
     p.add_argument('--cached', action='store_true',
                    help='only the examples whose Mandelbulber render is kept already; start no Mandelbulber')
+    p.add_argument('--as-shipped', action='store_true',
+                   help='raymarch reads the example files as they are, with the settings Mandelbulber\'s '
+                   'renders switch off (fog, depth of field, ...) still on')
     p.add_argument('--mandelbulber-only', action='store_true',
                    help='only the Mandelbulber renders (to fill the cache), no raymarch, no report')
     p.add_argument('--gallery', type=int, default=0, metavar='N',
@@ -481,8 +515,9 @@ def main():
         row['mandelbulber'] = m = mandelbulber(args, path, rel, mb_out)
         if m is None:  # --cached, and none kept
             return None
-        line = f'[{index + 1}/{len(todo)}] {rel} ({formula}): Mandelbulber ' + (
-            f'ran out of time' if m['timed_out'] else f"{m['render_seconds']} s" if m['rendered'] else 'failed')
+        mb_said = ('ran out of time' if m['timed_out'] else f"{m['render_seconds']} s" if m['rendered']
+                   else 'failed')
+        line = f'[{index + 1}/{len(todo)}] {rel} ({formula}): Mandelbulber {mb_said}'
         if not args.mandelbulber_only:
             row['raymarch'] = rm = raymarch(args, path, rel, rm_out)
             if not rm['imported']:
@@ -499,8 +534,12 @@ def main():
         print(line, file=sys.stderr, flush=True)
         return row
 
-    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        rows = [r for r in pool.map(one, enumerate(todo)) if r]
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit('stopped'))  # so that the renders running stop too
+    if args.jobs > 1:
+        with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            rows = [r for r in pool.map(one, enumerate(todo)) if r]
+    else:
+        rows = [r for r in map(one, enumerate(todo)) if r]
     if args.mandelbulber_only:
         return
     summary = summarise(rows)
@@ -516,10 +555,11 @@ def main():
         json.dump({'summary': summary, 'command': sys.argv, 'started': started, 'machine': machine(),
                    'examples': rows}, f, indent=1)
     write_report(args, rows, summary, gallery, started)
-    print(f'{summary["files"]} examples: {summary["imported"]} read, {summary["rendered"]} rendered, masks within '
-          f'2 %: {summary["within_2_percent"]}, within 5 %: {summary["within_5_percent"]}; median render time '
-          f'Mandelbulber / raymarch: ' + (f'{summary["median_ratio"]:.2f}' if summary['median_ratio'] else 'n/a')
-          + f'\nreport: {os.path.relpath(args.report)}; results: {os.path.relpath(os.path.join(args.out, "results.json"))}')
+    ratio = f'{summary["median_ratio"]:.2f}' if summary['median_ratio'] else 'none to compare'
+    print(f'{summary["files"]} examples: {summary["imported"]} read, {summary["rendered"]} rendered, masks '
+          f'within 2 %: {summary["within_2_percent"]}, within 5 %: {summary["within_5_percent"]}; median '
+          f'render time Mandelbulber / raymarch: {ratio}\nreport: {args.report}; results: '
+          f'{os.path.join(args.out, "results.json")}')
 
 
 if __name__ == '__main__':
