@@ -2,7 +2,7 @@
 """Mandelbulber 2's example library, rendered by both programs: which examples raymarch reads,
 which it renders, whether the fractal covers the same pixels, and how long each program takes.
 
-    python3 bench/mandelbulber-corpus.py [--only GLOB] [--limit N] [--jobs N] [--timeout S]
+    python3 bench/mandelbulber-corpus.py [--only GLOB] [--limit N] [--shuffle] [--jobs N] [--timeout S]
         [--refresh-mandelbulber] [--cached] [--mandelbulber-only] [--nice N] [--gallery N]
         [--examples DIR] [--out DIR] [--report FILE]
 
@@ -469,6 +469,9 @@ def main():
     p.add_argument('--examples', default=EXAMPLES, help='the folder of .fract files (default %(default)s)')
     p.add_argument('--only', help='only the examples whose path (or file name) matches this pattern')
     p.add_argument('--limit', type=int, help='only the first N examples (after --only)')
+    p.add_argument('--shuffle', action='store_true',
+                   help='render the examples in a mixed order (the same every time), so that a run '
+                   'stopped early has some of every collection; the report keeps the order of paths')
     p.add_argument('--jobs', type=int, default=1,
                    help='examples at a time (default 1: each program already uses every core)')
     p.add_argument('--timeout', type=float, default=180, help='seconds each render may take (default 180)')
@@ -535,11 +538,15 @@ def main():
         return row
 
     signal.signal(signal.SIGTERM, lambda *_: sys.exit('stopped'))  # so that the renders running stop too
+    order = list(enumerate(todo))
+    if args.shuffle:
+        order.sort(key=lambda item: hashlib.sha256(item[1][0].encode()).hexdigest())
     if args.jobs > 1:
         with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-            rows = [r for r in pool.map(one, enumerate(todo)) if r]
+            rows = list(pool.map(one, order))
     else:
-        rows = [r for r in map(one, enumerate(todo)) if r]
+        rows = list(map(one, order))
+    rows = sorted((r for r in rows if r), key=lambda r: r['file'])
     if args.mandelbulber_only:
         return
     summary = summarise(rows)
