@@ -31,10 +31,14 @@ collections), in the order of their paths:
    it (and the message when it does not; each note on a setting it ignored or approximated is a
    line on the error stream), then `raymarch render FILE.fract --width 256 --height 256 --spp 1
    --alpha --threads N -q -o X.png --stats-json X.json` (the program named by the environment's
-   RAYMARCH, default build/raymarch) into OUT/raymarch/. It records render_seconds from the
+   RAYMARCH, default build/raymarch; RAYMARCH_COMMIT names the commit it was built from for the
+   report, default this checkout's HEAD) into OUT/raymarch/. It records render_seconds from the
    statistics, the wall and CPU time, and a failure's message.
 3. The masks: a pixel is fractal where its alpha is at least one half, sky otherwise, in each
-   image; the mask difference is the share of the frame where the two disagree.
+   image; the mask difference is the share of the frame where the two disagree. A view filled with
+   fractal (a camera among the folds) has no sky, so its masks agree whatever is drawn; the
+   likeness, the correlation of the two pictures' brightness at 64 x 64, says whether the two
+   programs show the same thing there (near 0: another view or shape).
 
 Both programs use every core (nproc; Mandelbulber's limit_CPU_cores, raymarch's --threads; say
 another number with --threads), one example at a time (--jobs runs several, which only makes
@@ -252,13 +256,22 @@ def raymarch(args, path, rel, out):
     except subprocess.TimeoutExpired:
         result['import_error'] = f'reading it took more than {args.timeout:g} s'
         return result
-    err = [line for line in proc.stderr.splitlines() if line.strip()]
+    # The messages without the (copy's) path in front: "note: FILE:12: KEY: ..." reads "12: KEY: ...".
+    lines = [line.replace(path + ':', '', 1) for line in proc.stderr.splitlines() if line.strip()]
+    clean = [re.sub(r'^(\d+(:\d+)*: )?(error|note|warning): ', r'\1', line) for line in lines]
     if proc.returncode != 0:
-        result['import_error'] = ' '.join(err[-3:]) or f'exit status {proc.returncode}'
+        message = ' '.join(c for c, line in zip(clean, lines) if not line.startswith('note:'))
+        result['import_error'] = message[:600] or f'exit status {proc.returncode}'
         return result
     result['imported'] = True
-    result['notes'] = len(err)
-    result['note_lines'] = err
+    # One note a setting left out or approximated.
+    notes = [c for c, line in zip(clean, lines) if line.startswith('note:')]
+    result['note_lines'] = notes
+    # Not counted either: the line listing the settings that do not change a still picture, and
+    # the notes on the settings this script switched off in the copy.
+    switched = set() if args.as_shipped else set(o.split('=')[0] for o in MB_OVERRIDES)
+    result['notes'] = sum('do not change a still picture' not in n and
+                          re.sub(r'^\d+: ', '', n).split(':')[0] not in switched for n in notes)
     command = [args.raymarch, 'render', path, '--width', str(SIZE), '--height', str(SIZE),
                '--spp', '1', '--alpha', '--threads', str(args.threads), '-q', '-o', png,
                '--stats-json', stats]
@@ -289,6 +302,20 @@ def masks(mb_png, rm_png):
     if a.shape != b.shape:
         return a, b, None
     return a, b, float(100.0 * (a != b).mean())
+
+
+def likeness(mb_png, rm_png):
+    """How alike the two pictures are where the masks cannot tell (a view filled with fractal): the
+    correlation of their brightness, each shrunk to 64 x 64, from -1 to 1. The programs light and
+    colour differently, so a shape seen from the same camera gives perhaps 0.3 to 0.9, another view
+    or shape near 0."""
+    import numpy as np
+    from PIL import Image
+    a, b = (np.asarray(Image.open(f).convert('L').resize((64, 64), Image.BOX), np.float64).ravel()
+            for f in (mb_png, rm_png))
+    if a.std() < 1e-6 or b.std() < 1e-6:
+        return 0.0
+    return float(np.corrcoef(a, b)[0, 1])
 
 
 def gallery_picture(mb_png, rm_png, out_png):
@@ -350,6 +377,7 @@ def summarise(rows):
         'compared': len(both),
         'within_2_percent': sum(r['mask_difference'] <= 2 for r in both),
         'within_5_percent': len(matched),
+        'filled': sum(r['coverage'] >= 99.99 and r['mask_difference'] <= 0.01 for r in both),
         'median_ratio': median([r['mandelbulber']['render_seconds'] / r['raymarch']['render_seconds']
                                 for r in timed]),
         'median_cpu_ratio': median([r['mandelbulber']['cpu_seconds'] / r['raymarch']['cpu_seconds']
@@ -359,17 +387,18 @@ def summarise(rows):
 
 
 def choose_gallery(rows, count):
-    """Examples that match and look their best: masks within 2 %, the fractal filling between a
-    fifth and nine tenths of the frame, one per first formula, the closest matches first."""
-    good = [r for r in rows if r['mask_difference'] is not None and r['mask_difference'] <= 2
-            and 20 <= (r.get('coverage') or 0) <= 90]
-    good.sort(key=lambda r: r['mask_difference'])
+    """Examples that match and show the fractal's outline: masks within 2 %, those with the fractal
+    filling a fifth to nine tenths of the frame first, one per first formula, the closest matches
+    first; then, short of pictures, the next closest."""
+    good = [r for r in rows if r['mask_difference'] is not None and r['mask_difference'] <= 2]
+    good.sort(key=lambda r: (not 20 <= r['coverage'] <= 90, -round(r['likeness'], 1),
+                             r['mask_difference']))
     chosen, formulas = [], set()
     for r in good:
         if r['formula'] not in formulas:
             chosen.append(r)
             formulas.add(r['formula'])
-    for r in good:  # fewer formulas than pictures asked for: the next best of any formula
+    for r in good:
         if len(chosen) < count and r not in chosen:
             chosen.append(r)
     return chosen[:count]
@@ -382,8 +411,9 @@ def write_report(args, rows, summary, gallery, started):
         version = subprocess.run([args.raymarch, '--version'], capture_output=True, text=True).stdout.strip()
     except OSError:
         version = 'unknown version'
-    commit = subprocess.run(['git', '-C', ROOT, 'rev-parse', '--short', 'HEAD'], capture_output=True,
-                            text=True).stdout.strip() or 'unknown commit'
+    commit = os.environ.get('RAYMARCH_COMMIT') or subprocess.run(
+        ['git', '-C', ROOT, 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() \
+        or 'unknown commit'
     command = ' '.join(['python3', 'bench/mandelbulber-corpus.py'] + [
         a if re.fullmatch(r'[A-Za-z0-9_./=,:-]+', a) else "'" + a + "'" for a in sys.argv[1:]])
     mb = rows[0]['mandelbulber'] if rows else {}
@@ -393,7 +423,8 @@ def write_report(args, rows, summary, gallery, started):
     w('# Mandelbulber 2\'s example library in raymarch\n')
     w(f'Example files that Mandelbulber 2 ships ({summary["files"]} .fract files, CC-BY 4.0), rendered '
       f'at {SIZE} x {SIZE}, one sample per pixel, by Mandelbulber and by raymarch, which reads the .fract '
-      'file itself. Made by `bench/mandelbulber-corpus.py`; its opening comment says how each number is taken.\n')
+      'file itself. Made by `bench/mandelbulber-corpus.py`; its opening comment says how each number is '
+      'taken.\n')
     w('## Summary\n')
     w('| | examples |')
     w('|---|---:|')
@@ -405,6 +436,7 @@ def write_report(args, rows, summary, gallery, started):
     w(f'| fractal and sky on the same pixels, within 2 % of the frame | {summary["within_2_percent"]} '
       f'of {summary["compared"]} rendered by both |')
     w(f'| within 5 % | {summary["within_5_percent"]} |')
+    w(f'| of those, views filled with fractal in both (the masks cannot differ) | {summary["filled"]} |')
     w('| median render time, Mandelbulber / raymarch | ' + (f'{ratio:.1f}x over the {summary["timed"]} '
       'examples within 5 %' if ratio else 'none to compare yet') + ' |')
     if summary['median_cpu_ratio']:
@@ -421,7 +453,11 @@ def write_report(args, rows, summary, gallery, started):
         f'`{o.split("=")[0]}`' for o in MB_OVERRIDES) + '. None moves the fractal\'s surface; with fog or '
       'glow on, its alpha channel holds the fog\'s opacity instead of where the fractal is. The mask '
       'difference is the share of the frame where one program shows fractal (alpha at least one half) '
-      'and the other sky. Times are each program\'s own: Mandelbulber\'s "total time" (0.1 s steps) and '
+      'and the other sky. The likeness is the correlation of the two pictures\' brightness (shrunk to '
+      '64 x 64, from -1 to 1): the programs light and colour differently, so the same view of the same '
+      'shape gives perhaps 0.3 to 0.9, another view near 0; it is what tells a view filled with fractal, '
+      'whose masks always agree, drawn right from one drawn wrong. Times are each program\'s own: '
+      'Mandelbulber\'s "total time" (0.1 s steps) and '
       'raymarch\'s render_seconds, the render alone, without starting up or saving the picture; the '
       'ratio is Mandelbulber\'s over raymarch\'s.\n')
     if gallery:
@@ -438,8 +474,9 @@ def write_report(args, rows, summary, gallery, started):
             w(f'![{os.path.basename(r["file"])[:-6]}, Mandelbulber and raymarch]'
               f'(images/corpus/{r["gallery"]})\n')
     w('## Every example\n')
-    w('| file | first formula | read? | rendered? | masks differ | Mandelbulber s | raymarch s | ratio |')
-    w('|---|---|---|---|---:|---:|---:|---:|')
+    w('| file | first formula | read? | rendered? | masks differ | likeness | Mandelbulber s | raymarch s '
+      '| ratio |')
+    w('|---|---|---|---|---:|---:|---:|---:|---:|')
     for r in rows:
         m, rm = r['mandelbulber'], r['raymarch']
         formula = r['formula'] + (' (hybrid)' if r['hybrid'] else '')
@@ -454,11 +491,12 @@ def write_report(args, rows, summary, gallery, started):
             f'ran out ({args.timeout:g})' if m['timed_out'] else 'failed'
         rm_time = seconds(rm['render_seconds']) if rm and rm['rendered'] else ''
         diff = '' if r['mask_difference'] is None else f'{r["mask_difference"]:.2f} %'
+        alike = '' if r['likeness'] is None else f'{r["likeness"]:.2f}'
         ratio = ''
         if m['rendered'] and m['render_seconds'] and rm and rm['rendered'] and rm['render_seconds']:
             ratio = f'{m["render_seconds"] / rm["render_seconds"]:.1f}'
-        w(f'| {cell(r["file"], 120)} | {formula} | {read} | {drawn} | {diff} | {mb_time} | {rm_time} '
-          f'| {ratio} |')
+        w(f'| {cell(r["file"], 120)} | {formula} | {read} | {drawn} | {diff} | {alike} | {mb_time} '
+          f'| {rm_time} | {ratio} |')
     w('')
     with open(args.report, 'w') as f:
         f.write('\n'.join(out))
@@ -514,7 +552,7 @@ def main():
         index, (rel, path) = item
         formula, number, hybrid = first_formula(open(path, errors='replace').read(), names)
         row = {'file': rel, 'formula': formula, 'formula_number': number, 'hybrid': hybrid,
-               'mask_difference': None, 'coverage': None, 'raymarch': None}
+               'mask_difference': None, 'coverage': None, 'likeness': None, 'raymarch': None}
         row['mandelbulber'] = m = mandelbulber(args, path, rel, mb_out)
         if m is None:  # --cached, and none kept
             return None
@@ -533,7 +571,9 @@ def main():
                     a, _, diff = masks(os.path.join(mb_out, m['png']), os.path.join(rm_out, rm['png']))
                     row['mask_difference'] = diff
                     row['coverage'] = float(100.0 * a.mean())
-                    line += f', masks differ on {diff:.2f} %'
+                    row['likeness'] = likeness(os.path.join(mb_out, m['png']),
+                                               os.path.join(rm_out, rm['png']))
+                    line += f', masks differ on {diff:.2f} %, likeness {row["likeness"]:.2f}'
         print(line, file=sys.stderr, flush=True)
         return row
 
