@@ -2,8 +2,9 @@
 """Mandelbulber 2's example library, rendered by both programs: which examples raymarch reads,
 which it renders, whether the fractal covers the same pixels, and how long each program takes.
 
-    python3 bench/mandelbulber-corpus.py [--only GLOB] [--limit N] [--shuffle] [--jobs N] [--timeout S]
-        [--refresh-mandelbulber] [--cached] [--mandelbulber-only] [--nice N] [--gallery N]
+    python3 bench/mandelbulber-corpus.py [--only GLOB] [--limit N] [--shuffle] [--readable-first]
+        [--jobs N] [--timeout S] [--refresh-mandelbulber] [--cached] [--mandelbulber-only] [--nice N]
+        [--gallery N]
         [--examples DIR] [--out DIR] [--report FILE]
 
 For every .fract file under the examples folder (default /usr/share/mandelbulber2/examples, the
@@ -510,6 +511,8 @@ def main():
     p.add_argument('--shuffle', action='store_true',
                    help='render the examples in a mixed order (the same every time), so that a run '
                    'stopped early has some of every collection; the report keeps the order of paths')
+    p.add_argument('--readable-first', action='store_true',
+                   help='render first the examples raymarch reads (raymarch validate), then the others')
     p.add_argument('--jobs', type=int, default=1,
                    help='examples at a time (default 1: each program already uses every core)')
     p.add_argument('--timeout', type=float, default=180, help='seconds each render may take (default 180)')
@@ -539,7 +542,7 @@ def main():
     os.makedirs(rm_out, exist_ok=True)
     if not shutil.which(args.mandelbulber):
         sys.exit(f'no {args.mandelbulber} on PATH (MANDELBULBER names another)')
-    if not args.mandelbulber_only and not os.access(args.raymarch, os.X_OK):
+    if (args.readable_first or not args.mandelbulber_only) and not os.access(args.raymarch, os.X_OK):
         sys.exit(f'no raymarch program at {args.raymarch}; build it (cmake --preset release && cmake --build '
                  '--preset release --target raymarch) or name it with RAYMARCH')
     todo = examples(args)
@@ -581,6 +584,10 @@ def main():
     order = list(enumerate(todo))
     if args.shuffle:
         order.sort(key=lambda item: hashlib.sha256(item[1][0].encode()).hexdigest())
+    if args.readable_first:
+        def unreadable(item):
+            return subprocess.run([args.raymarch, 'validate', item[1][1]], capture_output=True).returncode
+        order.sort(key=lambda item: unreadable(item) != 0)
     if args.jobs > 1:
         with ThreadPoolExecutor(max_workers=args.jobs) as pool:
             rows = list(pool.map(one, order))
