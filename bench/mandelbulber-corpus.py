@@ -26,7 +26,7 @@ collections), in the order of their paths:
    Mandelbulber version and the command. The next run reuses them while the example file and the
    command are the same (one that ran out of time is tried again with a longer --timeout);
    --refresh-mandelbulber renders them again, --mandelbulber-only renders only them, --cached
-   takes only the examples already kept and starts no Mandelbulber.
+   starts no Mandelbulber (the examples without a kept render are compared with nothing).
 2. raymarch reads and renders the same file, with the same settings switched off in a copy of it
    (with --as-shipped, the file as it is): `raymarch validate FILE.fract` says whether it reads
    it (and the message when it does not; each note on a setting it ignored or approximated is a
@@ -48,8 +48,9 @@ sense on a machine with cores to spare), each render stopped after --timeout sec
 It writes the report, docs/mandelbulber-corpus.md (a summary, then one row per example), and all
 the results as OUT/results.json. With --gallery N it also writes side-by-side pictures of N
 examples (Mandelbulber, raymarch, where the masks differ) to images/corpus/ beside the report
-and shows them, with their authors' collections, in the report: the closest matches with the
-fractal filling a fifth to nine tenths of the frame, one per formula.
+and shows them, with their authors' collections, in the report: those that match (masks within
+2 %, likeness 0.3 or more), those with the fractal filling a fifth to nine tenths of the frame
+first, one per formula.
 
 Needs Python 3.9+ with numpy and Pillow (`pip install numpy pillow` in a virtual environment;
 the test command's build/venv has both), mandelbulber2 on PATH (MANDELBULBER names another) and,
@@ -203,8 +204,9 @@ def mandelbulber(args, path, rel, cache):
                 return old
         except (ValueError, OSError):
             pass
-    if args.cached:
-        return None
+    if args.cached:  # none kept: the row says so
+        return {'file': rel, 'missing': True, 'rendered': False, 'timed_out': False, 'render_seconds': None,
+                'cpu_seconds': None, 'png': None}
     if os.path.exists(png):
         os.remove(png)
     nice = ['nice', '-n', str(args.nice)] if args.nice else []
@@ -373,6 +375,7 @@ def summarise(rows):
         'files': len(rows),
         'mandelbulber_rendered': sum(r['mandelbulber']['rendered'] for r in rows),
         'mandelbulber_timed_out': sum(r['mandelbulber']['timed_out'] for r in rows),
+        'mandelbulber_missing': sum(bool(r['mandelbulber'].get('missing')) for r in rows),
         'imported': sum(bool(r['raymarch'] and r['raymarch']['imported']) for r in rows),
         'rendered': sum(bool(r['raymarch'] and r['raymarch']['rendered']) for r in rows),
         'compared': len(both),
@@ -384,16 +387,19 @@ def summarise(rows):
         'median_cpu_ratio': median([r['mandelbulber']['cpu_seconds'] / r['raymarch']['cpu_seconds']
                                     for r in timed if r['raymarch'].get('cpu_seconds')]),
         'timed': len(timed),
+        'median_ratio_alike': median([r['mandelbulber']['render_seconds'] / r['raymarch']['render_seconds']
+                                      for r in timed if r['likeness'] >= 0.3]),
+        'timed_alike': sum(r['likeness'] >= 0.3 for r in timed),
     }
 
 
 def choose_gallery(rows, count):
-    """Examples that match and show the fractal's outline: masks within 2 %, those with the fractal
-    filling a fifth to nine tenths of the frame first, one per first formula, the closest matches
-    first; then, short of pictures, the next closest."""
-    good = [r for r in rows if r['mask_difference'] is not None and r['mask_difference'] <= 2]
-    good.sort(key=lambda r: (not 20 <= r['coverage'] <= 90, -round(r['likeness'], 1),
-                             r['mask_difference']))
+    """Examples that match: masks within 2 % and a likeness of 0.3 or more, those with the fractal
+    filling a fifth to nine tenths of the frame first (their outline shows), one per first formula,
+    the likest first; then, short of pictures, the next likest of any formula."""
+    good = [r for r in rows if r['mask_difference'] is not None and r['mask_difference'] <= 2
+            and r['likeness'] >= 0.3]
+    good.sort(key=lambda r: (not 20 <= r['coverage'] <= 90, -r['likeness']))
     chosen, formulas = [], set()
     for r in good:
         if r['formula'] not in formulas:
@@ -417,7 +423,6 @@ def write_report(args, rows, summary, gallery, started):
         or 'unknown commit'
     command = ' '.join(['python3', 'bench/mandelbulber-corpus.py'] + [
         a if re.fullmatch(r'[A-Za-z0-9_./=,:-]+', a) else "'" + a + "'" for a in sys.argv[1:]])
-    mb = rows[0]['mandelbulber'] if rows else {}
     ratio = summary['median_ratio']
     out = []
     w = out.append
@@ -430,8 +435,10 @@ def write_report(args, rows, summary, gallery, started):
     w('| | examples |')
     w('|---|---:|')
     w(f'| example files | {summary["files"]} |')
+    missing = summary['mandelbulber_missing']
+    missing = f', {missing} not rendered yet' if missing else ''
     w(f'| rendered by Mandelbulber | {summary["mandelbulber_rendered"]} '
-      f'({summary["mandelbulber_timed_out"]} ran out of its {args.timeout:g} s) |')
+      f'({summary["mandelbulber_timed_out"]} ran out of time{missing}) |')
     w(f'| read by raymarch | {summary["imported"]} |')
     w(f'| rendered by raymarch | {summary["rendered"]} |')
     w(f'| fractal and sky on the same pixels, within 2 % of the frame | {summary["within_2_percent"]} '
@@ -440,12 +447,15 @@ def write_report(args, rows, summary, gallery, started):
     w(f'| of those, views filled with fractal in both (the masks cannot differ) | {summary["filled"]} |')
     w('| median render time, Mandelbulber / raymarch | ' + (f'{ratio:.1f}x over the {summary["timed"]} '
       'examples within 5 %' if ratio else 'none to compare yet') + ' |')
+    if summary['median_ratio_alike']:
+        w(f'| the same, over the {summary["timed_alike"]} of them with a likeness of 0.3 or more | '
+          f'{summary["median_ratio_alike"]:.1f}x |')
     if summary['median_cpu_ratio']:
         w('| median CPU time (user + system), Mandelbulber / raymarch | '
           f'{summary["median_cpu_ratio"]:.1f}x |')
     w('')
-    w(f'Command: `{command}`, with raymarch {version} (commit {commit}) and '
-      f'{mb.get("version", "Mandelbulber")}; {args.threads} threads for each program.\n')
+    w(f'Command: `{command}`, with {version or "raymarch"} (commit {commit}) and '
+      f'{mb_version(args.mandelbulber)}; {args.threads} threads for each program.\n')
     w(f'Machine: {model}, {cores} cores (nproc); load average {load} at the end; started {started}, '
       f'finished {time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}. The Mandelbulber renders are '
       'reused from earlier runs while the example file and the command are the same: each one\'s date and '
@@ -471,7 +481,7 @@ def write_report(args, rows, summary, gallery, started):
             credit = f'{author}\'s collection' if author else 'Mandelbulber 2\'s examples folder'
             w(f'**{os.path.basename(r["file"])[:-6]}** ({r["formula"]}; {credit}, CC-BY 4.0, from '
               f'Mandelbulber 2\'s example library): masks differ on {r["mask_difference"]:.2f} % '
-              'of the frame.\n')
+              f'of the frame, likeness {r["likeness"]:.2f}.\n')
             w(f'![{os.path.basename(r["file"])[:-6]}, Mandelbulber and raymarch]'
               f'(images/corpus/{r["gallery"]})\n')
     w('## Every example\n')
@@ -489,7 +499,7 @@ def write_report(args, rows, summary, gallery, started):
             read = 'yes' + (f' ({rm["notes"]} note{"s" if rm["notes"] > 1 else ""})' if rm['notes'] else '')
             drawn = 'yes' if rm['rendered'] else 'no: ' + cell(rm['render_error'])
         mb_time = seconds(m['render_seconds']) if m['rendered'] else \
-            f'ran out ({args.timeout:g})' if m['timed_out'] else 'failed'
+            f'ran out ({m["timeout"]:g})' if m['timed_out'] else 'not yet' if m.get('missing') else 'failed'
         rm_time = seconds(rm['render_seconds']) if rm and rm['rendered'] else ''
         diff = '' if r['mask_difference'] is None else f'{r["mask_difference"]:.2f} %'
         alike = '' if r['likeness'] is None else f'{r["likeness"]:.2f}'
@@ -521,7 +531,7 @@ def main():
     p.add_argument('--nice', type=int, default=0, help='run Mandelbulber under nice -n N (default 0)')
     p.add_argument('--refresh-mandelbulber', action='store_true', help='render the Mandelbulber images again')
     p.add_argument('--cached', action='store_true',
-                   help='only the examples whose Mandelbulber render is kept already; start no Mandelbulber')
+                   help='start no Mandelbulber: its renders kept already, and for the others none')
     p.add_argument('--as-shipped', action='store_true',
                    help='raymarch reads the example files as they are, with the settings Mandelbulber\'s '
                    'renders switch off (fog, depth of field, ...) still on')
@@ -557,10 +567,8 @@ def main():
         row = {'file': rel, 'formula': formula, 'formula_number': number, 'hybrid': hybrid,
                'mask_difference': None, 'coverage': None, 'likeness': None, 'raymarch': None}
         row['mandelbulber'] = m = mandelbulber(args, path, rel, mb_out)
-        if m is None:  # --cached, and none kept
-            return None
         mb_said = ('ran out of time' if m['timed_out'] else f"{m['render_seconds']} s" if m['rendered']
-                   else 'failed')
+                   else 'not rendered (--cached)' if m.get('missing') else 'failed')
         line = f'[{index + 1}/{len(todo)}] {rel} ({formula}): Mandelbulber {mb_said}'
         if not args.mandelbulber_only:
             row['raymarch'] = rm = raymarch(args, path, rel, rm_out)
@@ -593,7 +601,7 @@ def main():
             rows = list(pool.map(one, order))
     else:
         rows = list(map(one, order))
-    rows = sorted((r for r in rows if r), key=lambda r: r['file'])
+    rows.sort(key=lambda r: r['file'])
     if args.mandelbulber_only:
         return
     summary = summarise(rows)
