@@ -199,8 +199,9 @@ def mandelbulber(args, path, rel, cache):
         try:
             old = json.load(open(meta))
             same = old.get('sha256') == digest and old.get('command') == command
-            # A render that ran out of time is tried again when the limit is now longer.
-            if same and (not old.get('timed_out') or old.get('timeout', 0) >= args.timeout):
+            # A render that ran out of time is tried again when the limit is now longer (but for
+            # --cached, which starts none).
+            if same and (not old.get('timed_out') or old.get('timeout', 0) >= args.timeout or args.cached):
                 return old
         except (ValueError, OSError):
             pass
@@ -451,9 +452,18 @@ def write_report(args, rows, summary, gallery, started):
         w(f'| the same, over the {summary["timed_alike"]} of them with a likeness of 0.3 or more | '
           f'{summary["median_ratio_alike"]:.1f}x |')
     if summary['median_cpu_ratio']:
-        w('| median CPU time (user + system), Mandelbulber / raymarch | '
+        w('| median CPU time (user + system, whole process), Mandelbulber / raymarch | '
           f'{summary["median_cpu_ratio"]:.1f}x |')
     w('')
+    nices = sorted({r['mandelbulber'].get('nice', 0) for r in rows if r['mandelbulber']['rendered']})
+    loads = [r['mandelbulber']['load'] for r in rows if r['mandelbulber'].get('load') is not None]
+    if any(nices) or (loads and max(loads) > cores):
+        w(f'**The clock times are not comparable in this run.** Mandelbulber ran under nice -n '
+          f'{"/".join(map(str, nices))} (beside other work: load average {min(loads):.1f} to '
+          f'{max(loads):.1f} on {cores} cores while it rendered), raymarch at normal priority, so '
+          'Mandelbulber\'s clock times are stretched many times over and some renders ran out of time '
+          'that would not have on a quiet machine. The CPU-time ratio, which counts only the work each '
+          'process did, is the one to read.\n')
     w(f'Command: `{command}`, with {version or "raymarch"} (commit {commit}) and '
       f'{mb_version(args.mandelbulber)}; {args.threads} threads for each program.\n')
     w(f'Machine: {model}, {cores} cores (nproc); load average {load} at the end; started {started}, '
@@ -470,7 +480,9 @@ def write_report(args, rows, summary, gallery, started):
       'whose masks always agree, drawn right from one drawn wrong. Times are each program\'s own: '
       'Mandelbulber\'s "total time" (0.1 s steps) and '
       'raymarch\'s render_seconds, the render alone, without starting up or saving the picture; the '
-      'ratio is Mandelbulber\'s over raymarch\'s.\n')
+      'ratio is Mandelbulber\'s over raymarch\'s. The CPU ratio is that of the whole processes\' CPU '
+      'time (user + system: starting, reading, rendering, saving), which other work on the machine '
+      'does not stretch.\n')
     if gallery:
         w('## Side by side\n')
         w('Left Mandelbulber, middle raymarch, right where the fractal is: white in both, orange in '
@@ -486,8 +498,8 @@ def write_report(args, rows, summary, gallery, started):
               f'(images/corpus/{r["gallery"]})\n')
     w('## Every example\n')
     w('| file | first formula | read? | rendered? | masks differ | likeness | Mandelbulber s | raymarch s '
-      '| ratio |')
-    w('|---|---|---|---|---:|---:|---:|---:|---:|')
+      '| ratio | CPU ratio |')
+    w('|---|---|---|---|---:|---:|---:|---:|---:|---:|')
     for r in rows:
         m, rm = r['mandelbulber'], r['raymarch']
         formula = r['formula'] + (' (hybrid)' if r['hybrid'] else '')
@@ -503,11 +515,13 @@ def write_report(args, rows, summary, gallery, started):
         rm_time = seconds(rm['render_seconds']) if rm and rm['rendered'] else ''
         diff = '' if r['mask_difference'] is None else f'{r["mask_difference"]:.2f} %'
         alike = '' if r['likeness'] is None else f'{r["likeness"]:.2f}'
-        ratio = ''
+        ratio = cpu = ''
         if m['rendered'] and m['render_seconds'] and rm and rm['rendered'] and rm['render_seconds']:
             ratio = f'{m["render_seconds"] / rm["render_seconds"]:.1f}'
+            if m.get('cpu_seconds') and rm.get('cpu_seconds'):
+                cpu = f'{m["cpu_seconds"] / rm["cpu_seconds"]:.1f}'
         w(f'| {cell(r["file"], 120)} | {formula} | {read} | {drawn} | {diff} | {alike} | {mb_time} '
-          f'| {rm_time} | {ratio} |')
+          f'| {rm_time} | {ratio} | {cpu} |')
     w('')
     with open(args.report, 'w') as f:
         f.write('\n'.join(out))
