@@ -49,7 +49,7 @@ It writes the report, docs/mandelbulber-corpus.md (a summary, then one row per e
 the results as OUT/results.json. With --gallery N it also writes side-by-side pictures of N
 examples (Mandelbulber, raymarch, where the masks differ) to images/corpus/ beside the report
 and shows them, with their authors' collections, in the report: those that match (masks within
-2 %, likeness 0.3 or more), those with the fractal filling a fifth to nine tenths of the frame
+2 %, likeness 0.5 or more), those with the fractal filling a fifth to nine tenths of the frame
 first, one per formula.
 
 Needs Python 3.9+ with numpy and Pillow (`pip install numpy pillow` in a virtual environment;
@@ -74,6 +74,7 @@ from concurrent.futures import ThreadPoolExecutor
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXAMPLES = '/usr/share/mandelbulber2/examples'
 SIZE = 256
+ALIKE = 0.5  # the likeness from which two pictures count as showing the same (see likeness())
 # Settings that cost Mandelbulber time, or make its alpha something other than "fractal here",
 # without moving the fractal's surface.
 MB_OVERRIDES = [
@@ -229,16 +230,18 @@ def mandelbulber(args, path, rel, cache):
 
 def with_overrides(path, out):
     """A copy of the example with the settings MB_OVERRIDES switches off written into it, as a
-    .fract file says them ("DOF_enabled false;"), so that raymarch renders what Mandelbulber does."""
+    .fract file says them ("DOF_enabled false;"), so that raymarch renders what Mandelbulber does.
+    Returns the copy's path and, for each of its lines, the original's line number (None where
+    the line is new)."""
     switched = [o.split('=')[0] for o in MB_OVERRIDES if o != 'clouds_enable=0']  # not in 2.20
     keys = set(switched)
-    lines = [line for line in open(path, errors='replace').read().splitlines()
+    lines = [(number, line) for number, line in enumerate(open(path, errors='replace').read().splitlines(), 1)
              if line.split(' ', 1)[0] not in keys]
-    at = lines.index('[main_parameters]') + 1 if '[main_parameters]' in lines else len(lines)
-    lines[at:at] = [f'{key} false;' for key in switched]
+    at = next((i + 1 for i, (_, line) in enumerate(lines) if line == '[main_parameters]'), len(lines))
+    lines[at:at] = [(None, f'{key} false;') for key in switched]
     with open(out, 'w') as f:
-        f.write('\n'.join(lines) + '\n')
-    return out
+        f.write('\n'.join(line for _, line in lines) + '\n')
+    return out, [number for number, _ in lines]
 
 
 def raymarch(args, path, rel, out):
@@ -249,8 +252,9 @@ def raymarch(args, path, rel, out):
     for f in (png, stats):
         if os.path.exists(f):
             os.remove(f)
+    original = None
     if not args.as_shipped:
-        path = with_overrides(path, os.path.join(out, name + '.fract'))
+        path, original = with_overrides(path, os.path.join(out, name + '.fract'))
     result = {'file': rel, 'imported': False, 'rendered': False, 'import_error': None,
               'render_error': None, 'notes': None, 'render_seconds': None, 'wall_seconds': None,
               'cpu_seconds': None, 'png': None}
@@ -262,6 +266,11 @@ def raymarch(args, path, rel, out):
         return result
     # The messages without the (copy's) path in front: "note: FILE:12: KEY: ..." reads "12: KEY: ...".
     lines = [line.replace(path + ':', '', 1) for line in proc.stderr.splitlines() if line.strip()]
+    if original:  # the copy's line numbers as the example's
+        def line_of(m):
+            n = int(m.group(2))
+            return m.group(1) + str(original[n - 1] if 0 < n <= len(original) and original[n - 1] else n)
+        lines = [re.sub(r'^((?:note: )?)(\d+)', line_of, line) for line in lines]
     clean = [re.sub(r'^(\d+(:\d+)*: )?(error|note|warning): ', r'\1', line) for line in lines]
     if proc.returncode != 0:
         message = ' '.join(c for c, line in zip(clean, lines) if not line.startswith('note:'))
@@ -311,8 +320,9 @@ def masks(mb_png, rm_png):
 def likeness(mb_png, rm_png):
     """How alike the two pictures are where the masks cannot tell (a view filled with fractal): the
     correlation of their brightness, each shrunk to 64 x 64, from -1 to 1. The programs light and
-    colour differently, so a shape seen from the same camera gives perhaps 0.3 to 0.9, another view
-    or shape near 0."""
+    colour differently, so it is a rough signal: another view gives about 0, the same view of the
+    same shape 0.5 or more, a near shape (a hybrid drawn with its first formula only) can reach
+    0.47."""
     import numpy as np
     from PIL import Image
     a, b = (np.asarray(Image.open(f).convert('L').resize((64, 64), Image.BOX), np.float64).ravel()
@@ -389,17 +399,17 @@ def summarise(rows):
                                     for r in timed if r['raymarch'].get('cpu_seconds')]),
         'timed': len(timed),
         'median_ratio_alike': median([r['mandelbulber']['render_seconds'] / r['raymarch']['render_seconds']
-                                      for r in timed if r['likeness'] >= 0.3]),
-        'timed_alike': sum(r['likeness'] >= 0.3 for r in timed),
+                                      for r in timed if r['likeness'] >= ALIKE]),
+        'timed_alike': sum(r['likeness'] >= ALIKE for r in timed),
     }
 
 
 def choose_gallery(rows, count):
-    """Examples that match: masks within 2 % and a likeness of 0.3 or more, those with the fractal
+    """Examples that match: masks within 2 % and a likeness of ALIKE or more, those with the fractal
     filling a fifth to nine tenths of the frame first (their outline shows), one per first formula,
     the likest first; then, short of pictures, the next likest of any formula."""
     good = [r for r in rows if r['mask_difference'] is not None and r['mask_difference'] <= 2
-            and r['likeness'] >= 0.3]
+            and r['likeness'] >= ALIKE]
     good.sort(key=lambda r: (not 20 <= r['coverage'] <= 90, -r['likeness']))
     chosen, formulas = [], set()
     for r in good:
@@ -449,7 +459,7 @@ def write_report(args, rows, summary, gallery, started):
     w('| median render time, Mandelbulber / raymarch | ' + (f'{ratio:.1f}x over the {summary["timed"]} '
       'examples within 5 %' if ratio else 'none to compare yet') + ' |')
     if summary['median_ratio_alike']:
-        w(f'| the same, over the {summary["timed_alike"]} of them with a likeness of 0.3 or more | '
+        w(f'| the same, over the {summary["timed_alike"]} of them with a likeness of {ALIKE} or more | '
           f'{summary["median_ratio_alike"]:.1f}x |')
     if summary['median_cpu_ratio']:
         w('| median CPU time (user + system, whole process), Mandelbulber / raymarch | '
@@ -475,9 +485,10 @@ def write_report(args, rows, summary, gallery, started):
       'glow on, its alpha channel holds the fog\'s opacity instead of where the fractal is. The mask '
       'difference is the share of the frame where one program shows fractal (alpha at least one half) '
       'and the other sky. The likeness is the correlation of the two pictures\' brightness (shrunk to '
-      '64 x 64, from -1 to 1): the programs light and colour differently, so the same view of the same '
-      'shape gives perhaps 0.3 to 0.9, another view near 0; it is what tells a view filled with fractal, '
-      'whose masks always agree, drawn right from one drawn wrong. Times are each program\'s own: '
+      '64 x 64, from -1 to 1): the programs light and colour differently, so it is a rough signal, to '
+      'read with the pictures: another view gives about 0, the same view of the same shape '
+      f'{ALIKE} or more; it is what tells a view filled with fractal, whose masks always agree, drawn '
+      'right from one drawn wrong. Times are each program\'s own: '
       'Mandelbulber\'s "total time" (0.1 s steps) and '
       'raymarch\'s render_seconds, the render alone, without starting up or saving the picture; the '
       'ratio is Mandelbulber\'s over raymarch\'s. The CPU ratio is that of the whole processes\' CPU '
