@@ -25,6 +25,7 @@ add_executable(raymarch_tests
   explore_guard_test.cpp
   explore_test.cpp
   fract_import_test.cpp
+  mandelbulber_formulas_a_test.cpp
   mandelbulber_formulas_b_test.cpp
   mandelbulber_formulas_b_more_test.cpp
   mandelbulber_files_test.cpp

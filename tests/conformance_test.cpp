@@ -108,6 +108,24 @@ std::vector<std::string> shapeAndOperatorNodes() {
   nodes.push_back("{mandelbulb: {power: 5.5}}");  // the trig form
   nodes.push_back("{menger: {iterations: 3}, scale: 1.3, rotate: [0, 0, 45]}");
   nodes.push_back("{union: [{julia: {}}, {mandelbox: {}, scale: 0.25}], blend: 0.1}");
+  // Mandelbulber's formulas as steps (src/sdf/fractals/mandelbulber/).
+  for (const char* steps :
+       {"{menger_sponge: {}}",
+        "{abs_fold: {axes: [x]}}, {ifs_fold: {direction: [1, 1, 0], "
+        "rotation: [10, 0, 5]}}, {kaleidoscopic_ifs: {scale: 2.5, offset: [1, 1, 1], edge: [0.9, "
+        "0, 0], rotation: [0, 20, 0], menger_sponge_mode: true}}",
+        "{mandelbulb_latitude: {alpha_angle_offset: 10}}, {add_c: {derivative: false}}",
+        "{mandelbulb_power2: {}}, {add_c: {derivative: false}}",
+        "{hypercomplex: {}}, {add_c: {derivative: false}}",
+        "{quaternion: {}}, {add_c: {derivative: false}}",
+        "{box_fold_bulb_pow2: {analytic: true}}, {add_c: {derivative: false}}",
+        "{xenodreambuie: {power: 5}}, {add_c: {derivative: false}}", "{aexion: {}}",
+        "{generalized_fold_box: {type: 5, melt: 0.05}}, {add_c: {derivative: false}}",
+        "{menger_mod1: {rotation: [0, 0, 20], box_offset_enabled: true, box_offset: [0.1, 0, "
+        "0], final_scale: true}}",
+        "{mandelbox_rotated_fold: {rotation_neg_1: [5, 0, 0], rotation_pos_2: [0, 0, 9]}}, "
+        "{mandelbox: {box_fold: false}}, {add_c: {derivative: false}}"})
+    nodes.push_back(std::string("{fractal: {iterations: 6, bailout: 10, steps: [") + steps + "]}}");
   return nodes;
 }
 

@@ -489,8 +489,8 @@ void bfbp2Ref(const Args& a, V& z, double& dr, const V&, int i) {
   }
 }
 
-TEST(MandelbulberStepsB, BoxFoldBulbPow2) {
-  expectMatches<rm::mbf::BoxFoldBulbPow2>(Args{}, bfbp2Ref, 1.0);
+TEST(MandelbulberStepsB, BoxFoldBulbPow2V2) {
+  expectMatches<rm::mbf::BoxFoldBulbPow2V2>(Args{}, bfbp2Ref, 1.0);
   Args a;
   a.num = {{"octahedral", 1},       {"octahedral_scale", 1.5}, {"rotate", 1},
            {"menger", 1},           {"menger_stop", 2},        {"menger_scale", 2.5},
@@ -500,7 +500,7 @@ TEST(MandelbulberStepsB, BoxFoldBulbPow2) {
            {"rotation", {10, 20, 30}},
            {"menger_add", {0.1, 0, 0}},
            {"menger_offset", {1, 0.8, 1}}};
-  expectMatches<rm::mbf::BoxFoldBulbPow2>(a, bfbp2Ref, 0.7);
+  expectMatches<rm::mbf::BoxFoldBulbPow2V2>(a, bfbp2Ref, 0.7);
 }
 
 // --- The keys through the scene parser -------------------------------------------------------
@@ -531,7 +531,7 @@ TEST(MandelbulberStepsB, StepsParseAndBadKeysFailAtTheirPath) {
                          "abox_mod11",
                          "jos_kleinian",
                          "box_fold_bulb_pow2_folds",
-                         "box_fold_bulb_pow2",
+                         "box_fold_bulb_pow2_v2",
                          "bristorbrot",
                          "benesi_pine_tree",
                          "benesi",

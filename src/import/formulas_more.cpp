@@ -506,7 +506,7 @@ void boxFoldBulbPow2(FormulaKeys& k, std::vector<std::string>& out, bool v3) {
     t.number("de_add", 0.0);
     out.push_back(t.str());
   }
-  StepText s("box_fold_bulb_pow2");
+  StepText s("box_fold_bulb_pow2_v2");
   if (v3) {
     if (part(k, s, "octahedral",
              {"transf_function_enabledD_false", false, "transf_start_iterations_D", 0,

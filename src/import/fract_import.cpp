@@ -375,6 +375,15 @@ void writeFractal(const FractFile& f, SectionValues& m, std::vector<ImportNote>&
   out.entry(4, "estimate", estimateWord(estimate, hybrid), m, "");
   if (estimate == Estimate::Ifs && !hybrid) out.line("    size: 2");
   if (delta) out.line("    gradient: true", m.line("delta_DE_method"));
+  // The estimate's constants, from the first formula of that estimate that has them.
+  for (size_t k = 0; k < slots.size(); ++k)
+    if (slots[k].map != nullptr && slots[k].map->estimate == estimate &&
+        slots[k].map->estimateKeys != nullptr) {
+      std::vector<std::string> keys;
+      slots[k].map->estimateKeys(*sections[k], keys);
+      for (const std::string& line : keys) out.line("    " + line, slots[k].line);
+      break;
+    }
   out.line("    steps:");
   for (size_t i = 0; i < steps.size(); ++i) out.line("      - " + steps[i], stepLines[i]);
   out.line("  material: surface");

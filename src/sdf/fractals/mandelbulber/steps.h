@@ -9,28 +9,39 @@
 #include "sdf/fractals/mandelbulber/abox_mod11.h"
 #include "sdf/fractals/mandelbulber/abs_add_tglad_fold.h"
 #include "sdf/fractals/mandelbulber/add_c_permuted.h"
+#include "sdf/fractals/mandelbulber/aexion.h"
 #include "sdf/fractals/mandelbulber/amazing_surf_mod2.h"
 #include "sdf/fractals/mandelbulber/benesi.h"
 #include "sdf/fractals/mandelbulber/benesi_pine_tree.h"
 #include "sdf/fractals/mandelbulber/benesi_transform.h"
 #include "sdf/fractals/mandelbulber/box_fold_bulb_pow2.h"
+#include "sdf/fractals/mandelbulber/box_fold_bulb_pow2_v2.h"
 #include "sdf/fractals/mandelbulber/box_fold_value.h"
 #include "sdf/fractals/mandelbulber/bristorbrot.h"
+#include "sdf/fractals/mandelbulber/generalized_fold_box.h"
+#include "sdf/fractals/mandelbulber/hypercomplex.h"
 #include "sdf/fractals/mandelbulber/jos_kleinian.h"
+#include "sdf/fractals/mandelbulber/kaleidoscopic_ifs.h"
 #include "sdf/fractals/mandelbulber/mandelbox.h"
 #include "sdf/fractals/mandelbulber/mandelbulb_kali_multi.h"
+#include "sdf/fractals/mandelbulber/mandelbulb_latitude.h"
+#include "sdf/fractals/mandelbulber/mandelbulb_power2.h"
+#include "sdf/fractals/mandelbulber/menger_mod1.h"
 #include "sdf/fractals/mandelbulber/menger_smooth.h"
+#include "sdf/fractals/mandelbulber/menger_sponge.h"
 #include "sdf/fractals/mandelbulber/msltoe_donut.h"
 #include "sdf/fractals/mandelbulber/pseudo_kleinian.h"
 #include "sdf/fractals/mandelbulber/pseudo_kleinian_mod2.h"
 #include "sdf/fractals/mandelbulber/pseudo_kleinian_pre.h"
 #include "sdf/fractals/mandelbulber/pseudo_kleinian_std.h"
+#include "sdf/fractals/mandelbulber/quaternion.h"
 #include "sdf/fractals/mandelbulber/quaternion4d.h"
 #include "sdf/fractals/mandelbulber/riemann_sphere_msltoe_v1.h"
 #include "sdf/fractals/mandelbulber/rotation_vary.h"
 #include "sdf/fractals/mandelbulber/sin_cos_max.h"
 #include "sdf/fractals/mandelbulber/spherical_invert.h"
 #include "sdf/fractals/mandelbulber/surf_fold_multi.h"
+#include "sdf/fractals/mandelbulber/xenodreambuie.h"
 
 namespace rm::mbf {
 
@@ -39,12 +50,15 @@ struct StepList {
   static constexpr int kCount = sizeof...(S);
 };
 
-using Steps = StepList<Mandelbox, PseudoKleinian, PseudoKleinianPre, BenesiTransform,
-                       PseudoKleinianStd, PseudoKleinianMod2, AddCPermuted, AmazingSurfMod2,
-                       AboxMod11, JosKleinian, BoxFoldBulbPow2Folds, BoxFoldBulbPow2, Bristorbrot,
-                       BenesiPineTree, Benesi, RiemannSphereMsltoeV1, MsltoeDonut, Quaternion4d,
-                       MandelbulbKaliMulti, MengerSmooth, SphericalInvert, SinCosMax, SurfFoldMulti,
-                       RotationVary, BoxFoldValue, AbsAddTgladFold>;
+using Steps =
+    StepList<Mandelbox, PseudoKleinian, PseudoKleinianPre, BenesiTransform, PseudoKleinianStd,
+             PseudoKleinianMod2, AddCPermuted, AmazingSurfMod2, AboxMod11, JosKleinian,
+             BoxFoldBulbPow2Folds, BoxFoldBulbPow2V2, Bristorbrot, BenesiPineTree, Benesi,
+             RiemannSphereMsltoeV1, MsltoeDonut, Quaternion4d, MandelbulbKaliMulti, MengerSmooth,
+             SphericalInvert, SinCosMax, SurfFoldMulti, RotationVary, BoxFoldValue, AbsAddTgladFold,
+             MengerSponge, IfsFold, KaleidoscopicIfs, MandelbulbLatitude, MandelbulbPower2,
+             Hypercomplex, Quaternion, BoxFoldBulbPow2, Xenodreambuie, Aexion, GeneralizedFoldBox,
+             MengerMod1, MandelboxRotatedFold>;
 
 // The iteration program's op code of step k of the list.
 constexpr int kFirstOp = 64;
