@@ -169,6 +169,7 @@ add_library(raymarch_scene STATIC
   src/scene/yaml_reader.cpp
   src/scene/scene_edits.cpp
   src/scene/parser.cpp
+  src/scene/palette.cpp
   src/scene/parser_nodes.cpp
   src/scene/parser_fractal.cpp
   src/scene/parser_animation.cpp

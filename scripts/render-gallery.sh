@@ -42,6 +42,7 @@ gallery=(
   "csg 180 --spp 4"
   "repetition 180 --spp 4"
   "coloring 160 --spp 4"
+  "palette 320 --spp 4"
   "ambient_occlusion 240 --spp 4"
   "fog_and_sky 180 --spp 4"
 )

@@ -7,6 +7,7 @@ add_executable(raymarch_tests
   fractal_bound_test.cpp
   reference_mode_test.cpp
   parser_test.cpp
+  palette_test.cpp
   render_test.cpp
   effects_test.cpp
   passes_test.cpp

@@ -250,7 +250,7 @@ TYPED_TEST(LaneConformance, SmallImagesMatchThePerPixelPipelinePixelByPixel) {
   using F = TypeParam;
   constexpr int W = LaneIo<F>::kWidth;
   for (const char* name :
-       {"mandelbulb", "shadows", "depth_of_field", "csg", "materials", "glow_fog"}) {
+       {"mandelbulb", "shadows", "depth_of_field", "csg", "materials", "glow_fog", "palette"}) {
     SCOPED_TRACE(name);
     const auto scene = rm::test::smallExample(name, 24, 16, 2);
     const int w = scene->settings.width, h = scene->settings.height, spp = scene->settings.spp;

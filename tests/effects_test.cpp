@@ -102,7 +102,7 @@ TEST(PbrMaterial, DirectLightIsCookTorrance) {
     rm::Program prog{};
     prog.numMaterials = 1;
     prog.materials[0] = mt;
-    sp.material = rm::materialAt<float>(prog, 0.0f, rm::SurfaceInfo<float>{});
+    sp.material = rm::materialAt<float>(prog, 0.0f, rm::SurfaceInfo<float>{}, rm::Vec3f(0.0f));
     const rm::LightSample<float> ls = rm::lightSample(light, sp, rd, 100.0f, true, 0);
     // The reference.
     const rm::Vec3f hf = rm::normalize(light.vector - rd);

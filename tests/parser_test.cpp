@@ -35,16 +35,7 @@ float distance(const rm::CompiledScene& f, float x, float y, float z) {
   return rm::distanceAt(f.program, rm::Vec3f(x, y, z));
 }
 
-// Expects the scene to fail to parse; returns the error.
-rm::SceneError parseError(const std::string& text) {
-  try {
-    rm::compileScene(rm::parseScene(text, "<test>"));
-  } catch (const rm::SceneError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no SceneError for:\n" << text;
-  return rm::SceneError("<none>", 0, 0, "");
-}
+using rm::test::parseError;
 
 // The indices of the shape instructions' materials, in program order.
 std::vector<int> shapeMaterials(const rm::CompiledScene& f) {

@@ -2,6 +2,8 @@
 // scenes made small for fast renders.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <memory>
@@ -65,6 +67,17 @@ inline std::shared_ptr<CompiledScene> smallExample(const std::string& name, int 
 // The built-in default scene (examples/mandelbulb.yaml) at width x height with spp samples.
 inline std::shared_ptr<CompiledScene> smallDefaultScene(int width, int height, int spp) {
   return compileScene(shrunk(defaultScene(), width, height, spp));
+}
+
+// Expects the scene text to fail to parse or compile; returns the error.
+inline SceneError parseError(const std::string& text) {
+  try {
+    compileScene(parseScene(text, "<test>"));
+  } catch (const SceneError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no SceneError for:\n" << text;
+  return SceneError("<none>", 0, 0, "");
 }
 
 }  // namespace rm::test

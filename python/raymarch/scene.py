@@ -82,7 +82,8 @@ def _plain(v):
 
 
 class Material:
-    """A material: color, specular, shininess, coloring (solid, orbit_trap, iterations), color2,
+    """A material: color, specular, shininess, coloring (solid, orbit_trap, iterations, position),
+    color2 or palette (colours, a list or an (N, 3) array, or {"at": t, "color": c} stops),
     color_scale, color_offset, and any key the scene format has (docs/scene-format.md). Given a
     name, scenes refer to it by name (Scene.materials); without one it is written inline."""
 

@@ -207,3 +207,26 @@ object:
 """)
     with pytest.raises(rm.SceneError, match=r"steps\[0\]: expected a step kind"):
         rm.Scene(rm.fractal(steps=[rm.step("spin")])).check()
+
+
+def test_a_palette_passes_through_as_lists_arrays_or_stops():
+    np = pytest.importorskip("numpy")
+    colors = np.array([[0.02, 0.03, 0.12], [0.05, 0.45, 0.5], [0.95, 0.6, 0.15]])
+    bulb = rm.mandelbulb().material(coloring="orbit_trap", palette=colors, palette_repeat=True,
+                                    color_scale=2.5)
+    assert same(rm.Scene(bulb), """
+object:
+  mandelbulb: {}
+  material: {coloring: orbit_trap, palette: [[0.02, 0.03, 0.12], [0.05, 0.45, 0.5], [0.95, 0.6, 0.15]],
+             palette_repeat: true, color_scale: 2.5}
+""")
+    stops = [{"at": 0, "color": [1, 0, 0]}, {"at": 0.7, "color": (0, 0, 1)}]
+    ball = rm.sphere().material(coloring="position", color_axis=[0, 0, 1], palette=stops)
+    assert same(rm.Scene(ball), """
+object:
+  sphere: {}
+  material: {coloring: position, color_axis: [0, 0, 1],
+             palette: [{at: 0, color: [1, 0, 0]}, {at: 0.7, color: [0, 0, 1]}]}
+""")
+    with pytest.raises(rm.SceneError, match=r"palette: expected a list of 2 to 16 colours"):
+        rm.Scene(rm.sphere().material(coloring="orbit_trap", palette=[[1, 0, 0]])).check()

@@ -1,9 +1,11 @@
-// Shading of a hit point and of escaping rays: material colour (solid, orbit trap or iteration
-// gradient), Blinn-Phong lights with shadows, ambient light with occlusion, sky gradient and fog.
+// Shading of a hit point and of escaping rays: material colour (solid, or a gradient or palette by
+// orbit trap, iteration count or position: palette.h), Blinn-Phong lights with shadows, ambient
+// light with occlusion, sky gradient and fog.
 #pragma once
 
 #include "render/environment.h"
 #include "render/march.h"
+#include "render/palette.h"
 
 namespace rm {
 
@@ -37,7 +39,8 @@ struct LaneMaterial {
 };
 
 template <class F>
-RM_HD inline LaneMaterial<F> materialAt(const Program& prog, F index, const SurfaceInfo<F>& info) {
+RM_HD inline LaneMaterial<F> materialAt(const Program& prog, F index, const SurfaceInfo<F>& info,
+                                        const Vec3<F>& p) {
   LaneMaterial<F> out;
   out.color = Vec3<F>(F(0.0f));
   out.specular = F(0.0f);
@@ -50,12 +53,8 @@ RM_HD inline LaneMaterial<F> materialAt(const Program& prog, F index, const Surf
     const MaskOf<F> is = index == F(static_cast<float>(m));
     if (none(is)) continue;
     const Material& mt = prog.materials[m];
-    Vec3<F> c = Vec3<F>::load(mt.color);
-    if (mt.coloring != Coloring::Solid) {
-      const F value = mt.coloring == Coloring::OrbitTrap ? info.trap : info.iterations;
-      const F t = clamp(value * F(mt.colorScale) + F(mt.colorOffset), F(0.0f), F(1.0f));
-      c = mix(c, Vec3<F>::load(mt.color2), t);
-    }
+    const Vec3<F> c =
+        mt.coloring == Coloring::Solid ? Vec3<F>::load(mt.color) : coloredColor(prog, mt, info, p);
     out.color = select(is, c, out.color);
     out.specular = select(is, F(mt.specular), out.specular);
     out.shininess = select(is, F(mt.shininess), out.shininess);
@@ -219,7 +218,7 @@ RM_HD inline SurfacePoint<F> surfaceAt(const CompiledScene& scene, const Vec3<F>
       surfaceNormal(scene.program, p, max(eps * F(0.125f), F(scene.settings.normalEpsilon)));
   counters.normalEvals +=
       static_cast<uint64_t>((1 + normalEvaluations(scene.program)) * countActive(hit));
-  sp.material = materialAt(scene.program, sample.material, sample.info);
+  sp.material = materialAt(scene.program, sample.material, sample.info, p);
   sp.materialIndex = sample.material;
   sp.trap = sample.info.trap;
   sp.iterations = sample.info.iterations;

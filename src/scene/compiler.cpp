@@ -2,6 +2,7 @@
 // folds n-ary combinations left to right. Shapes get their extra parameters (sdf/shape.h) filled
 // by their prepare() hook, and the walk computes a sphere containing the whole scene (the scene
 // bound: rays start where they enter it, whatever the features).
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -216,6 +217,12 @@ std::unique_ptr<CompiledScene> compileScene(const Scene& scene) {
   prog.features = scene.settings.features;
   prog.boundRadius = -1.0f;
   for (size_t i = 0; i < scene.materials.size(); ++i) prog.materials[i] = scene.materials[i];
+  if (scene.paletteStops.size() > static_cast<size_t>(Program::kMaxPaletteStops))
+    throw SceneError(scene.file, 1, 1,
+                     "too many palette colours (at most " +
+                         std::to_string(Program::kMaxPaletteStops) + " in a scene)");
+  prog.numPaletteStops = static_cast<int32_t>(scene.paletteStops.size());
+  std::copy(scene.paletteStops.begin(), scene.paletteStops.end(), prog.palette);
   Ball bound;
   Compiler(scene, prog).node(scene.root, 0, 0, bound);
   if (bound.bounded) {

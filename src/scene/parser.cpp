@@ -12,6 +12,7 @@
 #include <yaml-cpp/depthguard.h>
 
 #include "scene/input_limits.h"
+#include "scene/palette.h"
 #include "scene/parser_internal.h"
 
 namespace rm {
@@ -424,10 +425,6 @@ Material SceneParser::material(const YAML::Node& n, const std::string& what) {
                                 "reflection come from metallic and roughness)"));
     return v;
   };
-  if (auto v = m.get("color")) {
-    const Vec3f c = r_.color(*v, what + ".color");
-    mt.color[0] = c.x, mt.color[1] = c.y, mt.color[2] = c.z;
-  }
   if (auto v = only("specular", false))
     mt.specular = r_.number(*v, what + ".specular", 0.0f, kMaxColor);
   if (auto v = only("shininess", false))
@@ -437,21 +434,107 @@ Material SceneParser::material(const YAML::Node& n, const std::string& what) {
   if (auto v = only("metallic", true)) mt.metallic = r_.number(*v, what + ".metallic", 0.0f, 1.0f);
   if (auto v = only("roughness", true))
     mt.roughness = r_.number(*v, what + ".roughness", 0.0f, 1.0f);
+  coloring(m, mt);
+  m.finish();
+  return mt;
+}
+
+// The material's colour: solid, or a gradient (color -> color2) or palette by what `coloring`
+// names. Keys that would do nothing (color2 with a palette, color_axis without position) are
+// refused, and not asked for, so the explorer offers only the keys that count.
+void SceneParser::coloring(MapReader& m, Material& mt) {
+  const std::string& what = m.what();
+  const YAML::Node& given = m.node();
+  auto refuse = [&](const char* key, const std::string& why) {
+    if (m.has(key)) r_.fail(given[key], what + "." + key + ": " + why);
+  };
   if (auto v = m.get("coloring")) {
-    const std::string c = r_.word(*v, what + ".coloring", {"solid", "orbit_trap", "iterations"});
+    const std::string c =
+        r_.word(*v, what + ".coloring", {"solid", "orbit_trap", "iterations", "position"});
     mt.coloring = c == "solid"        ? Coloring::Solid
                   : c == "orbit_trap" ? Coloring::OrbitTrap
-                                      : Coloring::Iterations;
+                  : c == "iterations" ? Coloring::Iterations
+                                      : Coloring::Position;
     if (mt.coloring == Coloring::Iterations) mt.colorScale = 0.1f;
   }
-  if (auto v = m.get("color2")) {
-    const Vec3f c = r_.color(*v, what + ".color2");
-    mt.color2[0] = c.x, mt.color2[1] = c.y, mt.color2[2] = c.z;
+  if (mt.coloring == Coloring::Position) {
+    if (auto v = m.get("color_axis")) {
+      const Vec3f a = r_.direction(*v, what + ".color_axis");
+      mt.colorAxis[0] = a.x, mt.colorAxis[1] = a.y, mt.colorAxis[2] = a.z;
+    }
+  } else {
+    refuse("color_axis", "only with `coloring: position`");
+  }
+  const bool hasPalette = m.has("palette");
+  if (!hasPalette) {
+    if (auto v = m.get("color")) {
+      const Vec3f c = r_.color(*v, what + ".color");
+      mt.color[0] = c.x, mt.color[1] = c.y, mt.color[2] = c.z;
+    }
+    if (auto v = m.get("color2")) {
+      const Vec3f c = r_.color(*v, what + ".color2");
+      mt.color2[0] = c.x, mt.color2[1] = c.y, mt.color2[2] = c.z;
+    }
+    refuse("palette_repeat", "only with a palette");
+  } else {
+    const char* why = "not with a palette (the palette gives the colours)";
+    refuse("color", why);
+    refuse("color2", why);
+    bool repeat = false;
+    if (auto v = m.get("palette_repeat"))
+      repeat = r_.word(*v, what + ".palette_repeat", {"true", "false"}) == "true";
+    palette(*m.get("palette"), what + ".palette", repeat, mt);
+    if (mt.coloring == Coloring::Solid)
+      r_.fail(given["palette"], what + ".palette: a palette needs a `coloring` to choose its " +
+                                    "colours by (orbit_trap, iterations or position)");
   }
   if (auto v = m.get("color_scale")) mt.colorScale = r_.number(*v, what + ".color_scale");
   if (auto v = m.get("color_offset")) mt.colorOffset = r_.number(*v, what + ".color_offset");
-  m.finish();
-  return mt;
+}
+
+// `palette`: colours ([r, g, b], evenly spaced) or stops ({at: t, color: [r, g, b]}), into the
+// scene's stops.
+void SceneParser::palette(const YAML::Node& n, const std::string& what, bool repeat, Material& mt) {
+  r_.plain(n, what);
+  const std::string expected = "expected a list of 2 to " + std::to_string(kMaxPaletteColors) +
+                               " colours ([r, g, b]) or stops ({at: t, color: [r, g, b]})";
+  if (!n.IsSequence()) r_.fail(n, what + ": " + expected + ", got " + Reader::show(n));
+  if (n.size() < 2 || n.size() > static_cast<size_t>(kMaxPaletteColors))
+    r_.fail(n, what + ": " + expected + ", got " + Reader::show(n));
+  const size_t used = scene_->paletteStops.size();
+  if (used + n.size() > static_cast<size_t>(Program::kMaxPaletteStops))
+    r_.fail(n, what + ": a scene's palettes hold at most " +
+                   std::to_string(Program::kMaxPaletteStops) + " colours together (" +
+                   std::to_string(used) + " before this one)");
+  const bool stops = n[0].IsMap();
+  std::vector<Vec3f> colors;
+  std::vector<float> at;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string item = what + "[" + std::to_string(i) + "]";
+    if (n[i].IsMap() != stops)
+      r_.fail(n[i], item +
+                        (stops ? ": expected a stop ({at: t, color: [r, g, b]}) as the first"
+                               : ": expected a colour ([r, g, b]) as the first") +
+                        " item is, got " + Reader::show(n[i]));
+    if (!stops) {
+      colors.push_back(r_.color(n[i], item));
+      continue;
+    }
+    MapReader s(r_, n[i], item);
+    auto t = s.get("at");
+    auto c = s.get("color");
+    s.finish();
+    if (!t || !c) r_.fail(n[i], item + ": a stop needs `at` (0 to 1) and `color` ([r, g, b])");
+    at.push_back(r_.number(*t, item + ".at", 0.0f, 1.0f));
+    if (i > 0 && at[i] < at[i - 1])
+      r_.fail(*t, item + ".at: the stops go in order of `at` (this one is before the one above)");
+    colors.push_back(r_.color(*c, item + ".color"));
+  }
+  const std::vector<PaletteStop> made = paletteStops(colors, at, repeat);
+  mt.paletteStart = static_cast<int32_t>(used);
+  mt.paletteCount = static_cast<int32_t>(made.size());
+  mt.paletteRepeat = repeat ? 1 : 0;
+  scene_->paletteStops.insert(scene_->paletteStops.end(), made.begin(), made.end());
 }
 
 void SceneParser::materials(const YAML::Node& n, Scene& s) {

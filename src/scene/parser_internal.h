@@ -192,6 +192,8 @@ class SceneParser {
   void environment(const YAML::Node& n, Scene& s);
   void lights(const YAML::Node& n, std::vector<Light>& out);
   Material material(const YAML::Node& n, const std::string& what);
+  void coloring(MapReader& m, Material& mt);
+  void palette(const YAML::Node& n, const std::string& what, bool repeat, Material& mt);
   void materials(const YAML::Node& n, Scene& s);
   void addMaterial(Scene& s, const Material& m, const YAML::Node& at);
   int materialRef(const YAML::Node& n, const std::string& what, Scene& s);

@@ -70,6 +70,8 @@ struct Scene {
   std::shared_ptr<const assets::EnvironmentMap> environmentMap;
   float fogSun = 0.0f;  // environment.fog.sun: the first directional light's share in the fog
   std::vector<Material> materials;  // materials[0] is the default material
+  // The stops of the materials' palettes, each palette's together (Material::paletteStart).
+  std::vector<PaletteStop> paletteStops;
   SceneNode root;
   std::optional<anim::Animation> animation;  // the `animation` section, if any
   // The origins (SceneEdit::origin) of the edits whose values were read as integers.

@@ -42,7 +42,18 @@ struct Instr {
   uint32_t param;     // offset into Program::params
 };
 
-enum class Coloring : int32_t { Solid = 0, OrbitTrap = 1, Iterations = 2 };
+// What a material's colour follows: nothing (solid), the fractal's orbit trap, its iteration
+// count, or the hit point's position (along an axis, or the distance from the origin).
+enum class Coloring : int32_t { Solid = 0, OrbitTrap = 1, Iterations = 2, Position = 3 };
+
+// One colour of a palette (render/palette.h): its position in the palette, 0..1, and the inverse
+// of the distance from the stop before it (for the first stop: from the last, across the wrap of
+// a repeating palette); 1e30 where two stops share a position (a hard edge).
+struct PaletteStop {
+  float color[3];  // linear light
+  float at;
+  float invSpan;
+};
 
 // Phong: Lambert diffuse and a Blinn-Phong highlight; Pbr: Cook-Torrance with the GGX
 // distribution, Smith visibility and Schlick's Fresnel (metallic / roughness).
@@ -60,6 +71,14 @@ struct Material {
   float metallic;    // pbr: 0 dielectric, 1 metal (the colour tints reflections)
   float roughness;   // pbr: 0 mirror .. 1 matte; the glossiness of reflections
   float reflection;  // phong: the mirror reflection's weight, 0..1
+  // coloring: position: the unit axis the coordinate is taken along; zero: the distance from the
+  // origin instead.
+  float colorAxis[3];
+  // A palette instead of the color -> color2 gradient: paletteCount stops (0: none) from
+  // Program::palette[paletteStart]; repeating (cyclic) or clamped at its ends.
+  int32_t paletteStart;
+  int32_t paletteCount;
+  int32_t paletteRepeat;
 };
 
 // Trivial: value-initialise (Program p{}) to zero it.
@@ -68,6 +87,9 @@ struct Program {
   static constexpr int kMaxParams = 4096;
   static constexpr int kMaxMaterials = 64;
   static constexpr int kMaxStack = 32;  // both the distance and the point stack
+  // The stops of all the materials' palettes together: two scenes in GPU constant memory (64 KiB)
+  // leave room for this many.
+  static constexpr int kMaxPaletteStops = 128;
 
   int32_t numInstrs;
   int32_t numParams;
@@ -78,6 +100,8 @@ struct Program {
   Instr code[kMaxInstrs];
   float params[kMaxParams];
   Material materials[kMaxMaterials];
+  int32_t numPaletteStops;
+  PaletteStop palette[kMaxPaletteStops];
 };
 
 }  // namespace rm
