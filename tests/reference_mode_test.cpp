@@ -49,6 +49,7 @@ const std::map<std::string, Bound>& ownBounds() {
       {"mandelbulb_orbit", {2.5, 0.25}},
       {"materials", {2.2, 0.4}},
       {"menger_mandelbox", {4.0, 0.3}},
+      {"palette", {4.2, 0.25}},  // the Mandelbulb in contrasting colours: 3.11 %, self 2.25 %
       {"path_traced", {1.5, 0.25}},
       {"pseudo_kleinian", {10.0, 0.25}},
       {"quaternion_julia", {5.5, 0.35}},
