@@ -32,7 +32,7 @@ target_link_libraries(raymarch_tests PRIVATE ZLIB::ZLIB raymarch_scene raymarch_
 target_compile_definitions(raymarch_tests PRIVATE RAYMARCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # GCC 12 false positive in its own AVX-512 headers once the kernels run on 512-bit packets (as in
 # src/backends/cpu/packet_tracer.cpp).
-set_source_files_properties(conformance_test.cpp PROPERTIES
+set_source_files_properties(conformance_test.cpp palette_test.cpp PROPERTIES
                             COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")
 include(GoogleTest)
 # Every test has a label (ctest -L LABEL): unit; conformance (every lane type and renderer held to

@@ -204,7 +204,9 @@ TEST(PaletteParser, MistakesSayWhereAndWhat) {
        "material.palette[1]: expected a colour ([r, g, b]) as the first item is, got a map"},
       {"{coloring: orbit_trap, palette: [{at: 0.5, color: [1, 0, 0]}, {at: 0.25, color: [0, 0, "
        "1]}]}",
-       "0.25", "material.palette[1].at: the stops go in order of `at`"},
+       "0.25",
+       "material.palette[1].at: the stops go in order of `at`, and 0.25 comes before the stop "
+       "before it (at 0.5)"},
       {"{coloring: orbit_trap, palette: [{at: 0, color: [1, 0, 0]}, {at: 1.5, color: [0, 0, 1]}]}",
        "1.5", "material.palette[1].at: expected a number from 0 to 1, got 1.5"},
       {"{coloring: orbit_trap, palette: [{at: 0}, {at: 1}]}", "{at: 0}",

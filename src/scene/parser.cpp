@@ -528,7 +528,8 @@ void SceneParser::palette(const YAML::Node& n, const std::string& what, bool rep
     if (!t || !c) r_.fail(n[i], item + ": a stop needs `at` (0 to 1) and `color` ([r, g, b])");
     at.push_back(r_.number(*t, item + ".at", 0.0f, 1.0f));
     if (i > 0 && at[i] < at[i - 1])
-      r_.fail(*t, item + ".at: the stops go in order of `at` (this one is before the one above)");
+      r_.fail(*t, item + ".at: the stops go in order of `at`, and " + t->Scalar() +
+                      " comes before the stop before it (at " + n[i - 1]["at"].Scalar() + ")");
     colors.push_back(r_.color(*c, item + ".color"));
   }
   const std::vector<PaletteStop> made = paletteStops(colors, at, repeat);
