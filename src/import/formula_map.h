@@ -5,6 +5,7 @@
 // hybrid sequence.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,11 @@
 namespace rm::fract {
 
 using Vec3d = Vec3<double>;
+
+// A file uses a formula's setting that the steps cannot reproduce at all.
+struct FormulaUnsupported {
+  std::string key, why;
+};
 
 // One [fractal_N] section, with Mandelbulber's default for every key a file leaves out ("only
 // modified parameters"). A key the mapping never reads but the file sets is reported as
@@ -27,6 +33,12 @@ class FormulaKeys {
   // A choice Mandelbulber writes as its number or, in newer files, its word ("fold_cube"):
   // words[i] is choice i.
   virtual int choice(const std::string& key, const std::vector<std::string>& words, int def) = 0;
+  // A four-component value (Mandelbulber's 4D keys, such as transf_addition_constant_0000). This
+  // default knows the default only: a file that sets the key is refused.
+  virtual std::array<double, 4> vec4(const std::string& key, std::array<double, 4> def) {
+    if (has(key)) throw FormulaUnsupported{key, "four-component values are not read yet"};
+    return def;
+  }
   // Whether the file sets the key (in this section).
   virtual bool has(const std::string& key) const = 0;
   virtual void approximate(const std::string& key, const std::string& how) = 0;
@@ -48,11 +60,12 @@ struct FormulaMapping {
   // Writes the formula's steps, each a YAML flow map such as "{mandelbox: {scale: 2}}", without
   // iteration ranges (the importer adds them). A mapping may fail with FormulaUnsupported.
   void (*steps)(FormulaKeys& keys, std::vector<std::string>& out);
-};
-
-// A file uses a formula's setting that the steps cannot reproduce at all.
-struct FormulaUnsupported {
-  std::string key, why;
+  // For the pseudo-Kleinian and Jos-Kleinian estimates, whose constants Mandelbulber takes from
+  // a formula's section: writes them as keys of the `fractal`, such as "size: 0.7" (the
+  // pseudo-Kleinian estimate's aux.pseudoKleinianDE, set by the formula every iteration) or
+  // "estimate_constants: [2, 0.05, 1]" (the Jos-Kleinian one's, from the first formula's
+  // section); nullptr where the formula has none.
+  void (*estimateKeys)(FormulaKeys& keys, std::vector<std::string>& out) = nullptr;
 };
 
 // A number as YAML writes it (shortest round trip), for mappings building step text.

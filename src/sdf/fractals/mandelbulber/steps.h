@@ -3,7 +3,34 @@
 // header in this folder, and one line in Steps below (keep the order: it is the step's code).
 #pragma once
 
+#include <type_traits>
+#include <utility>
+
+#include "sdf/fractals/mandelbulber/abox_mod11.h"
+#include "sdf/fractals/mandelbulber/abs_add_tglad_fold.h"
+#include "sdf/fractals/mandelbulber/add_c_permuted.h"
+#include "sdf/fractals/mandelbulber/amazing_surf_mod2.h"
+#include "sdf/fractals/mandelbulber/benesi.h"
+#include "sdf/fractals/mandelbulber/benesi_pine_tree.h"
+#include "sdf/fractals/mandelbulber/benesi_transform.h"
+#include "sdf/fractals/mandelbulber/box_fold_bulb_pow2.h"
+#include "sdf/fractals/mandelbulber/box_fold_value.h"
+#include "sdf/fractals/mandelbulber/bristorbrot.h"
+#include "sdf/fractals/mandelbulber/jos_kleinian.h"
 #include "sdf/fractals/mandelbulber/mandelbox.h"
+#include "sdf/fractals/mandelbulber/mandelbulb_kali_multi.h"
+#include "sdf/fractals/mandelbulber/menger_smooth.h"
+#include "sdf/fractals/mandelbulber/msltoe_donut.h"
+#include "sdf/fractals/mandelbulber/pseudo_kleinian.h"
+#include "sdf/fractals/mandelbulber/pseudo_kleinian_mod2.h"
+#include "sdf/fractals/mandelbulber/pseudo_kleinian_pre.h"
+#include "sdf/fractals/mandelbulber/pseudo_kleinian_std.h"
+#include "sdf/fractals/mandelbulber/quaternion4d.h"
+#include "sdf/fractals/mandelbulber/riemann_sphere_msltoe_v1.h"
+#include "sdf/fractals/mandelbulber/rotation_vary.h"
+#include "sdf/fractals/mandelbulber/sin_cos_max.h"
+#include "sdf/fractals/mandelbulber/spherical_invert.h"
+#include "sdf/fractals/mandelbulber/surf_fold_multi.h"
 
 namespace rm::mbf {
 
@@ -12,7 +39,12 @@ struct StepList {
   static constexpr int kCount = sizeof...(S);
 };
 
-using Steps = StepList<Mandelbox>;
+using Steps = StepList<Mandelbox, PseudoKleinian, PseudoKleinianPre, BenesiTransform,
+                       PseudoKleinianStd, PseudoKleinianMod2, AddCPermuted, AmazingSurfMod2,
+                       AboxMod11, JosKleinian, BoxFoldBulbPow2Folds, BoxFoldBulbPow2, Bristorbrot,
+                       BenesiPineTree, Benesi, RiemannSphereMsltoeV1, MsltoeDonut, Quaternion4d,
+                       MandelbulbKaliMulti, MengerSmooth, SphericalInvert, SinCosMax, SurfFoldMulti,
+                       RotationVary, BoxFoldValue, AbsAddTgladFold>;
 
 // The iteration program's op code of step k of the list.
 constexpr int kFirstOp = 64;
@@ -44,6 +76,17 @@ template <bool kW, class F>
 RM_HD RM_INLINE void apply(int k, const float* q, Vec3<F>& z, F& w, F& dr, const Vec3<F>& c,
                            int i) {
   detail::applyList<kW>(Steps{}, k, q, z, w, dr, c, i);
+}
+
+// Calls body(std::integral_constant<int, k>()) for step k of the list (a compile-time index, for
+// loops with the step fixed); false if k is not in the list.
+template <class Body, int... K>
+RM_HD RM_INLINE bool withStepIn(int k, const Body& body, std::integer_sequence<int, K...>) {
+  return ((k == K ? (body(std::integral_constant<int, K>()), true) : false) || ...);
+}
+template <class Body>
+RM_HD RM_INLINE bool withStep(int k, const Body& body) {
+  return withStepIn(k, body, std::make_integer_sequence<int, Steps::kCount>());
 }
 
 // Whether step k can give the orbit a fourth component.
