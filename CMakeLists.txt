@@ -173,6 +173,7 @@ add_library(raymarch_import STATIC
   src/import/formula_names.cpp
   src/import/formulas_basic.cpp
   src/import/formulas_more.cpp
+  src/scene/palette.cpp
 )
 target_include_directories(raymarch_import PUBLIC src)
 target_link_libraries(raymarch_import PUBLIC raymarch_kernel)
@@ -183,7 +184,6 @@ add_library(raymarch_scene STATIC
   src/scene/yaml_reader.cpp
   src/scene/scene_edits.cpp
   src/scene/parser.cpp
-  src/scene/palette.cpp
   src/scene/parser_nodes.cpp
   src/scene/parser_fractal.cpp
   src/scene/parser_animation.cpp

@@ -320,7 +320,7 @@ void writeFractal(const FractFile& f, SectionValues& m, std::vector<ImportNote>&
   for (const Slot& s : slots) {
     if (s.map == nullptr) continue;
     if (method == 0 && s.map->deltaDE) delta = true;
-    uses[s.map->estimate] += s.count;
+    if (s.map->estimate != Estimate::None) uses[s.map->estimate] += s.count;  // not transforms
     bailout = std::max(bailout, s.map->bailout);
   }
   Estimate estimate = slots[0].map != nullptr ? slots[0].map->estimate : Estimate::Linear;

@@ -8,6 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "scene/palette.h"
 
 namespace rm::fract {
 
@@ -291,38 +295,50 @@ void writeEnvironment(SectionValues& m, SceneWriter& out) {
 
 void writeMaterial(SectionValues& m, SceneWriter& out) {
   out.line("materials:");
-  out.line("  surface:");
-  // The palette's first two colours as the gradient by orbit trap.
+  // The surface palette: a plain list of colours (files before 2.19), or 2.19's gradient of
+  // "position colour" pairs, whose speed and offset 2.19 rescaled by the number of colours.
   std::string palette = m.text("mat1_surface_color_palette", "");
-  const char* paletteKey = "mat1_surface_color_palette";
-  if (palette.empty() && m.has("surface_color_palette")) {
-    palette = m.text("surface_color_palette", "");
-    paletteKey = "surface_color_palette";
+  std::string paletteKey = "mat1_surface_color_palette";
+  double speed = m.number("mat1_coloring_speed", 1.0);
+  double offset = m.number("mat1_coloring_palette_offset", 0.0);
+  if (palette.empty() && m.has("mat1_surface_color_gradient")) {
+    paletteKey = "mat1_surface_color_gradient";
+    std::istringstream in(m.text(paletteKey, ""));
+    std::string position, colour;
+    int n = 0;
+    while (in >> position >> colour) palette += colour + " ", ++n;
+    speed = speed * n / 10.0;
+    offset = offset * n;
   }
-  std::vector<Vec3d> stops;
-  for (size_t i = 0; i < palette.size();) {
-    while (i < palette.size() && palette[i] == ' ') ++i;
-    size_t j = i;
-    while (j < palette.size() && palette[j] != ' ') ++j;
-    if (j > i) {
-      const long x = std::strtol(palette.substr(i, j - i).c_str(), nullptr, 16);
-      stops.emplace_back(((x >> 16) & 255) / 255.0, ((x >> 8) & 255) / 255.0, (x & 255) / 255.0);
+  const bool coloured = m.flag("mat1_use_colors_from_palette", true);
+  bool done = false;
+  std::string paletteKeys;
+  if (coloured && !palette.empty()) {
+    try {
+      paletteKeys = mandelbulberPaletteYaml(palette, speed, offset, true);
+      done = true;
+    } catch (const std::invalid_argument& e) {
+      m.approximate(paletteKey, std::string("left out: ") + e.what());
     }
-    i = j;
+    m.approximate(paletteKey,
+                  "the colour index is the orbit trap (Mandelbulber's colouring "
+                  "algorithm aside)");
   }
-  const bool coloured = m.flag("mat1_use_colors_from_palette", m.flag("fractal_color", true));
-  if (coloured && stops.size() >= 2) {
-    out.entry(4, "color", colourText(stops[0]), m, paletteKey);
-    out.entry(4, "color2", colourText(stops[1]), m, paletteKey);
-    out.line("    coloring: orbit_trap");
-    m.approximate(paletteKey, "the palette's first two colours, as a gradient by orbit trap");
-  } else {
-    const Vec3d c = m.colour("mat1_surface_color", Vec3d(0.8));
-    out.entry(4, "color", colourText(c), m, "mat1_surface_color");
+  m.skip("mat1_coloring_speed");
+  m.skip("mat1_coloring_palette_offset");
+  m.skip("mat1_coloring_palette_size");
+  m.skip("mat1_coloring_random_seed");
+  const double specular =
+      std::clamp(m.number("mat1_specular", m.number("specular", 5.0)) / 10.0, 0.0, 1.0);
+  if (done) {  // one line: the palette's keys and the specular
+    out.line("  surface: {" + paletteKeys + ", specular: " + num(specular) + "}  # " + paletteKey,
+             m.line(paletteKey));
+    return;
   }
-  const double specular = m.number("mat1_specular", m.number("specular", 5.0));
-  out.entry(4, "specular", num(std::clamp(specular / 10.0, 0.0, 1.0)), m,
-            m.has("mat1_specular") ? "mat1_specular" : "specular");
+  out.line("  surface:");
+  const Vec3d c = m.colour("mat1_surface_color", Vec3d(0.8));
+  out.entry(4, "color", colourText(c), m, "mat1_surface_color");
+  out.entry(4, "specular", num(specular), m, m.has("mat1_specular") ? "mat1_specular" : "specular");
 }
 
 }  // namespace rm::fract

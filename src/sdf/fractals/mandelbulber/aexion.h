@@ -41,7 +41,7 @@ struct Aexion {
   template <bool kW, class F>
   RM_HD RM_INLINE static void apply(const float* q, Vec3<F>& z, F& w, F& dr, const Vec3<F>& p,
                                     int i) {
-    const F r = radius<kW>(z, w);
+    const F r = orbitRadius<kW>(z, w);
     const F k(q[0]);
     F cx, cy, cz, cw;
     quadray(p, k, cx, cy, cz, cw);
@@ -52,7 +52,7 @@ struct Aexion {
     w = w2 - z2 + xy2 + cw;
     if (q[1] != 0.0f) {
       const F rs = max(r, F(1e-30f));
-      const F de1 = F(1.1f) * r, de2 = radius<true>(z, w) / rs;
+      const F de1 = F(1.1f) * r, de2 = orbitRadius<true>(z, w) / rs;
       dr = fma((de1 + (de2 - de1) * F(q[2])) * F(2.0f), dr, F(q[3]));
     }
   }

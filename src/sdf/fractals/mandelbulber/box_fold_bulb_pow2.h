@@ -36,9 +36,9 @@ struct BoxFoldBulbPow2 {
 
   template <bool kW, class F>
   RM_HD RM_INLINE static void apply(const float* q, Vec3<F>& z, F& w, F& dr, const Vec3<F>&, int) {
-    const F r0 = q[2] != 0.0f ? radius<kW>(z, w) : F(0.0f);
+    const F r0 = q[2] != 0.0f ? orbitRadius<kW>(z, w) : F(0.0f);
     const F lim(q[0]), val(F(2.0f) * F(q[0]));
-    z = Vec3<F>(boxFold(z.x, lim, val), boxFold(z.y, lim, val), boxFold(z.z, lim, val));
+    z = Vec3<F>(foldOnto(z.x, lim, val), foldOnto(z.y, lim, val), foldOnto(z.z, lim, val));
     const F r2 = kW ? fma(w, w, dot(z, z)) : dot(z, z);
     const F f =
         select(r2 < F(0.25f), F(4.0f), select(r2 < F(1.0f), F(1.0f) / max(r2, F(1e-30f)), F(1.0f)));

@@ -12,7 +12,7 @@
 namespace rm::mbf {
 
 template <bool kW, class F>
-RM_HD RM_INLINE F radius(const Vec3<F>& z, const F& w) {
+RM_HD RM_INLINE F orbitRadius(const Vec3<F>& z, const F& w) {
   return sqrt(kW ? fma(w, w, dot(z, z)) : dot(z, z));
 }
 
@@ -20,7 +20,7 @@ RM_HD RM_INLINE F radius(const Vec3<F>& z, const F& w) {
 // as Mandelbulber keeps it for them: dr -> r^(n-1) n dr + 1.
 template <bool kW, class F>
 RM_HD RM_INLINE F powerRadius(float n, const Vec3<F>& z, const F& w, F& dr, F& rn) {
-  const F r = max(radius<kW>(z, w), F(1e-30f));
+  const F r = max(orbitRadius<kW>(z, w), F(1e-30f));
   const F rp = pow(r, F(n - 1.0f));
   dr = fma(rp * dr, F(n), F(1.0f));
   rn = rp * r;
@@ -30,7 +30,7 @@ RM_HD RM_INLINE F powerRadius(float n, const Vec3<F>& z, const F& w, F& dr, F& r
 // m: 9 floats, row-major (z = M z; the fourth component is left alone, as Mandelbulber's
 // RotateVector does).
 template <class F>
-RM_HD RM_INLINE Vec3<F> rotate(const float* m, const Vec3<F>& z) {
+RM_HD RM_INLINE Vec3<F> turned(const float* m, const Vec3<F>& z) {
   return Vec3<F>(fma(F(m[0]), z.x, fma(F(m[1]), z.y, F(m[2]) * z.z)),
                  fma(F(m[3]), z.x, fma(F(m[4]), z.y, F(m[5]) * z.z)),
                  fma(F(m[6]), z.x, fma(F(m[7]), z.y, F(m[8]) * z.z)));
@@ -38,7 +38,7 @@ RM_HD RM_INLINE Vec3<F> rotate(const float* m, const Vec3<F>& z) {
 
 // v -> +-value - v where |v| > limit (Mandelbulber's sign(v) * value - v).
 template <class F>
-RM_HD RM_INLINE F boxFold(const F& v, const F& limit, const F& value) {
+RM_HD RM_INLINE F foldOnto(const F& v, const F& limit, const F& value) {
   return select(v > limit, value - v, select(v < -limit, -value - v, v));
 }
 
@@ -99,7 +99,7 @@ RM_HD RM_INLINE void sphereFoldScale(const float* q, Vec3<F>& z, F& w, F& dr, co
   z = (z + o) * f - o;
   if (kW) w = w * f;
   dr = dr * f;
-  if (q[9] != 0.0f) z = rotate(q + 10, z);
+  if (q[9] != 0.0f) z = turned(q + 10, z);
   z = z * F(q[0]);
   if (kW) w = w * F(q[0]);
   dr = fma(dr, F(::fabsf(q[0])), F(1.0f));

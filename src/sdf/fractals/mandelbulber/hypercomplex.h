@@ -18,7 +18,7 @@ struct Hypercomplex : NoKeys {
 
   template <bool kW, class F>
   RM_HD RM_INLINE static void apply(const float*, Vec3<F>& z, F& w, F& dr, const Vec3<F>&, int) {
-    dr = dr * F(2.0f) * radius<kW>(z, w);
+    dr = dr * F(2.0f) * orbitRadius<kW>(z, w);
     const F x = z.x, y = z.y, c = z.z, d = kW ? w : F(0.0f);
     z = Vec3<F>(x * x - y * y - c * c - d * d, F(2.0f) * x * y - F(2.0f) * d * c,
                 F(2.0f) * x * c - F(2.0f) * y * d);

@@ -45,7 +45,7 @@ struct IfsFold {
 
   template <bool kW, class F>
   RM_HD RM_INLINE static void apply(const float* q, Vec3<F>& z, F&, F&, const Vec3<F>&, int) {
-    if (q[0] != 0.0f) z = rotate(q + 1, z);
+    if (q[0] != 0.0f) z = turned(q + 1, z);
     const Vec3<F> n{F(q[10]), F(q[11]), F(q[12])};
     const F d = dot(z, n) - F(q[13]);
     z = select(d < F(0.0f), z - n * (d * F(q[14])), z);
@@ -78,7 +78,7 @@ struct KaleidoscopicIfs {
   template <bool kW, class F>
   RM_HD RM_INLINE static void apply(const float* q, Vec3<F>& z, F& w, F& dr, const Vec3<F>&, int) {
     const Vec3<F> o{F(q[1]), F(q[2]), F(q[3])};
-    if (q[11] != 0.0f) z = rotate(q + 12, z - o) + o;
+    if (q[11] != 0.0f) z = turned(q + 12, z - o) + o;
     if (q[7] > 0.0f) z.x = F(q[7]) - abs(F(q[7]) - z.x);
     if (q[8] > 0.0f) z.y = F(q[8]) - abs(F(q[8]) - z.y);
     if (q[9] > 0.0f) z.z = F(q[9]) - abs(F(q[9]) - z.z);

@@ -33,7 +33,7 @@ struct Mandelbox {
   RM_HD RM_INLINE static void apply(const float* q, Vec3<F>& z, F& w, F& dr, const Vec3<F>&, int) {
     if (q[19] == 0.0f) {
       const F lim(q[1]), val(q[2]);
-      z = Vec3<F>(boxFold(z.x, lim, val), boxFold(z.y, lim, val), boxFold(z.z, lim, val));
+      z = Vec3<F>(foldOnto(z.x, lim, val), foldOnto(z.y, lim, val), foldOnto(z.z, lim, val));
     }
     sphereFoldScale<kW>(q, z, w, dr, kW ? fma(w, w, dot(z, z)) : dot(z, z));
   }
@@ -74,12 +74,12 @@ struct MandelboxRotatedFold {
     for (int k = 0; k < 3; ++k) {
       const float* neg = q + 2 + 18 * k;
       const float* pos = neg + 9;
-      Vec3<F> a = rotate(neg, z);
+      Vec3<F> a = turned(neg, z);
       const F ak = (k == 0 ? a.x : k == 1 ? a.y : a.z);
       const auto high = ak > lim;
       const F fa = val - ak;
       a = Vec3<F>(k == 0 ? fa : a.x, k == 1 ? fa : a.y, k == 2 ? fa : a.z);
-      Vec3<F> b = rotate(pos, z);
+      Vec3<F> b = turned(pos, z);
       const F bk = (k == 0 ? b.x : k == 1 ? b.y : b.z);
       const auto low = bk < -lim;
       const F fb = -val - bk;

@@ -28,7 +28,7 @@ struct MandelbulbPower2 : NoKeys {
 
   template <bool kW, class F>
   RM_HD RM_INLINE static void apply(const float*, Vec3<F>& z, F& w, F& dr, const Vec3<F>&, int) {
-    dr = dr * F(2.0f) * radius<kW>(z, w);
+    dr = dr * F(2.0f) * orbitRadius<kW>(z, w);
     z = bulbPower2(z);
   }
 };

@@ -61,7 +61,7 @@ struct MengerMod1 {
     if (kW) w = abs(w) * s;
     dr = dr * s;
     const float fi = static_cast<float>(i);
-    if (q[4] != 0.0f && fi >= q[5] && fi < q[6]) z = rotate(q + 7, z);
+    if (q[4] != 0.0f && fi >= q[5] && fi < q[6]) z = turned(q + 7, z);
     z = z + Vec3<F>(F(q[16]), F(q[17]), F(q[18]));
     if (q[19] != 0.0f && fi >= q[20] && fi < q[21]) {
       const Vec3<F> before = z;
@@ -70,7 +70,7 @@ struct MengerMod1 {
       };
       z = Vec3<F>(push(z.x, q[22]), push(z.y, q[23]), push(z.z, q[24]));
       if (q[25] != 0.0f)
-        dr = fma(dr, radius<kW>(z, w) / max(radius<kW>(before, w), F(1e-30f)), F(1.0f));
+        dr = fma(dr, orbitRadius<kW>(z, w) / max(orbitRadius<kW>(before, w), F(1e-30f)), F(1.0f));
     }
     if (q[25] != 0.0f) {
       const float k = q[26] + (fi == q[27] ? q[28] : 0.0f) + (fi == q[29] ? q[30] : 0.0f);

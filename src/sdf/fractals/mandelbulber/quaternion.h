@@ -18,7 +18,7 @@ struct Quaternion : NoKeys {
 
   template <bool kW, class F>
   RM_HD RM_INLINE static void apply(const float*, Vec3<F>& z, F& w, F& dr, const Vec3<F>&, int) {
-    dr = dr * F(2.0f) * radius<kW>(z, w);
+    dr = dr * F(2.0f) * orbitRadius<kW>(z, w);
     const F x = z.x;
     z = Vec3<F>(x * x - z.y * z.y - z.z * z.z, F(2.0f) * x * z.y, F(2.0f) * x * z.z);
   }
