@@ -238,8 +238,7 @@ RM_HD RM_INLINE F radius(const Vec3<F>& z, const F& w) {
 // atan and asin from the lane functions (math.h has atan2 and acos).
 template <class F>
 RM_HD RM_INLINE F atan1(const F& t) {
-  const F a = math::atanPositive(abs(t));
-  return select(t < F(0.0f), -a, a);
+  return atan2(t, F(1.0f));
 }
 template <class F>
 RM_HD RM_INLINE F asin1(const F& x) {
