@@ -64,28 +64,8 @@ def mutate(text, rng):
                            "delete_line", "dup_line", "swap_lines", "char", "special", "key",
                            "nest", "alias_cycle"])
         lines = text.split("\n")
-        if kind == "scale":  # a plausible but unusual value: often still a valid scene
-            matches = list(NUMBER.finditer(text))
-            if matches:
-                m = rng.choice(matches)
-                v = float(m.group(0)) * rng.choice([-1, 1]) * 10 ** rng.uniform(-3, 3)
-                text = text[:m.start()] + f"{v:.6g}" + text[m.end():]
-        elif kind == "number":
-            matches = list(NUMBER.finditer(text))
-            if matches:
-                m = rng.choice(matches)
-                text = text[:m.start()] + rng.choice(EXTREMES) + text[m.end():]
-        elif kind == "delete_line" and len(lines) > 1:
-            del lines[rng.randrange(len(lines))]
-            text = "\n".join(lines)
-        elif kind == "dup_line" and lines:
-            i = rng.randrange(len(lines))
-            lines.insert(i, lines[i])
-            text = "\n".join(lines)
-        elif kind == "swap_lines" and len(lines) > 1:
-            i, j = rng.randrange(len(lines)), rng.randrange(len(lines))
-            lines[i], lines[j] = lines[j], lines[i]
-            text = "\n".join(lines)
+        if kind in ("scale", "number", "delete_line", "dup_line", "swap_lines"):
+            text = mutate_once(text, rng, kind)  # "scale": a plausible but unusual value
         elif kind == "char" and text:
             i = rng.randrange(len(text))
             op = rng.choice(["del", "ins", "flip"])
