@@ -130,10 +130,10 @@ configure_file(${CMAKE_SOURCE_DIR}/src/scene/default_scene.cpp.in
 # ones it needs. See docs/design.md.
 find_package(Threads REQUIRED)
 
-# The kernel: header-only code templated on the lane type (src/core, src/sdf, src/render), the
-# same for every backend.
-add_library(raymarch_kernel INTERFACE)
-target_include_directories(raymarch_kernel INTERFACE src)
+# The kernel: code templated on the lane type (src/core, src/sdf, src/render), the same for every
+# backend; headers, but for the iteration-program interpreter, compiled once for the CPU's lanes.
+add_library(raymarch_kernel STATIC src/sdf/fractals/iteration_program.cpp)
+target_include_directories(raymarch_kernel PUBLIC src)
 
 # Decomposition into tasks and the scheduling simulator; knows no backend, needs no OpenMP.
 add_library(raymarch_schedule STATIC
@@ -227,7 +227,8 @@ add_library(raymarch_cpu STATIC
   src/backends/cpu/packet_tracer.cpp
 )
 # GCC 12 warns about the undefined-value intrinsics inside xsimd's AVX-512 code (a false positive).
-set_source_files_properties(src/backends/cpu/packet_tracer.cpp PROPERTIES
+set_source_files_properties(src/backends/cpu/packet_tracer.cpp
+                            src/sdf/fractals/iteration_program.cpp PROPERTIES
                             COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")
 target_link_libraries(raymarch_cpu PUBLIC raymarch_engine PRIVATE OpenMP::OpenMP_CXX)
 

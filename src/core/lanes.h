@@ -12,11 +12,14 @@
 #if defined(__CUDACC__)
 #define RM_HD __host__ __device__
 #define RM_INLINE __forceinline__
+#define RM_NOINLINE __noinline__
 #else
 #define RM_HD
 // For hot kernel functions the compiler would otherwise leave as calls (with packet arguments
 // passed through memory).
 #define RM_INLINE [[gnu::always_inline]] inline
+// For large dispatchers called from many places: one copy of their code, not one per call site.
+#define RM_NOINLINE [[gnu::noinline]]
 #endif
 
 namespace rm {

@@ -185,12 +185,10 @@ struct IterationProgram {
                                      : boundRadius<false>(prm + kBound);
   }
 
+  // Defined below, out of the class: compiled once for the CPU's lane types (in
+  // iteration_program.cpp), not in every file that evaluates a scene.
   template <bool kInfo, class F>
-  RM_HD static F distance(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
-    if (prm[kProgram + 3] != 0.0f)
-      return boundedDistance<BoxBounded, kInfo>(p, prm, prm + kBound, info);
-    return boundedDistance<IterationProgram, kInfo>(p, prm, prm + kBound, info);
-  }
+  RM_HD static F distance(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info);
 
   // One step on the orbit (z, w) and its derivative dr, for the point p.
   // The Mandelbulb's power map z^n in spherical coordinates (the trig form, any real n), and
@@ -354,6 +352,16 @@ struct IterationProgram {
     }
   }
 
+  // Step kOp, known at compile time: a formula step inlined (step() calls their dispatcher).
+  template <bool kW, bool kD2, int kOp, class F>
+  RM_HD RM_INLINE static void fixedStep(const float* s, Vec3<F>& z, F& w, F& dr, const Vec3<F>& p,
+                                        int i) {
+    if constexpr (kOp >= iter::kFormulaOps)
+      mbf::StepAt<kOp - iter::kFormulaOps>::template apply<kW>(s, z, w, dr, p, i - 1);
+    else
+      step<kW, kD2>(kOp, s, z, w, dr, p, i);
+  }
+
   template <bool kInfo, class F>
   RM_HD static F estimate(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
     const int orbit = static_cast<int>(prm[kProgram + 2]);
@@ -438,9 +446,9 @@ struct IterationProgram {
     const auto fixed = [&](auto a, auto b) {
       run<kInfo, kW, kEscape>(iterations, bailout2, z, w, dr, orbit, cap,
                               [&](Vec3<F>& zn, F& wn, F& drn, int i) {
-                                step<kW, kD2>(decltype(a)::value, sp0, zn, wn, drn, p, i);
+                                fixedStep<kW, kD2, decltype(a)::value>(sp0, zn, wn, drn, p, i);
                                 if (decltype(b)::value != iter::kNone)
-                                  step<kW, kD2>(decltype(b)::value, sp1, zn, wn, drn, p, i);
+                                  fixedStep<kW, kD2, decltype(b)::value>(sp1, zn, wn, drn, p, i);
                               });
     };
     bool done = false;
@@ -557,5 +565,30 @@ struct IterationProgram {
     return base / g * F(prm[5]);
   }
 };
+
+template <bool kInfo, class F>
+RM_HD F IterationProgram::distance(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
+  if (prm[kProgram + 3] != 0.0f)
+    return boundedDistance<BoxBounded, kInfo>(p, prm, prm + kBound, info);
+  return boundedDistance<IterationProgram, kInfo>(p, prm, prm + kBound, info);
+}
+
+// The interpreter is large (every step, for every orbit form, and a loop of its own for each
+// common formula): the CPU's renderers, the tests and the tools call one copy of it for the
+// scalar and the two-packet lanes, explicitly instantiated in iteration_program.cpp. CUDA
+// compiles its own.
+#if !defined(__CUDACC__)
+struct TwinPack;
+extern template float IterationProgram::distance<false, float>(const Vec3<float>&, const float*,
+                                                               SurfaceInfo<float>&);
+extern template float IterationProgram::distance<true, float>(const Vec3<float>&, const float*,
+                                                              SurfaceInfo<float>&);
+extern template TwinPack IterationProgram::distance<false, TwinPack>(const Vec3<TwinPack>&,
+                                                                     const float*,
+                                                                     SurfaceInfo<TwinPack>&);
+extern template TwinPack IterationProgram::distance<true, TwinPack>(const Vec3<TwinPack>&,
+                                                                    const float*,
+                                                                    SurfaceInfo<TwinPack>&);
+#endif
 
 }  // namespace rm

@@ -3,6 +3,7 @@
 // header in this folder, and one line in Steps below (keep the order: it is the step's code).
 #pragma once
 
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
@@ -85,22 +86,51 @@ constexpr bool usesW(StepList<S...>, int k) {
 }
 }  // namespace detail
 
-// Applies step k of the list.
+// Applies step k of the list: one out-of-line dispatcher for each lane type, so that the many
+// places that run a program of any steps share one copy of every step's code.
 template <bool kW, class F>
-RM_HD RM_INLINE void apply(int k, const float* q, Vec3<F>& z, F& w, F& dr, const Vec3<F>& c,
-                           int i) {
+RM_HD RM_NOINLINE void apply(int k, const float* q, Vec3<F>& z, F& w, F& dr, const Vec3<F>& c,
+                             int i) {
   detail::applyList<kW>(Steps{}, k, q, z, w, dr, c, i);
 }
 
-// Calls body(std::integral_constant<int, k>()) for step k of the list (a compile-time index, for
-// loops with the step fixed); false if k is not in the list.
-template <class Body, int... K>
-RM_HD RM_INLINE bool withStepIn(int k, const Body& body, std::integer_sequence<int, K...>) {
-  return ((k == K ? (body(std::integral_constant<int, K>()), true) : false) || ...);
+// Step K of the list, as a type (for loops with the step fixed: inlined there).
+template <int K, class... S>
+auto stepAt(StepList<S...>) -> std::tuple_element_t<K, std::tuple<S...>>;
+template <int K>
+using StepAt = decltype(stepAt<K>(Steps{}));
+
+// The steps that have a loop of their own (the estimator with the step fixed at compile time, no
+// dispatch: about 2.5 times faster) when a program is the step alone or the step and its
+// constant: the most common single formulas of Mandelbulber's example library. Each one adds
+// about a second of build time per lane type; the others run through the dispatcher.
+using LoopSteps = StepList<Mandelbox, KaleidoscopicIfs, MengerSponge, MandelbulbLatitude,
+                           MandelbulbPower2, Hypercomplex, Xenodreambuie, PseudoKleinian>;
+
+// The index of step T in the list.
+template <class T, class... S>
+constexpr int indexIn(StepList<S...>) {
+  int i = 0;
+  bool found = false;
+  ((found = found || std::is_same_v<T, S>, i += found ? 0 : 1), ...);
+  return found ? i : -1;
 }
+
+namespace detail {
+template <class Body, class... L>
+RM_HD RM_INLINE bool withLoopStep(int k, const Body& body, StepList<L...>) {
+  return ((k == indexIn<L>(Steps{})
+               ? (body(std::integral_constant<int, indexIn<L>(Steps{})>()), true)
+               : false) ||
+          ...);
+}
+}  // namespace detail
+
+// Calls body(std::integral_constant<int, k>()) if step k of the list has a loop of its own (a
+// compile-time index, for loops with the step fixed); false if not.
 template <class Body>
 RM_HD RM_INLINE bool withStep(int k, const Body& body) {
-  return withStepIn(k, body, std::make_integer_sequence<int, Steps::kCount>());
+  return detail::withLoopStep(k, body, LoopSteps{});
 }
 
 // Whether step k can give the orbit a fourth component.
