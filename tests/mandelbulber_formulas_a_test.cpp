@@ -411,7 +411,8 @@ TEST(MandelbulberFormulas, Mandelbox) {
     D4 offset, rot;
   };
   for (const P& m : {P{2, 1, 2, 0.5, 1, {}, {}}, P{-1.5, 0.8, 1.7, 0.3, 1.2, {0.1, -0.2, 0.3}, {}},
-                     P{2.5, 1, 2, 0.5, 1, {}, {15, -30, 40}}}) {
+                     P{2.5, 1, 2, 0.5, 1, {}, {15, -30, 40}},
+                     P{-1.5, 1, 2, 0.0, 1, {}, {}}}) {  // min radius 0, as some examples have
     Keys k;
     k.numbers["scale"] = m.scale;
     k.numbers["folding_limit"] = m.limit;

@@ -6,13 +6,13 @@
 
 namespace rm {
 
-template float IterationProgram::distance<false, float>(const Vec3<float>&, const float*,
+template float IterationProgram::interpret<false, float>(const Vec3<float>&, const float*,
+                                                         SurfaceInfo<float>&);
+template float IterationProgram::interpret<true, float>(const Vec3<float>&, const float*,
                                                         SurfaceInfo<float>&);
-template float IterationProgram::distance<true, float>(const Vec3<float>&, const float*,
-                                                       SurfaceInfo<float>&);
-template TwinPack IterationProgram::distance<false, TwinPack>(const Vec3<TwinPack>&, const float*,
+template TwinPack IterationProgram::interpret<false, TwinPack>(const Vec3<TwinPack>&, const float*,
+                                                               SurfaceInfo<TwinPack>&);
+template TwinPack IterationProgram::interpret<true, TwinPack>(const Vec3<TwinPack>&, const float*,
                                                               SurfaceInfo<TwinPack>&);
-template TwinPack IterationProgram::distance<true, TwinPack>(const Vec3<TwinPack>&, const float*,
-                                                             SurfaceInfo<TwinPack>&);
 
 }  // namespace rm

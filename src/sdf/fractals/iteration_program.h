@@ -185,10 +185,20 @@ struct IterationProgram {
                                      : boundRadius<false>(prm + kBound);
   }
 
-  // Defined below, out of the class: compiled once for the CPU's lane types (in
-  // iteration_program.cpp), not in every file that evaluates a scene.
+  // The estimate is interpret(), defined below, out of the class: compiled once for the CPU's
+  // lane types (in iteration_program.cpp), not in every file that evaluates a scene. It gets
+  // copies: were the evaluator's own point and surface info passed by reference to a function
+  // not inlined, the compiler would keep them in memory for every other shape too.
   template <bool kInfo, class F>
-  RM_HD static F distance(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info);
+  RM_HD RM_INLINE static F distance(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
+    const Vec3<F> q = p;
+    SurfaceInfo<F> si;
+    const F d = interpret<kInfo>(q, prm, si);
+    if (kInfo) info = si;
+    return d;
+  }
+  template <bool kInfo, class F>
+  RM_HD static F interpret(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info);
 
   // One step on the orbit (z, w) and its derivative dr, for the point p.
   // The Mandelbulb's power map z^n in spherical coordinates (the trig form, any real n), and
@@ -567,7 +577,7 @@ struct IterationProgram {
 };
 
 template <bool kInfo, class F>
-RM_HD F IterationProgram::distance(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
+RM_HD F IterationProgram::interpret(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
   if (prm[kProgram + 3] != 0.0f)
     return boundedDistance<BoxBounded, kInfo>(p, prm, prm + kBound, info);
   return boundedDistance<IterationProgram, kInfo>(p, prm, prm + kBound, info);
@@ -579,16 +589,16 @@ RM_HD F IterationProgram::distance(const Vec3<F>& p, const float* prm, SurfaceIn
 // compiles its own.
 #if !defined(__CUDACC__)
 struct TwinPack;
-extern template float IterationProgram::distance<false, float>(const Vec3<float>&, const float*,
+extern template float IterationProgram::interpret<false, float>(const Vec3<float>&, const float*,
+                                                                SurfaceInfo<float>&);
+extern template float IterationProgram::interpret<true, float>(const Vec3<float>&, const float*,
                                                                SurfaceInfo<float>&);
-extern template float IterationProgram::distance<true, float>(const Vec3<float>&, const float*,
-                                                              SurfaceInfo<float>&);
-extern template TwinPack IterationProgram::distance<false, TwinPack>(const Vec3<TwinPack>&,
+extern template TwinPack IterationProgram::interpret<false, TwinPack>(const Vec3<TwinPack>&,
+                                                                      const float*,
+                                                                      SurfaceInfo<TwinPack>&);
+extern template TwinPack IterationProgram::interpret<true, TwinPack>(const Vec3<TwinPack>&,
                                                                      const float*,
                                                                      SurfaceInfo<TwinPack>&);
-extern template TwinPack IterationProgram::distance<true, TwinPack>(const Vec3<TwinPack>&,
-                                                                    const float*,
-                                                                    SurfaceInfo<TwinPack>&);
 #endif
 
 }  // namespace rm

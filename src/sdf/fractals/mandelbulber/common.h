@@ -82,9 +82,11 @@ inline void encodeSphereScale(StepArgs& a, float* q) {
   q[0] = a.number("scale", 2.0f, -100.0f, 100.0f);
   const float mn = a.number("min_radius", 0.5f, 0.0f, 1e6f);
   const float fx = a.number("fixed_radius", 1.0f, 0.0f, 1e6f);
-  if (mn <= 0.0f || fx <= 0.0f) a.fail("min_radius and fixed_radius must be above 0");
-  if (fx / mn > 1e3f) a.fail("fixed_radius / min_radius at most 1000");
-  q[3] = mn * mn, q[4] = fx * fx, q[5] = q[4] / q[3];
+  // A min_radius of 0 (as some of Mandelbulber's examples have) leaves the inner, constant part
+  // of the fold out: Mandelbulber's r^2 < 0 is never true; the factor is then fixed^2 / r^2
+  // down to the centre, as there.
+  if (mn > 0.0f && fx / mn > 1e3f) a.fail("fixed_radius / min_radius at most 1000");
+  q[3] = mn * mn, q[4] = fx * fx, q[5] = mn > 0.0f ? q[4] / q[3] : 0.0f;
   const Vec3f o = a.vec3("offset", Vec3f(0.0f));
   q[6] = o.x, q[7] = o.y, q[8] = o.z;
   q[9] = storeRotation(q + 10, a.vec3("rotation", Vec3f(0.0f))) ? 1.0f : 0.0f;
