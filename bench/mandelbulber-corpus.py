@@ -16,7 +16,7 @@ collections), in the order of their paths:
    writes OUT.png). The overrides switch off what costs time without moving the fractal's
    surface: antialiasing, depth of field, volumetric and basic fog, glow, iteration fog, clouds
    (a setting 2.20 does not have: it warns and goes on), volumetric lights, ray-traced reflections,
-   ambient occlusion and soft shadows. The fog and glow matter for the comparison too: with them
+   ambient occlusion, soft shadows and the lights' visible halos. The fog and glow matter for the comparison too: with them
    on, Mandelbulber's alpha is the fog's opacity, not sky or fractal. The formulas, their
    parameters, the camera and the detail level are the file's own. Its time is the "total time"
    it prints when the image is done ("9.6s", "1m 9.0s": 0.1 s steps, before the PNG is saved),
@@ -83,7 +83,7 @@ MB_OVERRIDES = [
     'main_light_volumetric_enabled=0', 'aux_light_volumetric_enabled_1=0',
     'aux_light_volumetric_enabled_2=0', 'aux_light_volumetric_enabled_3=0',
     'aux_light_volumetric_enabled_4=0', 'raytraced_reflections=0', 'ambient_occlusion_enabled=0',
-    'MC_soft_shadows_enable=0',
+    'MC_soft_shadows_enable=0', 'aux_light_visibility=0', 'main_light_visibility=0',
 ]
 # Mandelbulber 2.20's formula numbers (fractal_list.hpp's enum) and the names it gives them.
 FORMULA_NAMES = os.path.join(ROOT, 'bench', 'mandelbulber-formulas.txt')

@@ -4,15 +4,16 @@ raymarch has (the table in docs/scene-format.md), an example of Mandelbulber 2's
 uses it, read and rendered by raymarch. Writes docs/formulas.md and docs/images/formulas/STEP.png.
 
     python3 scripts/formula-gallery.py [--raymarch build/raymarch] [--examples DIR]
-        [--width 384] [--spp 4] [--timeout 180] [--only STEP]
+        [--width 384] [--spp 4] [--timeout 180]
 
 For each example file (default /usr/share/mandelbulber2/examples: the 422 files of Debian's
 mandelbulber2 package, CC-BY 4.0) it runs `raymarch import FILE` and notes the steps the scene it
 becomes uses. For each step it takes the examples that use it, those with the fewest other
 formula steps first (a single formula shows the formula best), then those with fewer notes on
-settings left out; it renders a 64-pixel probe of each with --alpha and keeps the first whose
+settings left out (boolean mode, which raymarch draws with the first formula only, last); it renders a 64-pixel probe of each with --alpha and keeps the first whose
 fractal covers between a tenth and 97 % of the frame (a camera outside the fractal, looking at
-it), then renders that one at --width pixels (the file's own aspect ratio), --spp samples a
+it; else one whose view is filled with it, as Kleinian views are), examples not already shown
+for another step first, then renders that one at --width pixels (the file's own aspect ratio), --spp samples a
 pixel. The examples are drawn as they are shipped, their fog and glow included, at the file's
 own settings but for the size and the samples.
 """
@@ -61,7 +62,9 @@ def imported(raymarch, path):
     formula = re.search(r'# formula_1: (.*)$', r.stdout, re.M)
     width = re.search(r'^  width: (\d+)', r.stdout, re.M)
     height = re.search(r'^  height: (\d+)', r.stdout, re.M)
-    return (steps, r.stderr.count('\n'), formula.group(1) if formula else '',
+    # Notes: one line each; a file in boolean mode is drawn with its first formula only.
+    notes = r.stderr.count('\n') + (1000 if 'boolean_operators' in r.stderr else 0)
+    return (steps, notes, formula.group(1) if formula else '',
             int(width.group(1)) if width else 800, int(height.group(1)) if height else 600)
 
 
@@ -92,7 +95,6 @@ def main():
     ap.add_argument('--width', type=int, default=384)
     ap.add_argument('--spp', type=int, default=4)
     ap.add_argument('--timeout', type=float, default=180)
-    ap.add_argument('--only', help='only this step (the others keep their pictures)')
     args = ap.parse_args()
     if not os.path.isdir(args.examples):
         sys.exit(f'formula-gallery: no examples folder {args.examples} (install mandelbulber2)')
@@ -108,28 +110,37 @@ def main():
     images = os.path.join(ROOT, 'docs', 'images', 'formulas')
     os.makedirs(images, exist_ok=True)
     rows = []
+    used = set()
     with tempfile.TemporaryDirectory() as tmp:
         for step in steps:
             users = [rel for rel, (s, *_rest) in info.items() if step in s]
             users.sort(key=lambda rel: (len(set(info[rel][0]) & set(steps)), info[rel][1], rel))
             chosen = None
             out = os.path.join(images, step + '.png')
-            for rel in users[:6]:
-                if args.only and step != args.only:
-                    break
+            # Examples not pictured for another step first; then the probes: a view of the
+            # fractal from outside, or else one among its folds (Kleinian views are inside).
+            users.sort(key=lambda rel: rel in used)
+            probed = []
+            for rel in users[:8]:
                 path = os.path.join(args.examples, rel)
                 _, _, _, w, h = info[rel]
                 probe = os.path.join(tmp, 'probe.png')
-                if not render(args.raymarch, path, probe, 64, max(1, round(64 * h / w)), 1,
-                              args.timeout, alpha=True):
-                    continue
-                if not 0.1 <= coverage(probe) <= 0.97:
-                    continue
+                if render(args.raymarch, path, probe, 64, max(1, round(64 * h / w)), 1,
+                          args.timeout, alpha=True):
+                    probed.append((rel, coverage(probe)))
+            ranked = [r for r, c in probed if 0.1 <= c <= 0.97] + \
+                [r for r, c in probed if c > 0.97]
+            for rel in ranked[:2]:
+                _, _, _, w, h = info[rel]
                 height = max(1, round(args.width * h / w))
-                if render(args.raymarch, path, out, args.width, height, args.spp, args.timeout):
+                if render(args.raymarch, os.path.join(args.examples, rel), out, args.width,
+                          height, args.spp, args.timeout):
                     chosen = rel
+                    used.add(rel)
                     print(f'{step}: {rel}', file=sys.stderr)
                     break
+            if not chosen and os.path.exists(out):
+                os.remove(out)
             rows.append((step, chosen, len(users)))
     write_page(rows, info, args)
 

@@ -343,4 +343,48 @@ TEST(SoftShadows, ANeverNegativeEstimateStillCastsAFullShadow) {
   }
 }
 
+// A light's reach (Mandelbulber's penetrating lights): a blocker hides less the further along the
+// shadow ray it is, nothing past reach times the point's distance from the camera. A slab (thick
+// enough for a soft shadow to hide the whole light) at height h above the point, the light straight
+// above, the camera 1 from the point: the way is `reach` long, and a hard shadow's visibility is
+// the smooth step u^2 (3 - 2u) of u = t / way at the slab's lower face.
+TEST(ShadowReach, ABlockerShadesLessAlongTheWayAndNotPastIt) {
+  for (const char* mode : {"hard", "soft, softness: 16"}) {
+    SCOPED_TRACE(mode);
+    float last = -1.0f;
+    bool partly = false;
+    for (double h = 0.4; h <= 2.8; h += 0.2) {
+      const auto scene = [&](double reach) {
+        return rm::compileScene(rm::parseScene(
+            std::string("render: {epsilon_mode: absolute, epsilon: 1e-4}\n"
+                        "camera: {position: [0, -1, 0], target: [0, 0, 0]}\n"
+                        "lights: [{type: directional, direction: [0, 0, 1], shadows: ") +
+                mode + ", reach: " + std::to_string(reach) +
+                "}]\nobject: {box: {size: [20, 20, 0.25]}, translate: [0, 0, " + std::to_string(h) +
+                "]}\n",
+            "shadow-reach-test"));
+      };
+      const auto faded = scene(2.0), whole = scene(0.0);
+      uint64_t evals = 0;
+      const rm::Vec3f p(0.0f), up(0.0f, 0.0f, 1.0f);
+      const float v =
+          rm::shadowRay<float>(*faded, p, up, 1e-3f, 100.0f, faded->lights[0], true, 1e-4f, evals);
+      const float full =
+          rm::shadowRay<float>(*whole, p, up, 1e-3f, 100.0f, whole->lights[0], true, 1e-4f, evals);
+      EXPECT_LT(full, 1e-3f) << "h " << h << ": without a reach the slab hides the light";
+      const double u = (h - 0.25) / 2.0;
+      if (u >= 1.0) {
+        EXPECT_NEAR(v, 1.0f, 1e-4) << "h " << h << ": past the reach";
+      } else {
+        // (A soft shadow's r runs below -1 inside a thick blocker: near ones hide it all.)
+        EXPECT_GE(v, last) << "h " << h << ": lighter than a nearer blocker";
+        if (std::string(mode) == "hard") EXPECT_NEAR(v, u * u * (3.0 - 2.0 * u), 0.01) << h;
+        partly = partly || (v > 0.05f && v < 0.95f);
+      }
+      last = v;
+    }
+    EXPECT_TRUE(partly) << "no blocker within the reach lets part of the light through";
+  }
+}
+
 }  // namespace

@@ -172,6 +172,12 @@ void writeLights(SectionValues& m, SceneWriter& out) {
   const bool shadows = m.flag("shadows_enabled", true);
   const double cone = m.number("shadows_cone_angle", 1.0);
   const std::string shadowText = !shadows ? "none" : cone > 0.05 ? "soft" : "hard";
+  // Mandelbulber's "penetrating lights" (on by default): the main light's shadow ray goes as far
+  // as the point's distance from the camera times fov (times pi for its fish-eye views), and a
+  // blocker shades less the further along that way it is.
+  const bool penetrating = shadows && m.flag("penetrating_lights", true);
+  const double reach =
+      m.number("fov", 1.0) * (m.choice("perspective_type", kPerspectives, 0) != 0 ? kPi : 1.0);
   if (m.flag("main_light_enable", true)) {
     const double a = m.number("main_light_alpha", -45.0) * kDeg;
     const double b = m.number("main_light_beta", 45.0) * kDeg;
@@ -196,6 +202,9 @@ void writeLights(SectionValues& m, SceneWriter& out) {
     if (shadowText == "soft")
       out.entry(4, "softness", num(std::clamp(1.0 / std::tan(cone * kDeg), 0.5, 1e4)), m,
                 "shadows_cone_angle");
+    if (penetrating)
+      out.entry(4, "reach", num(std::clamp(reach, 1e-3, 1e6)), m,
+                m.has("penetrating_lights") ? "penetrating_lights" : "fov");
     any = true;
   }
   for (int k = 1; k <= 4; ++k) {
@@ -216,13 +225,17 @@ void writeLights(SectionValues& m, SceneWriter& out) {
     out.entry(4, "intensity", num(std::clamp(intensity, 0.0, 1e6)), m, "aux_light_intensity_" + n);
     out.entry(4, "shadows", shadows ? "hard" : "none", m, "shadows_enabled");
     m.approximate("aux_light_intensity_" + n, "a point light's brightness is matched by eye");
+    if (penetrating)
+      m.approximate("aux_light_enabled_" + n,
+                    "its shadows are whole (Mandelbulber's penetrating lights fade them toward "
+                    "the light)");
     if (m.flag("aux_light_volumetric_enabled_" + n, false))
       m.ignore("aux_light_volumetric_enabled_" + n, "volumetric light is not drawn");
     m.skip("aux_light_volumetric_intensity_" + n);
     any = true;
   }
   if (!any) out.line("    []");
-  m.skip("penetrating_lights");
+  m.skip("penetrating_lights");  // (the main light's reach)
   m.skip("main_light_visibility");
   m.skip("main_light_visibility_size");
   if (m.flag("main_light_volumetric_enabled", false))
@@ -301,9 +314,12 @@ void writeMaterial(SectionValues& m, SceneWriter& out) {
   std::string paletteKey = "mat1_surface_color_palette";
   double speed = m.number("mat1_coloring_speed", 1.0);
   double offset = m.number("mat1_coloring_palette_offset", 0.0);
-  if (palette.empty() && m.has("mat1_surface_color_gradient")) {
+  if (palette.empty()) {
+    // A file with neither is coloured by Mandelbulber 2.20's default gradient.
     paletteKey = "mat1_surface_color_gradient";
-    std::istringstream in(m.text(paletteKey, ""));
+    std::istringstream in(m.text(paletteKey,
+                                 "0 fd6029 1000 698403 2000 fff59b 3000 f5bd22 4000 0b5e87 5000 "
+                                 "c68876 6000 a51c64 7000 3b9fee 8000 d4ffd4 9000 aba53c"));
     std::string position, colour;
     int n = 0;
     while (in >> position >> colour) palette += colour + " ", ++n;
@@ -320,9 +336,10 @@ void writeMaterial(SectionValues& m, SceneWriter& out) {
     } catch (const std::invalid_argument& e) {
       m.approximate(paletteKey, std::string("left out: ") + e.what());
     }
-    m.approximate(paletteKey,
-                  "the colour index is the orbit trap (Mandelbulber's colouring "
-                  "algorithm aside)");
+    if (m.has(paletteKey))
+      m.approximate(paletteKey,
+                    "the colour index is the orbit trap (Mandelbulber's colouring "
+                    "algorithm aside)");
   }
   m.skip("mat1_coloring_speed");
   m.skip("mat1_coloring_palette_offset");
@@ -331,7 +348,8 @@ void writeMaterial(SectionValues& m, SceneWriter& out) {
   const double specular =
       std::clamp(m.number("mat1_specular", m.number("specular", 5.0)) / 10.0, 0.0, 1.0);
   if (done) {  // one line: the palette's keys and the specular
-    out.line("  surface: {" + paletteKeys + ", specular: " + num(specular) + "}  # " + paletteKey,
+    out.line("  surface: {" + paletteKeys + ", specular: " + num(specular) + "}  # " +
+                 (m.has(paletteKey) ? paletteKey : "Mandelbulber's default gradient"),
              m.line(paletteKey));
     return;
   }

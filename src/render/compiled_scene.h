@@ -33,6 +33,10 @@ struct Light {
   // The light's angular radius as pbr highlights see it: atan(1 / softness) for soft shadows,
   // the sun's (0.0047 rad) otherwise.
   float angularRadius;
+  // 0: a shadow ray goes all the way. Above 0 (Mandelbulber's "penetrating lights"): it goes at
+  // most reach times the shaded point's distance from the camera, and a blocker at a fraction u
+  // of that way hides only (1 - u) of what it would.
+  float reach;
 };
 
 struct Environment {

@@ -291,12 +291,13 @@ struct ShadowState {
   MaskOf<F> inside;  // soft: that sample was inside a blocker
   F depth;  // soft: how far the ray has gone below the surface threshold (d < eps) without a break
   F prevD, stepLen, omega;  // over-relaxation, as in MarchState
+  F fade;  // with a light's reach: 1 / the ray's length (a blocker at t hides 1 - t fade), else 0
   MaskOf<F> active;
 
   // As MarchState's.
   template <class A, class B, class Fn>
   static void zipFixed(A& a, B& b, Fn&& fn) {
-    fn(a.ro, b.ro), fn(a.rd, b.rd), fn(a.tEnd, b.tEnd);
+    fn(a.ro, b.ro), fn(a.rd, b.rd), fn(a.tEnd, b.tEnd), fn(a.fade, b.fade);
   }
   template <class A, class B, class Fn>
   static void zipChanging(A& a, B& b, Fn&& fn) {
@@ -332,6 +333,23 @@ RM_HD inline F discVisible(const F& vis) {
   return F(0.25f) * (F(1.0f) + r) * (F(1.0f) + r) * (F(2.0f) - r);
 }
 
+// The next step of a shadow ray, relaxed, unless that would take it to its end: a relaxed step
+// that overshoots a blocker is only found out by the sample after it, and past the end there is
+// none; the plain step cannot pass one.
+template <class F>
+RM_HD inline F lastStepPlain(const ShadowState<F>& st, const F& plain) {
+  const F relaxed = plain * st.omega;
+  return select(st.t + relaxed >= st.tEnd, plain, relaxed);
+}
+
+// A blocker's closest approach r where the light has a reach: moved toward 1 (lit) as the ray
+// nears its end, so that it hides (1 - t fade) of what it would.
+template <class F>
+RM_HD inline F shadowFaded(const Light& light, const ShadowState<F>& st, const F& r) {
+  if (light.reach <= 0.0f) return r;
+  return F(1.0f) - (F(1.0f) - r) * max(F(1.0f) - st.t * st.fade, F(0.0f));
+}
+
 template <class F>
 RM_HD inline void shadowBegin(const CompiledScene& scene, const Light& light, ShadowState<F>& st,
                               const Vec3<F>& ro, const Vec3<F>& rd, F tStart, F tEnd,
@@ -340,6 +358,12 @@ RM_HD inline void shadowBegin(const CompiledScene& scene, const Light& light, Sh
   st.rd = rd;
   st.t = tStart;
   st.tEnd = tEnd;
+  st.fade = F(0.0f);
+  if (light.reach > 0.0f) {  // a way as long as reach times the point's distance from the camera
+    const F way = max(length(ro - Vec3<F>::from(scene.camera.position)) * F(light.reach), F(1e-6f));
+    st.tEnd = min(st.tEnd, way);
+    st.fade = F(1.0f) / way;
+  }
   // A ray that leaves the scene bound (grown by a soft shadow's reach, or a hard one's threshold,
   // half the march's) is unobstructed from there.
   float perT, absolute;
@@ -403,7 +427,7 @@ RM_HD inline void shadowStep(const CompiledScene& scene, const Light& light, flo
     const F rWay = F(-light.softness) * st.depth / st.t;
     const MaskOf<F> deep = ok & (st.depth > F(0.0f));
     const F rOut = select(lens, min(F(light.softness) * between, plain), plain);
-    const F r = select(deep, min(rOut, rWay), rOut);
+    const F r = shadowFaded(light, st, select(deep, min(rOut, rWay), rOut));
     // Each blocker the ray passes through hides its own share of the light: leaving one, its
     // share multiplies what is left, and the next one counts from where r falls again (the rise
     // just after the exit is the same blocker's).
@@ -417,13 +441,13 @@ RM_HD inline void shadowStep(const CompiledScene& scene, const Light& light, flo
     st.active = st.active & !(ok & ((st.vis <= F(-1.0f)) | (st.acc < F(1e-3f))));
     // Inside a blocker |d| is as safe a step as outside.
     step = select(fail, st.stepLen * (F(1.0f) - st.omega),
-                  max(abs(d) * F(s.stepFactor), eps) * st.omega);
+                  lastStepPlain(st, max(abs(d) * F(s.stepFactor), eps)));
   } else {
     const MaskOf<F> blocked = ok & (d < eps);
-    st.vis = select(blocked, F(-1.0f), st.vis);
+    st.vis = select(blocked, min(st.vis, shadowFaded(light, st, F(-1.0f))), st.vis);
     if (scene.program.features & kFeatureShadowEarlyExit) st.active = st.active & !blocked;
-    step =
-        select(fail, st.stepLen * (F(1.0f) - st.omega), max(d * F(s.stepFactor), eps) * st.omega);
+    step = select(fail, st.stepLen * (F(1.0f) - st.omega),
+                  lastStepPlain(st, max(d * F(s.stepFactor), eps)));
   }
   st.omega = select(fail, F(1.0f), st.omega);
   st.prevD = select(st.active, ad, st.prevD);

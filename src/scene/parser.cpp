@@ -406,6 +406,7 @@ void SceneParser::lights(const YAML::Node& n, std::vector<Light>& out) {
     l.softness = 16.0f;
     if (auto v = m.get("softness"))
       l.softness = r_.number(*v, what + ".softness", 0.0f, kNoMax, true);
+    if (auto v = m.get("reach")) l.reach = r_.number(*v, what + ".reach", 0.0f, 1e6f);
     m.finish();
     out.push_back(l);
   }
