@@ -16,8 +16,9 @@ collections), in the order of their paths:
    writes OUT.png). The overrides switch off what costs time without moving the fractal's
    surface: antialiasing, depth of field, volumetric and basic fog, glow, iteration fog, clouds
    (a setting 2.20 does not have: it warns and goes on), volumetric lights, ray-traced reflections,
-   ambient occlusion, soft shadows and the lights' visible halos. The fog and glow matter for the comparison too: with them
-   on, Mandelbulber's alpha is the fog's opacity, not sky or fractal. The formulas, their
+   ambient occlusion, soft shadows and the lights' visible halos. The fog and glow matter for
+   the comparison too: with them on, Mandelbulber's alpha is the fog's opacity, not sky or
+   fractal. The formulas, their
    parameters, the camera and the detail level are the file's own. Its time is the "total time"
    it prints when the image is done ("9.6s", "1m 9.0s": 0.1 s steps, before the PNG is saved),
    the wall time of the whole process (starting Qt, loading textures, saving) and its CPU time.
