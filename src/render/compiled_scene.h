@@ -35,7 +35,7 @@ struct Light {
   float angularRadius;
   // 0: a shadow ray goes all the way. Above 0 (Mandelbulber's "penetrating lights"): it goes at
   // most reach times the shaded point's distance from the camera, and a blocker at a fraction u
-  // of that way hides only (1 - u) of what it would.
+  // of that way shades less (a hard shadow lets u^2 (3 - 2u) of the light through).
   float reach;
 };
 

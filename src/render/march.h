@@ -291,7 +291,7 @@ struct ShadowState {
   MaskOf<F> inside;  // soft: that sample was inside a blocker
   F depth;  // soft: how far the ray has gone below the surface threshold (d < eps) without a break
   F prevD, stepLen, omega;  // over-relaxation, as in MarchState
-  F fade;  // with a light's reach: 1 / the ray's length (a blocker at t hides 1 - t fade), else 0
+  F fade;                   // with a light's reach: 1 / the ray's length (see shadowFaded), else 0
   MaskOf<F> active;
 
   // As MarchState's.
@@ -342,8 +342,9 @@ RM_HD inline F lastStepPlain(const ShadowState<F>& st, const F& plain) {
   return select(st.t + relaxed >= st.tEnd, plain, relaxed);
 }
 
-// A blocker's closest approach r where the light has a reach: moved toward 1 (lit) as the ray
-// nears its end, so that it hides (1 - t fade) of what it would.
+// A blocker's closest approach r where the light has a reach: 1 - r (how far below lit it is)
+// scaled by what is left of the way, 1 - t fade, so that a blocker shades less the further along
+// it is and not at all at the end (a hard shadow's r = -1 then lets u^2 (3 - 2u) through).
 template <class F>
 RM_HD inline F shadowFaded(const Light& light, const ShadowState<F>& st, const F& r) {
   if (light.reach <= 0.0f) return r;

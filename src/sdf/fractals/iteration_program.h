@@ -186,9 +186,8 @@ struct IterationProgram {
   }
 
   // The estimate is interpret(), defined below, out of the class: compiled once for the CPU's
-  // lane types (in iteration_program.cpp), not in every file that evaluates a scene. It gets
-  // copies: were the evaluator's own point and surface info passed by reference to a function
-  // not inlined, the compiler would keep them in memory for every other shape too.
+  // lane types (in iteration_program.cpp), not in every file that evaluates a scene. (It takes
+  // copies of the point and the surface info; the instruction counts were the same without.)
   template <bool kInfo, class F>
   RM_HD RM_INLINE static F distance(const Vec3<F>& p, const float* prm, SurfaceInfo<F>& info) {
     const Vec3<F> q = p;
