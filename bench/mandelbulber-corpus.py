@@ -394,6 +394,12 @@ def summarise(rows):
         'within_2_percent': sum(r['mask_difference'] <= 2 for r in both),
         'within_5_percent': len(matched),
         'filled': sum(r['coverage'] >= 99.99 and r['mask_difference'] <= 0.01 for r in both),
+        'outline_within_2_percent': sum(r['mask_difference'] <= 2 and not (
+            r['coverage'] >= 99.99 and r['mask_difference'] <= 0.01) for r in both),
+        'filled_alike': sum(r['coverage'] >= 99.99 and r['mask_difference'] <= 0.01
+                            and r['likeness'] >= ALIKE for r in both),
+        'missing_unread': sum(bool(r['mandelbulber'].get('missing')) and not (
+            r['raymarch'] and r['raymarch']['imported']) for r in rows),
         'median_ratio': median([r['mandelbulber']['render_seconds'] / r['raymarch']['render_seconds']
                                 for r in timed]),
         'median_cpu_ratio': median([r['mandelbulber']['cpu_seconds'] / r['raymarch']['cpu_seconds']
@@ -448,15 +454,20 @@ def write_report(args, rows, summary, gallery, started):
     w('|---|---:|')
     w(f'| example files | {summary["files"]} |')
     missing = summary['mandelbulber_missing']
-    missing = f', {missing} not rendered yet' if missing else ''
+    unread = summary['missing_unread']
+    missing = (f', {missing} not rendered yet' + (f', {unread} of them files raymarch does not read'
+                                                 if unread else '')) if missing else ''
     w(f'| rendered by Mandelbulber | {summary["mandelbulber_rendered"]} '
       f'({summary["mandelbulber_timed_out"]} ran out of time{missing}) |')
     w(f'| read by raymarch | {summary["imported"]} |')
     w(f'| rendered by raymarch | {summary["rendered"]} |')
     w(f'| fractal and sky on the same pixels, within 2 % of the frame | {summary["within_2_percent"]} '
       f'of {summary["compared"]} rendered by both |')
+    w(f'| of those, the fractal\'s outline in view (not filling the frame in both) | '
+      f'{summary["outline_within_2_percent"]} |')
     w(f'| within 5 % | {summary["within_5_percent"]} |')
-    w(f'| of those, views filled with fractal in both (the masks cannot differ) | {summary["filled"]} |')
+    w(f'| of those, views filled with fractal in both (the masks cannot differ) | {summary["filled"]} '
+      f'({summary["filled_alike"]} with a likeness of {ALIKE} or more) |')
     w('| median render time, Mandelbulber / raymarch | ' + (f'{ratio:.1f}x over the {summary["timed"]} '
       'examples within 5 %' if ratio else 'none to compare yet') + ' |')
     if summary['median_ratio_alike']:
@@ -468,13 +479,20 @@ def write_report(args, rows, summary, gallery, started):
     w('')
     nices = sorted({r['mandelbulber'].get('nice', 0) for r in rows if r['mandelbulber']['rendered']})
     loads = [r['mandelbulber']['load'] for r in rows if r['mandelbulber'].get('load') is not None]
-    if any(nices) or (loads and max(loads) > cores):
+    busy = sum(load > cores + 1 for load in loads)
+    if any(nices):
         w(f'**The clock times are not comparable in this run.** Mandelbulber ran under nice -n '
           f'{"/".join(map(str, nices))} (beside other work: load average {min(loads):.1f} to '
           f'{max(loads):.1f} on {cores} cores while it rendered), raymarch at normal priority, so '
           'Mandelbulber\'s clock times are stretched many times over and some renders ran out of time '
           'that would not have on a quiet machine. The CPU-time ratio, which counts only the work each '
           'process did, is the one to read.\n')
+    elif loads:
+        w(f'Load: the one-minute load average as each Mandelbulber render ended was {min(loads):.1f} '
+          f'to {max(loads):.1f} on {cores} cores (median {median(loads):.1f}: its own {cores} '
+          f'threads); {busy} of the {len(loads)} renders ended above {cores + 1}, with other work '
+          'beside them, which can stretch their clock time up to about twice. The CPU-time ratio, '
+          'which counts only the work each process did, is unaffected.\n')
     w(f'Command: `{command}`, with {version or "raymarch"} (commit {commit}) and '
       f'{mb_version(args.mandelbulber)}; {args.threads} threads for each program.\n')
     w(f'Machine: {model}, {cores} cores (nproc); load average {load} at the end; started {started}, '
@@ -605,7 +623,12 @@ def main():
             else:
                 line += f", raymarch {rm['render_seconds']} s"
                 if m['rendered']:
-                    a, _, diff = masks(os.path.join(mb_out, m['png']), os.path.join(rm_out, rm['png']))
+                    a, b, diff = masks(os.path.join(mb_out, m['png']), os.path.join(rm_out, rm['png']))
+                    if diff is None:  # a stereo pair, drawn by Mandelbulber side by side
+                        line += (f', the pictures differ in size ({a.shape[1]} x {a.shape[0]} '
+                                 f'and {b.shape[1]} x {b.shape[0]})')
+                        print(line, file=sys.stderr, flush=True)
+                        return row
                     row['mask_difference'] = diff
                     row['coverage'] = float(100.0 * a.mean())
                     row['likeness'] = likeness(os.path.join(mb_out, m['png']),

@@ -128,6 +128,32 @@ TEST(FractImport, TheHybridSequenceBecomesIterationRanges) {
   EXPECT_NE(im.yaml.find("iterations: [2, 12], every: 3, run: 2}"), std::string::npos) << im.yaml;
 }
 
+TEST(FractImport, TheGlobalFoldingsComeFirstInEveryIteration) {
+  // Mandelbulber applies its box and spherical foldings before each iteration's formula.
+  const auto im = importFract(fract("formula_1 20;\nbox_folding true;\nbox_folding_limit 3;\n"
+                                    "box_folding_value 6,5;\nspherical_folding true;\n"
+                                    "spherical_folding_inner 0,25;\n"),
+                              "t.fract");
+  const size_t box = im.yaml.find("- {box_fold_value: {limit: 3, value: 6.5}}");
+  const size_t sphere = im.yaml.find("- {sphere_fold: {min_radius: 0.25, fixed_radius: 1}}");
+  const size_t formula = im.yaml.find("- {benesi");
+  ASSERT_NE(box, std::string::npos) << im.yaml;
+  ASSERT_NE(sphere, std::string::npos) << im.yaml;
+  ASSERT_NE(formula, std::string::npos) << im.yaml;
+  EXPECT_LT(box, sphere);
+  EXPECT_LT(sphere, formula);
+  EXPECT_FALSE(hasNote(im, "box_folding_limit"));
+  // Switched off, the folds' values change nothing and are not reported.
+  const auto off = importFract(fract("formula_1 20;\nbox_folding_limit 3;\n"), "t.fract");
+  EXPECT_EQ(off.yaml.find("box_fold_value"), std::string::npos) << off.yaml;
+  EXPECT_FALSE(hasNote(off, "box_folding_limit"));
+  // Radii the fold cannot use are clamped and said.
+  const auto bad = importFract(
+      fract("formula_1 20;\nspherical_folding true;\nspherical_folding_inner 0;\n"), "t.fract");
+  EXPECT_TRUE(hasNote(bad, "spherical_folding_inner"));
+  EXPECT_NO_THROW(rm::parseScene(bad.yaml, "t.yaml"));
+}
+
 TEST(FractImport, ErrorsFromTheSceneReaderNameTheFractLine) {
   // A value the importer passes on but the scene refuses: its .fract line is named.
   try {

@@ -294,6 +294,40 @@ std::vector<int> sequence(const std::vector<Slot>& slots, int iterations, int re
 
 namespace {
 
+// Mandelbulber's global box and spherical foldings (its "basic folding" settings), which its
+// Compute loop applies at the start of every iteration, before the iteration's formula: steps
+// ahead of the formulas' own, running every iteration.
+void globalFolds(SectionValues& m, std::vector<std::string>& steps, std::vector<int>& lines) {
+  std::vector<std::string> folds;
+  std::vector<int> foldLines;
+  if (m.flag("box_folding", false)) {
+    folds.push_back("{box_fold_value: {limit: " + num(m.number("box_folding_limit", 1.0)) +
+                    ", value: " + num(m.number("box_folding_value", 2.0)) + "}}");
+    foldLines.push_back(m.line("box_folding"));
+  } else {
+    m.skip("box_folding_limit");
+    m.skip("box_folding_value");
+  }
+  if (m.flag("spherical_folding", false)) {
+    double inner = m.number("spherical_folding_inner", 0.5);
+    double outer = m.number("spherical_folding_outer", 1.0);
+    if (!(inner > 0.0) || !(outer > 0.0) || outer / inner > 1000.0) {
+      m.approximate("spherical_folding_inner",
+                    "the radii must be above 0, the outer at most 1000 times the inner");
+      outer = std::clamp(outer, 1e-6, 1e6);
+      inner = std::clamp(inner, outer / 1000.0, 1e6);
+    }
+    folds.push_back("{sphere_fold: {min_radius: " + num(inner) + ", fixed_radius: " + num(outer) +
+                    "}}");
+    foldLines.push_back(m.line("spherical_folding"));
+  } else {
+    m.skip("spherical_folding_inner");
+    m.skip("spherical_folding_outer");
+  }
+  steps.insert(steps.begin(), folds.begin(), folds.end());
+  lines.insert(lines.begin(), foldLines.begin(), foldLines.end());
+}
+
 // The `object:` section: the iteration program of the slots' steps over their iterations.
 void writeFractal(const FractFile& f, SectionValues& m, std::vector<ImportNote>& notes,
                   std::vector<std::unique_ptr<SectionValues>>& sections, SceneWriter& out) {
@@ -358,6 +392,7 @@ void writeFractal(const FractFile& f, SectionValues& m, std::vector<ImportNote>&
   }
   if (steps.empty())
     throw FractError(f.file, 1, 1, "the file's formulas draw nothing (every slot is off)");
+  globalFolds(m, steps, stepLines);
   if (static_cast<int>(steps.size()) > kMaxProgramSteps)
     throw FractError(f.file, slots[0].line > 0 ? slots[0].line : 1, 1,
                      "the hybrid's sequence needs " + std::to_string(steps.size()) +

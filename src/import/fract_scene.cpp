@@ -121,6 +121,11 @@ void writeRender(SectionValues& m, SceneWriter& out) {
     factor = std::clamp(factor, 0.01, 1.0);
   }
   out.entry(2, "step_factor", num(factor), m, "DE_factor");
+  // "Stop at maximum iteration": Mandelbulber's surface is then where the orbit stops escaping.
+  if (m.flag("iteration_threshold_mode", false))
+    m.ignore("iteration_threshold_mode",
+             "the surface is drawn where the distance estimate falls below the threshold, not "
+             "where the orbit stops escaping within the iterations");
   out.entry(2, "max_distance", num(std::max(1e-3, m.number("view_distance_max", 50.0))), m,
             "view_distance_max");
   m.skip("view_distance_min");
@@ -164,6 +169,9 @@ void writeCamera(SectionValues& m, SceneWriter& out) {
     const double radius = m.number("DOF_radius", 10.0);
     out.entry(2, "aperture", num(std::clamp(radius * 1e-3 * focus, 0.0, 1e3)), m, "DOF_radius");
   }
+  // Mandelbulber draws a stereo pair side by side (or as an anaglyph); raymarch draws one eye.
+  if (m.flag("stereo_enabled", false))
+    m.ignore("stereo_enabled", "one view is drawn, not the stereo pair");
 }
 
 void writeLights(SectionValues& m, SceneWriter& out) {
