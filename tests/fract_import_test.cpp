@@ -154,6 +154,25 @@ TEST(FractImport, TheGlobalFoldingsComeFirstInEveryIteration) {
   EXPECT_NO_THROW(rm::parseScene(bad.yaml, "t.yaml"));
 }
 
+TEST(FractImport, TheLimitsCutTheFractalWithABox) {
+  const auto im = importFract(fract("formula_1 8;\nlimits_enabled true;\nlimit_min -1 -2 0;\n"
+                                    "limit_max 3 2 0,5;\n"),
+                              "t.fract");
+  EXPECT_NE(im.yaml.find("  intersection:\n    - fractal:"), std::string::npos) << im.yaml;
+  EXPECT_NE(im.yaml.find("- box: {size: [2, 2, 0.25]}"), std::string::npos) << im.yaml;
+  EXPECT_NE(im.yaml.find("translate: [1, 0, 0.25]"), std::string::npos) << im.yaml;
+  EXPECT_NO_THROW(rm::parseScene(im.yaml, "t.yaml"));
+  // An empty box is said, and the file still reads.
+  const auto empty = importFract(
+      fract("formula_1 8;\nlimits_enabled true;\nlimit_min 1 1 1;\nlimit_max 0 2 2;\n"), "t.fract");
+  EXPECT_TRUE(hasNote(empty, "limit_max"));
+  EXPECT_NO_THROW(rm::parseScene(empty.yaml, "t.yaml"));
+  // Off, the limits' values change nothing and are not reported.
+  const auto off = importFract(fract("formula_1 8;\nlimit_min -1 -2 0;\n"), "t.fract");
+  EXPECT_EQ(off.yaml.find("intersection"), std::string::npos);
+  EXPECT_FALSE(hasNote(off, "limit_min"));
+}
+
 TEST(FractImport, ErrorsFromTheSceneReaderNameTheFractLine) {
   // A value the importer passes on but the scene refuses: its .fract line is named.
   try {

@@ -294,6 +294,19 @@ std::vector<int> sequence(const std::vector<Slot>& slots, int iterations, int re
 
 namespace {
 
+// The box of Mandelbulber's limits, from limit_min to limit_max, the intersection's second child.
+void writeLimits(SectionValues& m, SceneWriter& out) {
+  const Vec3d lo = m.vec3("limit_min", Vec3d(-10.0)), hi = m.vec3("limit_max", Vec3d(10.0));
+  Vec3d half((hi.x - lo.x) / 2.0, (hi.y - lo.y) / 2.0, (hi.z - lo.z) / 2.0);
+  if (!(half.x > 0.0) || !(half.y > 0.0) || !(half.z > 0.0)) {
+    m.approximate("limit_max", "the box of the limits is empty: a very thin one is used");
+    half = Vec3d(std::max(half.x, 1e-6), std::max(half.y, 1e-6), std::max(half.z, 1e-6));
+  }
+  const Vec3d centre((hi.x + lo.x) / 2.0, (hi.y + lo.y) / 2.0, (hi.z + lo.z) / 2.0);
+  out.line("    - box: {size: " + vec(half) + "}  # limit_min, limit_max", m.line("limit_min"));
+  out.line("      translate: " + vec(centre));
+}
+
 // Mandelbulber's global box and spherical foldings (its "basic folding" settings), which its
 // Compute loop applies at the start of every iteration, before the iteration's formula: steps
 // ahead of the formulas' own, running every iteration.
@@ -403,24 +416,36 @@ void writeFractal(const FractFile& f, SectionValues& m, std::vector<ImportNote>&
     if (slots[k].map != nullptr)
       which += (which.empty() ? "" : ", ") + std::string("formula_") + std::to_string(k + 1) +
                ": " + slots[k].map->name + " (" + std::to_string(slots[k].id) + ")";
+  // Mandelbulber's limits cut the fractal with a box: the intersection of the two.
+  const bool limits = m.flag("limits_enabled", false);
+  const int x = limits ? 4 : 0;
+  const std::string pad(static_cast<size_t>(x), ' ');
   out.line("object:");
-  out.line("  fractal:  # " + which, slots[0].line);
-  out.entry(4, "iterations", std::to_string(iterations), m, "N");
-  out.entry(4, "bailout", num(std::clamp(bailout, 1.0, 1e9)), m, m.has("bailout") ? "bailout" : "");
-  out.entry(4, "estimate", estimateWord(estimate, hybrid), m, "");
-  if (estimate == Estimate::Ifs && !hybrid) out.line("    size: 2");
-  if (delta) out.line("    gradient: true", m.line("delta_DE_method"));
+  if (limits) out.line("  intersection:", m.line("limits_enabled"));
+  out.line(std::string(limits ? "    - " : "  ") + "fractal:  # " + which, slots[0].line);
+  out.entry(4 + x, "iterations", std::to_string(iterations), m, "N");
+  out.entry(4 + x, "bailout", num(std::clamp(bailout, 1.0, 1e9)), m,
+            m.has("bailout") ? "bailout" : "");
+  out.entry(4 + x, "estimate", estimateWord(estimate, hybrid), m, "");
+  if (estimate == Estimate::Ifs && !hybrid) out.line(pad + "    size: 2");
+  if (delta) out.line(pad + "    gradient: true", m.line("delta_DE_method"));
   // The estimate's constants, from the first formula of that estimate that has them.
   for (size_t k = 0; k < slots.size(); ++k)
     if (slots[k].map != nullptr && slots[k].map->estimate == estimate &&
         slots[k].map->estimateKeys != nullptr) {
       std::vector<std::string> keys;
       slots[k].map->estimateKeys(*sections[k], keys);
-      for (const std::string& line : keys) out.line("    " + line, slots[k].line);
+      for (const std::string& line : keys) out.line(pad + "    " + line, slots[k].line);
       break;
     }
-  out.line("    steps:");
-  for (size_t i = 0; i < steps.size(); ++i) out.line("      - " + steps[i], stepLines[i]);
+  out.line(pad + "    steps:");
+  for (size_t i = 0; i < steps.size(); ++i) out.line(pad + "      - " + steps[i], stepLines[i]);
+  if (limits)
+    writeLimits(m, out);
+  else {
+    m.skip("limit_min");
+    m.skip("limit_max");
+  }
   out.line("  material: surface");
 }
 
