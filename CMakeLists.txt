@@ -167,6 +167,7 @@ target_link_libraries(raymarch_assets PUBLIC raymarch_kernel PRIVATE OpenEXR::Op
 add_library(raymarch_import STATIC
   src/import/fract_file.cpp
   src/import/fract_import.cpp
+  src/import/fract_primitives.cpp
   src/import/fract_scene.cpp
   src/import/fract_values.cpp
   src/import/formula_map.cpp

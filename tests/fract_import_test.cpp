@@ -2,7 +2,9 @@
 // hybrid sequence's iteration ranges, the camera, and hostile files.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "import/fract_import.h"
@@ -171,6 +173,70 @@ TEST(FractImport, TheLimitsCutTheFractalWithABox) {
   const auto off = importFract(fract("formula_1 8;\nlimit_min -1 -2 0;\n"), "t.fract");
   EXPECT_EQ(off.yaml.find("intersection"), std::string::npos);
   EXPECT_FALSE(hasNote(off, "limit_min"));
+}
+
+// The rotation matrix of raymarch's `rotate: {axis, angle}` (Rodrigues' formula), degrees.
+std::array<std::array<double, 3>, 3> axisAngleMatrix(double ax, double ay, double az, double deg) {
+  const double n = std::sqrt(ax * ax + ay * ay + az * az);
+  const double x = ax / n, y = ay / n, z = az / n, a = deg * 3.14159265358979 / 180.0;
+  const double c = std::cos(a), s = std::sin(a), t = 1.0 - c;
+  return {{{t * x * x + c, t * x * y - s * z, t * x * z + s * y},
+           {t * x * y + s * z, t * y * y + c, t * y * z - s * x},
+           {t * x * z - s * y, t * y * z + s * x, t * z * z + c}}};
+}
+
+TEST(FractImport, PrimitivesJoinTheFractalInTheirCalculationOrder) {
+  const auto im = importFract(
+      fract("formula_1 8;\n"
+            "primitive_sphere_1_enabled true;\nprimitive_sphere_1_radius 0,5;\n"
+            "primitive_sphere_1_position 1 2 3;\nprimitive_sphere_1_calculation_order 2;\n"
+            "primitive_box_2_enabled true;\nprimitive_box_2_size 2 4 6;\n"
+            "primitive_box_2_boolean_operator 2;\nprimitive_box_2_calculation_order 1;\n"
+            "primitive_box_2_rotation 30 -40 50;\n"
+            "primitive_torus_3_radius 1;\n"),  // not enabled: left out, silently
+      "t.fract");
+  // The box (order 1) is subtracted first, then the sphere joins: union outside, subtraction in.
+  EXPECT_NE(im.yaml.find("  union:\n    - subtraction:\n        - fractal:"), std::string::npos)
+      << im.yaml;
+  EXPECT_NE(im.yaml.find("        - box: {size: [1, 2, 3]}"), std::string::npos) << im.yaml;
+  EXPECT_NE(im.yaml.find("    - sphere: {radius: 0.5}\n      translate: [1, 2, 3]"),
+            std::string::npos)
+      << im.yaml;
+  EXPECT_EQ(im.yaml.find("torus"), std::string::npos);
+  EXPECT_FALSE(hasNote(im, "primitive_torus_3_radius"));
+  EXPECT_NO_THROW(rm::parseScene(im.yaml, "t.yaml"));
+  // The box's rotation: Mandelbulber evaluates Rz(50) Ry(-40) Rx(30) (p - position), so the node
+  // turns by the transpose of that, read back from the axis and angle written.
+  const size_t at = im.yaml.find("rotate: {axis: [");
+  ASSERT_NE(at, std::string::npos) << im.yaml;
+  double ax, ay, az, deg;
+  ASSERT_EQ(std::sscanf(im.yaml.c_str() + at, "rotate: {axis: [%lf, %lf, %lf], angle: %lf}", &ax,
+                        &ay, &az, &deg),
+            4);
+  const auto r = axisAngleMatrix(ax, ay, az, deg);
+  const double d = 3.14159265358979 / 180.0;
+  const auto rot = [&](int a, double angle) {
+    std::array<std::array<double, 3>, 3> m{};
+    const int i = (a + 1) % 3, j = (a + 2) % 3;
+    m[a][a] = 1.0;
+    m[i][i] = m[j][j] = std::cos(angle * d);
+    m[i][j] = -std::sin(angle * d);
+    m[j][i] = std::sin(angle * d);
+    return m;
+  };
+  const auto mul = [](const auto& a, const auto& b) {
+    std::array<std::array<double, 3>, 3> c{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int k = 0; k < 3; ++k) c[i][j] += a[i][k] * b[k][j];
+    return c;
+  };
+  const auto mb = mul(mul(rot(2, 50.0), rot(1, -40.0)), rot(0, 30.0));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(r[i][j], mb[j][i], 1e-6) << i << j;
+  // Shapes raymarch does not have are said.
+  const auto cone = importFract(fract("formula_1 8;\nprimitive_cone_1_enabled true;\n"), "t.fract");
+  EXPECT_TRUE(hasNote(cone, "primitive_cone_1_enabled"));
 }
 
 TEST(FractImport, ErrorsFromTheSceneReaderNameTheFractLine) {

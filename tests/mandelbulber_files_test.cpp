@@ -60,7 +60,8 @@ TEST_P(MandelbulberFile, DrawsTheFractalWhereMandelbulberDoes) {
 INSTANTIATE_TEST_SUITE_P(Examples, MandelbulberFile,
                          ::testing::Values(Case{"mandelbox25_2", 0.03}, Case{"iter_fog_1", 0.04},
                                            Case{"mandelbox27", 0.03},
-                                           Case{"interior_mandelbulb_power_8", 0.03}),
+                                           Case{"interior_mandelbulb_power_8", 0.03},
+                                           Case{"IFS_26", 0.03}),
                          [](const auto& info) {
                            std::string n = info.param.name;
                            for (char& c : n)

@@ -294,8 +294,8 @@ std::vector<int> sequence(const std::vector<Slot>& slots, int iterations, int re
 
 namespace {
 
-// The box of Mandelbulber's limits, from limit_min to limit_max, the intersection's second child.
-void writeLimits(SectionValues& m, SceneWriter& out) {
+// The box of Mandelbulber's limits, from limit_min to limit_max: the node's lines.
+std::vector<std::string> limitsBox(SectionValues& m) {
   const Vec3d lo = m.vec3("limit_min", Vec3d(-10.0)), hi = m.vec3("limit_max", Vec3d(10.0));
   Vec3d half((hi.x - lo.x) / 2.0, (hi.y - lo.y) / 2.0, (hi.z - lo.z) / 2.0);
   if (!(half.x > 0.0) || !(half.y > 0.0) || !(half.z > 0.0)) {
@@ -303,8 +303,45 @@ void writeLimits(SectionValues& m, SceneWriter& out) {
     half = Vec3d(std::max(half.x, 1e-6), std::max(half.y, 1e-6), std::max(half.z, 1e-6));
   }
   const Vec3d centre((hi.x + lo.x) / 2.0, (hi.y + lo.y) / 2.0, (hi.z + lo.z) / 2.0);
-  out.line("    - box: {size: " + vec(half) + "}  # limit_min, limit_max", m.line("limit_min"));
-  out.line("      translate: " + vec(centre));
+  return {"box: {size: " + vec(half) + "}  # limit_min, limit_max", "translate: " + vec(centre)};
+}
+
+// A combination around the fractal: its kind, the children listed before what it holds and those
+// after.
+struct Level {
+  std::string op;
+  std::vector<std::vector<std::string>> before, after;
+  int source = 0;
+};
+
+// What the fractal is combined with, outermost first: the limits' box (which cuts everything),
+// then the primitives, the last in the calculation order outermost, those of one kind in a row
+// together.
+std::vector<Level> combinations(SectionValues& m) {
+  std::vector<Level> inner;  // innermost first
+  for (const PrimitiveNode& p : readPrimitives(m)) {
+    if (p.reversed) {
+      inner.push_back(Level{p.op, {p.lines}, {}, p.source});
+    } else if (!inner.empty() && inner.back().op == p.op && inner.back().before.empty()) {
+      inner.back().after.push_back(p.lines);
+    } else {
+      inner.push_back(Level{p.op, {}, {p.lines}, p.source});
+    }
+  }
+  if (m.flag("limits_enabled", false))
+    inner.push_back(Level{"intersection", {}, {limitsBox(m)}, m.line("limits_enabled")});
+  else {
+    m.skip("limit_min");
+    m.skip("limit_max");
+  }
+  return std::vector<Level>(inner.rbegin(), inner.rend());
+}
+
+// A child node of the combination at depth j: a list item at column 4 (j + 1).
+void writeChild(SceneWriter& out, size_t j, const std::vector<std::string>& lines, int source) {
+  const std::string pad(4 * (j + 1), ' ');
+  for (size_t i = 0; i < lines.size(); ++i)
+    out.line(pad + (i == 0 ? "- " : "  ") + lines[i], source);
 }
 
 // Mandelbulber's global box and spherical foldings (its "basic folding" settings), which its
@@ -416,13 +453,18 @@ void writeFractal(const FractFile& f, SectionValues& m, std::vector<ImportNote>&
     if (slots[k].map != nullptr)
       which += (which.empty() ? "" : ", ") + std::string("formula_") + std::to_string(k + 1) +
                ": " + slots[k].map->name + " (" + std::to_string(slots[k].id) + ")";
-  // Mandelbulber's limits cut the fractal with a box: the intersection of the two.
-  const bool limits = m.flag("limits_enabled", false);
-  const int x = limits ? 4 : 0;
+  // The limits and primitives: combinations around the fractal, which is nested n deep.
+  const std::vector<Level> levels = combinations(m);
+  const size_t n = levels.size();
+  const int x = static_cast<int>(4 * n);
   const std::string pad(static_cast<size_t>(x), ' ');
   out.line("object:");
-  if (limits) out.line("  intersection:", m.line("limits_enabled"));
-  out.line(std::string(limits ? "    - " : "  ") + "fractal:  # " + which, slots[0].line);
+  for (size_t j = 0; j < n; ++j) {
+    out.line((j == 0 ? std::string("  ") : std::string(4 * j, ' ') + "- ") + levels[j].op + ":",
+             levels[j].source);
+    for (const auto& child : levels[j].before) writeChild(out, j, child, levels[j].source);
+  }
+  out.line((n == 0 ? std::string("  ") : pad + "- ") + "fractal:  # " + which, slots[0].line);
   out.entry(4 + x, "iterations", std::to_string(iterations), m, "N");
   out.entry(4 + x, "bailout", num(std::clamp(bailout, 1.0, 1e9)), m,
             m.has("bailout") ? "bailout" : "");
@@ -440,12 +482,8 @@ void writeFractal(const FractFile& f, SectionValues& m, std::vector<ImportNote>&
     }
   out.line(pad + "    steps:");
   for (size_t i = 0; i < steps.size(); ++i) out.line(pad + "      - " + steps[i], stepLines[i]);
-  if (limits)
-    writeLimits(m, out);
-  else {
-    m.skip("limit_min");
-    m.skip("limit_max");
-  }
+  for (size_t j = n; j-- > 0;)
+    for (const auto& child : levels[j].after) writeChild(out, j, child, levels[j].source);
   out.line("  material: surface");
 }
 

@@ -38,4 +38,15 @@ void writeEnvironment(SectionValues& main, SceneWriter& out);
 // The fractal's material.
 void writeMaterial(SectionValues& main, SceneWriter& out);
 
+// One of Mandelbulber's primitives as a scene node: how it combines with everything before it in
+// the calculation order (op; reversed: the primitive minus the rest), and the node's lines, the
+// shape first, then its modifiers (fract_primitives.cpp).
+struct PrimitiveNode {
+  std::string op;
+  bool reversed = false;
+  std::vector<std::string> lines;
+  int source = 0;
+};
+std::vector<PrimitiveNode> readPrimitives(SectionValues& main);
+
 }  // namespace rm::fract
