@@ -378,24 +378,14 @@ void globalFolds(SectionValues& m, std::vector<std::string>& steps, std::vector<
   lines.insert(lines.begin(), foldLines.begin(), foldLines.end());
 }
 
-// The `object:` section: the iteration program of the slots' steps over their iterations.
-void writeFractal(const FractFile& f, SectionValues& m, std::vector<ImportNote>& notes,
-                  std::vector<std::unique_ptr<SectionValues>>& sections, SceneWriter& out) {
-  const bool hybrid = m.flag("hybrid_fractal_enable", false);
-  if (m.flag("boolean_operators", false))
-    m.approximate("boolean_operators", "only the first formula is drawn, not the combination");
-  const std::vector<Slot> slots =
-      readSlots(f, m, notes, sections, hybrid && !m.flag("boolean_operators", false));
-  int iterations = m.integer("N", 250);
-  if (iterations < 1 || iterations > kMaxIterations) {
-    m.approximate("N", "raymarch runs 1 to " + std::to_string(kMaxIterations) + " iterations");
-    iterations = std::clamp(iterations, 1, kMaxIterations);
-  }
-  m.skip("minN");
-  const int repeatFrom = std::clamp(m.integer("repeat_from", 1), 1, kSlots);
-  const std::vector<int> seq = sequence(slots, iterations, repeatFrom, hybrid);
-
-  // The estimate: as Mandelbulber chooses it (nine_fractals.cpp).
+// The estimate, whether by the gradient (delta DE), and the bailout: as Mandelbulber chooses them
+// (nine_fractals.cpp).
+struct EstimateChoice {
+  Estimate estimate;
+  bool delta;
+  double bailout;
+};
+EstimateChoice chooseEstimate(SectionValues& m, const std::vector<Slot>& slots, bool hybrid) {
   const int method = m.integer("delta_DE_method", 0);  // 0 preferred, 1 delta, 2 analytic
   const int function = m.integer("delta_DE_function", 0);
   bool delta = method == 1;
@@ -424,6 +414,30 @@ void writeFractal(const FractFile& f, SectionValues& m, std::vector<ImportNote>&
     m.skip("bailout");
   const double offset = m.number("linear_DE_offset", 0.0);
   if (offset != 0.0) m.approximate("linear_DE_offset", "the linear estimate has no offset");
+  return EstimateChoice{estimate, delta, bailout};
+}
+
+// The `object:` section: the iteration program of the slots' steps over their iterations.
+void writeFractal(const FractFile& f, SectionValues& m, std::vector<ImportNote>& notes,
+                  std::vector<std::unique_ptr<SectionValues>>& sections, SceneWriter& out) {
+  const bool hybrid = m.flag("hybrid_fractal_enable", false);
+  if (m.flag("boolean_operators", false))
+    m.approximate("boolean_operators", "only the first formula is drawn, not the combination");
+  const std::vector<Slot> slots =
+      readSlots(f, m, notes, sections, hybrid && !m.flag("boolean_operators", false));
+  int iterations = m.integer("N", 250);
+  if (iterations < 1 || iterations > kMaxIterations) {
+    m.approximate("N", "raymarch runs 1 to " + std::to_string(kMaxIterations) + " iterations");
+    iterations = std::clamp(iterations, 1, kMaxIterations);
+  }
+  m.skip("minN");
+  const int repeatFrom = std::clamp(m.integer("repeat_from", 1), 1, kSlots);
+  const std::vector<int> seq = sequence(slots, iterations, repeatFrom, hybrid);
+
+  const EstimateChoice chosen = chooseEstimate(m, slots, hybrid);
+  const Estimate estimate = chosen.estimate;
+  const bool delta = chosen.delta;
+  const double bailout = chosen.bailout;
 
   // Each slot's steps over its iterations.
   std::vector<std::string> steps;
