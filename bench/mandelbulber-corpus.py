@@ -8,8 +8,8 @@ which it renders, whether the fractal covers the same pixels, and how long each 
         [--examples DIR] [--out DIR] [--report FILE]
 
 For every .fract file under the examples folder (default /usr/share/mandelbulber2/examples, the
-422 files Mandelbulber 2.20 ships, CC-BY 4.0, some in folders named after their authors'
-collections), in the order of their paths:
+422 files Mandelbulber 2.20 ships: those in folders named after their authors' collections
+under CC-BY 4.0, the package's own at the top under GPL-3+), in the order of their paths:
 
 1. Mandelbulber renders it headless at 256 x 256, one sample per pixel, as a 16-bit PNG with
    alpha (`mandelbulber2 -n -C -r 256x256 -f png16alpha -O KEY=VALUE#... -o OUT FILE`, which
@@ -414,9 +414,10 @@ def summarise(rows):
 def choose_gallery(rows, count):
     """Examples that match: masks within 2 % and a likeness of ALIKE or more, those with the fractal
     filling a fifth to nine tenths of the frame first (their outline shows), one per first formula,
-    the likest first; then, short of pictures, the next likest of any formula."""
+    the likest first; then, short of pictures, the next likest of any formula. Only the authors'
+    collections (CC-BY 4.0) are pictured, not the package's own GPL-3+ examples."""
     good = [r for r in rows if r['mask_difference'] is not None and r['mask_difference'] <= 2
-            and r['likeness'] >= ALIKE]
+            and r['likeness'] >= ALIKE and collection(r['file'])]
     good.sort(key=lambda r: (not 20 <= r['coverage'] <= 90, -r['likeness']))
     chosen, formulas = [], set()
     for r in good:
@@ -445,7 +446,8 @@ def write_report(args, rows, summary, gallery, started):
     out = []
     w = out.append
     w('# Mandelbulber 2\'s example library in raymarch\n')
-    w(f'Example files that Mandelbulber 2 ships ({summary["files"]} .fract files, CC-BY 4.0), rendered '
+    w(f'Example files that Mandelbulber 2 ships ({summary["files"]} .fract files: its authors\' '
+      'collections under CC-BY 4.0, the package\'s own examples under GPL-3+), rendered '
       f'at {SIZE} x {SIZE}, one sample per pixel, by Mandelbulber and by raymarch, which reads the .fract '
       'file itself. Made by `bench/mandelbulber-corpus.py`; its opening comment says how each number is '
       'taken.\n')
@@ -455,8 +457,13 @@ def write_report(args, rows, summary, gallery, started):
     w(f'| example files | {summary["files"]} |')
     missing = summary['mandelbulber_missing']
     unread = summary['missing_unread']
-    missing = (f', {missing} not rendered yet' + (f', {unread} of them files raymarch does not read'
-                                                 if unread else '')) if missing else ''
+    if missing and unread == missing:
+        missing = f', not rendered: the {missing} files raymarch does not read'
+    elif missing:
+        missing = f', {missing} not rendered yet' + (f', {unread} of them files raymarch does not '
+                                                     'read' if unread else '')
+    else:
+        missing = ''
     w(f'| rendered by Mandelbulber | {summary["mandelbulber_rendered"]} '
       f'({summary["mandelbulber_timed_out"]} ran out of time{missing}) |')
     w(f'| read by raymarch | {summary["imported"]} |')
@@ -516,12 +523,13 @@ def write_report(args, rows, summary, gallery, started):
     if gallery:
         w('## Side by side\n')
         w('Left Mandelbulber, middle raymarch, right where the fractal is: white in both, orange in '
-          'Mandelbulber\'s picture only, blue in raymarch\'s only. The examples are CC-BY 4.0, from '
-          'Mandelbulber 2\'s example library.\n')
+          'Mandelbulber\'s picture only, blue in raymarch\'s only. The examples are from Mandelbulber '
+          '2\'s example library, by the authors named.\n')
         for r in gallery:
             author = collection(r['file'])
-            credit = f'{author}\'s collection' if author else 'Mandelbulber 2\'s examples folder'
-            w(f'**{os.path.basename(r["file"])[:-6]}** ({r["formula"]}; {credit}, CC-BY 4.0, from '
+            credit = (f'{author}\'s collection, CC-BY 4.0' if author else
+                      'Mandelbulber 2\'s own examples, the Mandelbulber authors, GPL-3+')
+            w(f'**{os.path.basename(r["file"])[:-6]}** ({r["formula"]}; {credit}, from '
               f'Mandelbulber 2\'s example library): masks differ on {r["mask_difference"]:.2f} % '
               f'of the frame, likeness {r["likeness"]:.2f}.\n')
             w(f'![{os.path.basename(r["file"])[:-6]}, Mandelbulber and raymarch]'

@@ -7,7 +7,8 @@ uses it, read and rendered by raymarch. Writes docs/formulas.md and docs/images/
         [--width 384] [--spp 4] [--timeout 180]
 
 For each example file (default /usr/share/mandelbulber2/examples: the 422 files of Debian's
-mandelbulber2 package, CC-BY 4.0) it runs `raymarch import FILE` and notes the steps the scene it
+mandelbulber2 package: the authors' collections under CC-BY 4.0, preferred, and the package's own
+examples under GPL-3+) it runs `raymarch import FILE` and notes the steps the scene it
 becomes uses. For each step it takes the examples that use it, those with the fewest other
 formula steps first (a single formula shows the formula best), then those with fewer notes on
 settings left out (boolean mode, which raymarch draws with the first formula only, last); it renders a 64-pixel probe of each with --alpha and keeps the first whose
@@ -49,6 +50,19 @@ def collection(rel):
     return re.sub(r'\s+', ' ', folder.split(' collection')[0]).strip()
 
 
+def cc_by(rel):
+    """Whether an example is one of the authors' collections (CC-BY 4.0, as Debian's copyright
+    file for the package says); the files at the top of the folder are the package's own, GPL-3+."""
+    return bool(os.path.dirname(rel))
+
+
+def credit(rel):
+    """Who made an example, and its licence."""
+    if cc_by(rel):
+        return f'{collection(rel)}, CC-BY 4.0'
+    return 'the Mandelbulber authors, GPL-3+'
+
+
 def imported(raymarch, path):
     """(steps used, number of notes, first formula's comment, width, height) of an example, or
     None where raymarch does not read it."""
@@ -69,12 +83,15 @@ def imported(raymarch, path):
 
 
 def coverage(png):
-    """The share of the picture's pixels with alpha at least one half."""
+    """The share of the picture's pixels with alpha at least one half, or 0 where those pixels
+    are nearly black (a view too dark to show its formula)."""
+    import numpy as np
     from PIL import Image
-    alpha = Image.open(png).getchannel('A')
-    values = list(alpha.getdata())
-    top = 65535 if alpha.mode.startswith('I') else 255
-    return sum(1 for v in values if v >= top / 2) / max(1, len(values))
+    im = np.asarray(Image.open(png).convert('RGBA'), np.float64) / 255.0
+    covered = im[..., 3] >= 0.5
+    if not covered.any() or im[covered][:, :3].mean() < 0.04:
+        return 0.0
+    return float(covered.mean())
 
 
 def render(raymarch, path, out, width, height, spp, timeout, alpha=False):
@@ -120,6 +137,7 @@ def main():
             # Examples not pictured for another step first; then the probes: a view of the
             # fractal from outside, or else one among its folds (Kleinian views are inside).
             users.sort(key=lambda rel: rel in used)
+            users.sort(key=lambda rel: not cc_by(rel))  # the collections' CC-BY files first
             probed = []
             for rel in users[:8]:
                 path = os.path.join(args.examples, rel)
@@ -152,10 +170,12 @@ def write_page(rows, info, args):
         "Each formula step that reproduces one of Mandelbulber 2's formulas (their keys and sources"
         " are in [scene-format.md](scene-format.md#fractal)), drawn by raymarch from"
         " an example file of Mandelbulber's own library that uses it: the file read as it is"
-        f" shipped, at {args.width} pixels wide and {args.spp} samples a pixel. The examples are"
-        " CC-BY 4.0, from Mandelbulber 2.20's example library (Debian's mandelbulber2 package),"
-        " by the authors named; several formulas appear only inside hybrids, so a picture shows"
-        " the whole hybrid.",
+        f" shipped, at {args.width} pixels wide and {args.spp} samples a pixel. The examples come"
+        " from Mandelbulber 2.20's example library (Debian's mandelbulber2 package), by the"
+        " authors named: the authors' collections, under CC-BY 4.0, are used wherever one of"
+        " their files uses the step; the package's own examples, under GPL-3+, only where none"
+        " does. Several formulas appear only inside hybrids, so a picture shows the whole"
+        " hybrid.",
         '',
         'Made by `python3 scripts/formula-gallery.py` (it needs the mandelbulber2 package for the'
         ' example files).',
@@ -168,7 +188,7 @@ def write_page(rows, info, args):
             name = os.path.splitext(os.path.basename(rel))[0]
             lines.append(f'![{step}: {name}](images/formulas/{step}.png)')
             lines.append('')
-            lines.append(f'*{name}* ({collection(rel)}, CC-BY 4.0; first formula: '
+            lines.append(f'*{name}* ({credit(rel)}; first formula: '
                          f'{info[rel][2] or "?"}); {users} example file'
                          f'{"s" if users != 1 else ""} of the library use the step.')
         elif users:

@@ -104,13 +104,21 @@ def render(args, name, path):
     return seconds
 
 
+def count(n):
+    """A count to open a sentence with: a word up to twenty."""
+    words = ('No', 'One', 'Two', 'Three', 'Four', 'Five', 'Six', 'Seven', 'Eight', 'Nine', 'Ten',
+             'Eleven', 'Twelve', 'Thirteen', 'Fourteen', 'Fifteen', 'Sixteen', 'Seventeen',
+             'Eighteen', 'Nineteen', 'Twenty')
+    return words[n] if n < len(words) else str(n)
+
+
 def section(args):
     """The markdown of the showcase, for the views whose pictures exist."""
     shown = [v for v in VIEWS
              if os.path.exists(os.path.join(ROOT, 'docs', 'images', 'showcase', v[0] + '.jpg'))]
     theirs = sum(1 for v in shown if credit(v[1]))
     lines = [BEGIN, '', '## Showcase', '',
-             f'{len(shown)} views at {args.width} x {args.height}, rendered by raymarch with adaptive '
+             f'{count(len(shown))} views at {args.width} x {args.height}, rendered by raymarch with adaptive '
              f'sampling (at most {args.spp} samples a pixel, where the picture is noisy) and '
              'saved as JPEGs; `python3 scripts/showcase.py` makes them again. The first '
              f'{theirs} ' "are example files of Mandelbulber 2's own library (Mandelbulber 2.20, as Debian's "
