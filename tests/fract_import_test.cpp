@@ -237,6 +237,16 @@ TEST(FractImport, PrimitivesJoinTheFractalInTheirCalculationOrder) {
   // Shapes raymarch does not have are said.
   const auto cone = importFract(fract("formula_1 8;\nprimitive_cone_1_enabled true;\n"), "t.fract");
   EXPECT_TRUE(hasNote(cone, "primitive_cone_1_enabled"));
+  // Sizes Mandelbulber draws nothing with leave the primitive out, said; the file still reads.
+  const auto bad = importFract(
+      fract("formula_1 8;\nprimitive_sphere_1_enabled true;\nprimitive_sphere_1_radius -1;\n"
+            "primitive_box_2_enabled true;\nprimitive_box_2_size 1 0 1;\n"
+            "primitive_box_99999999999999999999_enabled true;\n"),
+      "t.fract");
+  EXPECT_TRUE(hasNote(bad, "primitive_sphere_1_radius"));
+  EXPECT_TRUE(hasNote(bad, "primitive_box_2_size"));
+  EXPECT_EQ(bad.yaml.find("sphere:"), std::string::npos) << bad.yaml;
+  EXPECT_NO_THROW(rm::parseScene(bad.yaml, "t.yaml"));
 }
 
 TEST(FractImport, ErrorsFromTheSceneReaderNameTheFractLine) {

@@ -87,39 +87,53 @@ std::string axisAngle(const Matrix& r) {
 
 struct Found {
   std::string type;
-  int index;
   int order;
 };
 
 // The shape's node line, for the primitive's type; "" for one raymarch cannot draw.
 std::string shapeOf(SectionValues& m, const std::string& name, const std::string& type) {
   const auto key = [&](const char* k) { return name + "_" + k; };
-  if (type == "sphere") return "sphere: {radius: " + num(m.number(key("radius"), 1.0)) + "}";
-  if (type == "box") {
+  // A size Mandelbulber would draw nothing with (zero, negative) leaves the primitive out.
+  bool ok = true;
+  const auto size = [&](const char* k, double def) {
+    const double v = m.number(key(k), def);
+    if (!(v > 0.0)) {
+      m.approximate(key(k), "must be above 0: the primitive is left out");
+      ok = false;
+    }
+    return v;
+  };
+  std::string shape;
+  if (type == "sphere") {
+    shape = "sphere: {radius: " + num(size("radius", 1.0)) + "}";
+  } else if (type == "box") {
     // Mandelbulber's rounding is added around the box; raymarch's is kept inside it.
     const Vec3d s = m.vec3(key("size"), Vec3d(1.0));
+    if (!(s.x > 0.0 && s.y > 0.0 && s.z > 0.0)) {
+      m.approximate(key("size"), "must be above 0: the primitive is left out");
+      ok = false;
+    }
     const double round = std::max(0.0, m.number(key("rounding"), 0.0));
     const double rounding = round < 1e-9 ? 0.0 : round;
     const auto half = [&](double v) { return std::round((v / 2.0 + rounding) * 1e9) / 1e9; };
-    return "box: {size: " + vec(Vec3d(half(s.x), half(s.y), half(s.z))) +
-           (rounding > 0.0 ? ", rounding: " + num(rounding) : std::string()) + "}";
-  }
-  if (type == "cylinder") {
+    shape = "box: {size: " + vec(Vec3d(half(s.x), half(s.y), half(s.z))) +
+            (rounding > 0.0 ? ", rounding: " + num(rounding) : std::string()) + "}";
+  } else if (type == "cylinder") {
     if (!m.flag(key("caps"), true)) m.approximate(key("caps"), "drawn with its caps, solid");
-    return "cylinder: {radius: " + num(m.number(key("radius"), 1.0)) +
-           ", half_height: " + num(m.number(key("height"), 1.0) / 2.0) + "}";
-  }
-  if (type == "torus") {
+    const double radius = size("radius", 1.0);
+    shape = "cylinder: {radius: " + num(radius) +
+            ", half_height: " + num(size("height", 1.0) / 2.0) + "}";
+  } else if (type == "torus") {
     if (m.number(key("radius_lpow"), 0.0) != 0.0 || m.number(key("tube_radius_lpow"), 0.0) != 0.0)
       m.approximate(key("radius_lpow"), "drawn round (the powers of its radii are left out)");
-    return "torus: {major_radius: " + num(m.number(key("radius"), 1.0)) +
-           ", minor_radius: " + num(m.number(key("tube_radius"), 0.2)) + "}";
-  }
-  if (type == "plane" || type == "water") {
+    const double radius = size("radius", 1.0);
+    shape = "torus: {major_radius: " + num(radius) +
+            ", minor_radius: " + num(size("tube_radius", 0.2)) + "}";
+  } else if (type == "plane" || type == "water") {
     if (type == "water") m.approximate(key("enabled"), "drawn as a flat plane, without its waves");
-    return "plane: {normal: [0, 0, 1], offset: 0}";
+    shape = "plane: {normal: [0, 0, 1], offset: 0}";
   }
-  return "";
+  return ok ? shape : std::string();
 }
 
 }  // namespace
@@ -132,7 +146,7 @@ std::vector<PrimitiveNode> readPrimitives(SectionValues& m) {
     if (b == std::string::npos) continue;
     const std::string index = k.substr(a + 1, b - a - 1);
     if (index.empty() || !std::all_of(index.begin(), index.end(), ::isdigit)) continue;
-    found.emplace(k.substr(0, b), Found{k.substr(10, a - 10), std::stoi(index), 0});
+    found.emplace(k.substr(0, b), Found{k.substr(10, a - 10), 0});
   }
   std::vector<std::pair<std::string, Found>> list(found.begin(), found.end());
   for (auto& [name, f] : list) f.order = m.integer(name + "_calculation_order", 1);
@@ -151,9 +165,15 @@ std::vector<PrimitiveNode> readPrimitives(SectionValues& m) {
       for (const std::string& k : keys) m.skip(k);
       continue;
     }
+    static const std::set<std::string> kShapes = {"sphere", "box",   "cylinder",
+                                                  "torus",  "plane", "water"};
+    if (!kShapes.count(f.type)) {
+      m.ignore(name + "_enabled", "'" + f.type + "' is not a primitive raymarch can draw");
+      for (const std::string& k : keys) m.skip(k);
+      continue;
+    }
     const std::string shape = shapeOf(m, name, f.type);
     if (shape.empty()) {
-      m.ignore(name + "_enabled", "a " + f.type + " is not a shape raymarch has");
       for (const std::string& k : keys) m.skip(k);
       continue;
     }
