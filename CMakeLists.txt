@@ -222,6 +222,18 @@ target_link_libraries(raymarch_engine PUBLIC raymarch_kernel raymarch_schedule r
 set_source_files_properties(src/engine/field.cpp PROPERTIES
                             COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")
 
+# Meshes of a scene's surface (marching cubes in streamed bricks) and the files they are written
+# to: STL, PLY, OBJ and glTF by our own writers, 3MF by lib3mf.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
+add_library(raymarch_mesh STATIC
+  src/mesh/cube_table.cpp
+  src/mesh/mesher.cpp
+)
+target_link_libraries(raymarch_mesh PUBLIC raymarch_engine)
+set_source_files_properties(src/mesh/mesher.cpp PROPERTIES
+                            COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")
+
 # The CPU backend (OpenMP threads; scalar and SIMD packet renderers).
 add_library(raymarch_cpu STATIC
   src/backends/cpu/cpu_renderer.cpp

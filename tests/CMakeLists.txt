@@ -30,9 +30,10 @@ add_executable(raymarch_tests
   mandelbulber_formulas_b_test.cpp
   mandelbulber_formulas_b_more_test.cpp
   mandelbulber_files_test.cpp
+  mesh_test.cpp
 )
 target_link_libraries(raymarch_tests PRIVATE ZLIB::ZLIB raymarch_scene raymarch_animator raymarch_cluster raymarch_backends raymarch_cpu
-                      raymarch_gpu raymarch_hybrid raymarch_io raymarch_explore raymarch_assets OpenEXR::OpenEXR GTest::gtest_main)
+                      raymarch_gpu raymarch_hybrid raymarch_io raymarch_explore raymarch_assets raymarch_mesh OpenEXR::OpenEXR GTest::gtest_main)
 target_compile_definitions(raymarch_tests PRIVATE RAYMARCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # GCC 12 false positive in its own AVX-512 headers once the kernels run on 512-bit packets (as in
 # src/backends/cpu/packet_tracer.cpp).
