@@ -224,13 +224,21 @@ set_source_files_properties(src/engine/field.cpp PROPERTIES
 
 # Meshes of a scene's surface (marching cubes in streamed bricks) and the files they are written
 # to: STL, PLY, OBJ and glTF by our own writers, 3MF by lib3mf.
+# (lib3mf's pkg-config file also names libzip for static linking, which the shared library
+# needs no development files of: the library itself is linked.)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
+pkg_check_modules(LIB3MF REQUIRED lib3MF)
+find_library(RM_LIB3MF_LIBRARY NAMES 3MF HINTS ${LIB3MF_LIBRARY_DIRS} REQUIRED)
 add_library(raymarch_mesh STATIC
   src/mesh/cube_table.cpp
   src/mesh/mesher.cpp
+  src/mesh/mesh_files.cpp
+  src/mesh/mesh_3mf.cpp
+  src/mesh/mesh_bounds.cpp
 )
-target_link_libraries(raymarch_mesh PUBLIC raymarch_engine)
+target_link_libraries(raymarch_mesh PUBLIC raymarch_engine raymarch_scene
+                      PRIVATE raymarch_io ${RM_LIB3MF_LIBRARY})
+target_include_directories(raymarch_mesh PRIVATE ${LIB3MF_INCLUDE_DIRS})
 set_source_files_properties(src/mesh/mesher.cpp PROPERTIES
                             COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")
 
@@ -346,6 +354,7 @@ add_executable(raymarch
   src/cli/progress.cpp
   src/cli/render_command.cpp
   src/cli/import_command.cpp
+  src/cli/mesh_command.cpp
   src/cli/render_options.cpp
   src/cli/help_format.cpp
   src/cli/render_sequence.cpp
@@ -357,7 +366,7 @@ add_executable(raymarch
   src/cli/stats_output.cpp
 )
 target_link_libraries(raymarch PRIVATE raymarch_scene raymarch_import raymarch_animator raymarch_backends raymarch_io
-                      raymarch_mpi CLI11::CLI11)
+                      raymarch_mpi raymarch_mesh CLI11::CLI11)
 # `raymarch explore` runs the explorer's own program, so that only it loads the web server's
 # libraries (cpp-httplib, which Debian builds with OpenSSL and brotli: about 11 million
 # instructions at every start); building raymarch builds it too.
@@ -385,7 +394,7 @@ if(RAYMARCH_PYTHON)
   find_package(nanobind CONFIG REQUIRED)
   nanobind_add_module(_core NB_STATIC src/python/module.cpp)
   target_link_libraries(_core PRIVATE raymarch_scene raymarch_animator raymarch_backends raymarch_io
-                        yaml-cpp)
+                        raymarch_mesh yaml-cpp)
   target_compile_definitions(_core PRIVATE RAYMARCH_VERSION="${PROJECT_VERSION}")
   install(TARGETS _core LIBRARY DESTINATION raymarch COMPONENT python)
 endif()

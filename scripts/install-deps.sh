@@ -23,6 +23,7 @@ packages=(
   libcpp-httplib-dev  # the explorer's web server (raymarch explore)
   nlohmann-json3-dev  # the explorer's requests and answers (JSON)
   libturbojpeg0-dev   # the explorer's frames (JPEG)
+  lib3mf-dev          # 3MF meshes (raymarch mesh -o model.3mf)
 )
 if [ "${1:-}" = "--tests" ]; then
   packages+=(chromium chromium-driver python3-selenium)  # the explorer's tests in a browser

@@ -27,7 +27,7 @@ PY=/usr/bin/python3
 [ -x "$PY" ] || PY=python3
 [ -x build/venv/bin/python ] || "$PY" -m venv build/venv
 build/venv/bin/pip install -q --disable-pip-version-check nanobind scikit-build-core numpy pytest \
-  pillow matplotlib
+  pillow matplotlib trimesh
 # (The package's CUDA renderer is left out here: the CLI build above compiles it already.)
 build/venv/bin/pip install -q --disable-pip-version-check --no-build-isolation \
   --config-settings=cmake.define.RAYMARCH_CUDA=OFF .

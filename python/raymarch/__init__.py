@@ -14,6 +14,7 @@ docs/python.md has the tutorial; every shape, transform and key is the scene for
 """
 
 from . import _core
+from ._mesh import Mesh
 from .image import Image, render, render_frames
 from .scene import (SHAPES, Camera, Light, Material, Node, Scene, SceneError, directional_light,
                     intersection, point_light, step, subtraction, union)
@@ -30,6 +31,6 @@ def backends():
     return _core.backends()
 
 
-__all__ = ["Camera", "Image", "Light", "Material", "Node", "Scene", "SceneError", "backends",
+__all__ = ["Camera", "Image", "Light", "Material", "Mesh", "Node", "Scene", "SceneError", "backends",
            "directional_light", "intersection", "point_light", "render", "render_frames", "step",
            "subtraction", "union"] + sorted(SHAPES)

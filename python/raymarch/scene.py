@@ -11,6 +11,7 @@ import numbers
 import os
 
 from . import _core
+from . import _mesh
 from . import _rendering
 from . import _yaml
 
@@ -245,6 +246,16 @@ class Node:
     def distance(self, points):
         """The distance estimate of this node alone at an (N, 3) array of points."""
         return Scene(self).distance(points)
+
+    def mesh(self, bounds=None, **kwargs):
+        """This node's surface as a Mesh (Scene.mesh)."""
+        return Scene(self).mesh(bounds, **kwargs)
+
+    def save(self, path, bounds=None, **kwargs):
+        """Writes this node's surface as a mesh file, its format from the extension (.stl,
+        .ply, .obj, .glb, .3mf): node.save("out.stl", step=0.01) as in fogleman/sdf
+        (Scene.save_mesh has the options)."""
+        return Scene(self).save_mesh(path, bounds, **kwargs)
 
 
 def _shape_factory(spec):
@@ -529,6 +540,30 @@ class Scene:
         if p.ndim != 2 or p.shape[1] != 3:
             raise ValueError(f"distance: expected points of shape (N, 3), got {p.shape}")
         return self._compiled().distance(p, packets, threads)
+
+    def mesh(self, bounds=None, *, step=None, samples=None, resolution=256, level=0.0,
+             normals=True, colors=False, prune=True, threads=0, progress=None):
+        """The surface as a closed triangle mesh (a Mesh: vertices, faces, normals, colors),
+        by marching cubes over the distance field (docs/mesh.md).
+
+        bounds: ((x0, y0, z0), (x1, y1, z1)), the box meshed (the solid is cut and closed by
+        it); None: the box around the scene's bounded objects. The grid: step= (its spacing),
+        samples= (grid points in the bounds) or resolution= (cells along the longest side).
+        level: mesh where the distance is this (> 0: a thicker solid). colors: vertex colours
+        from the materials. prune=False samples every point (the same mesh, slower).
+        progress: called with the fraction done."""
+        return _mesh.mesh(self._compiled(), bounds, step=step, samples=samples,
+                          resolution=resolution, level=level, normals=normals, colors=colors,
+                          prune=prune, threads=threads, progress=progress)
+
+    def save_mesh(self, path, bounds=None, *, step=None, samples=None, resolution=256,
+                  level=0.0, normals=True, colors=False, prune=True, threads=0, progress=None):
+        """Writes the surface as a mesh file, its format from the extension: .stl (binary),
+        .ply (binary, with normals and colours), .obj, .glb (glTF) or .3mf. The options are
+        mesh()'s; the file appears whole or not at all. Returns the statistics."""
+        return _mesh.save(self._compiled(), path, bounds, step=step, samples=samples,
+                          resolution=resolution, level=level, normals=normals, colors=colors,
+                          prune=prune, threads=threads, progress=progress)
 
     def render(self, **kwargs):
         """raymarch.render(self, **kwargs)."""

@@ -17,6 +17,7 @@
 #include "cli/help_format.h"
 #include "cli/import_command.h"
 #include "cli/info_command.h"
+#include "cli/mesh_command.h"
 #include "cli/render_command.h"
 #include "cli/scaling.h"
 #include "cluster/mpi_session.h"
@@ -29,7 +30,7 @@ namespace {
 using namespace rm;
 using namespace rm::cli;
 
-constexpr const char* kCommands[] = {"render", "validate", "import", "explore", "bench", "info"};
+constexpr const char* kCommands[] = {"render", "validate", "import", "mesh", "explore", "bench", "info"};
 
 // Under mpirun every rank reads the same command line: rank 0 alone reports its mistakes.
 bool quietRank() {
@@ -104,6 +105,8 @@ int main(int argc, char** argv) {
   CLI::App* validateApp = validate.add(app);
   ImportCommand import;
   CLI::App* importApp = import.add(app);
+  MeshCommand mesh;
+  CLI::App* meshApp = mesh.add(app);
   // Listed here; run by its own program (explore_command.h), before anything is parsed.
   app.add_subcommand("explore", ExploreCommand::kDescription);
   if (argc > 1 && std::strcmp(argv[1], "explore") == 0) return runExplorer(argv);
@@ -118,7 +121,7 @@ int main(int argc, char** argv) {
   if (argc == 1)
     return fail(
         kExitUsage,
-        "no command given; the commands are render, validate, import, explore, bench and info (see "
+        "no command given; the commands are render, validate, import, mesh, explore, bench and info (see "
         "raymarch "
         "--help)");
   if (argv[1][0] != '-') {
@@ -129,7 +132,7 @@ int main(int argc, char** argv) {
                   std::string("unknown command '") + argv[1] + "'" +
                       didYouMean(argv[1], std::vector<std::string>(std::begin(kCommands),
                                                                    std::end(kCommands))) +
-                      "; the commands are render, validate, import, explore, bench and info (see "
+                      "; the commands are render, validate, import, mesh, explore, bench and info (see "
                       "raymarch --help)");
   }
   try {
@@ -147,6 +150,7 @@ int main(int argc, char** argv) {
     if (*renderApp) return render.run();
     if (*validateApp) return validate.run();
     if (*importApp) return import.run();
+    if (*meshApp) return mesh.run();
     if (*scalingApp) return scaling.run();
     if (*infoApp) return info.run();
     return fail(kExitUsage, "no command given (see raymarch --help)");

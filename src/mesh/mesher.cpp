@@ -402,6 +402,15 @@ int bricksAlong(int cells) { return (cells + kBrick - 1) / kBrick; }
 
 }  // namespace
 
+uint64_t MemorySink::memoryBytes() const {
+  return mesh.positions.capacity() * 4 + mesh.normals.capacity() * 4 + mesh.colors.capacity() +
+         mesh.triangles.capacity() * 4;
+}
+
+uint64_t workspaceBytes(int threads) {
+  return uint64_t(threads > 0 ? threads : schedule::hardwareThreads()) * (sizeof(Workspace) + (1u << 20));
+}
+
 void MemorySink::add(const MeshChunk& c) {
   mesh.positions.insert(mesh.positions.end(), c.positions.begin(), c.positions.end());
   mesh.normals.insert(mesh.normals.end(), c.normals.begin(), c.normals.end());
@@ -514,6 +523,13 @@ MeshStats meshScene(const CompiledScene& scene, const MeshOptions& o, MeshSink& 
       stats.samples += b.samples;
       stats.emptyBricks += b.empty;
     }
+    uint64_t held = workspaceBytes(o.threads) + front.size() * 48 + sink.memoryBytes();
+    for (const BrickOut& b : bricks)
+      held += b.positions.size() * 4 + b.normals.size() * 4 + b.colors.size() +
+              b.keys.size() * 8 + b.triangles.size() * 4;
+    if (o.maxMemory && 2 * held > o.maxMemory)  // the layer's chunk copies it
+      throw MemoryLimit("the mesh held " + std::to_string(held >> 20) + " MiB at " +
+                        std::to_string(100 * bz / nb[2]) + " % of the grid");
     MeshChunk chunk;
     weldLayer(bricks, front, nextVertex, chunk, o.normals, o.colors);
     stats.triangles += chunk.triangles.size() / 3;

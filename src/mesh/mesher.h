@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <vector>
 
 #include "render/compiled_scene.h"
@@ -29,6 +30,8 @@ struct MeshOptions {
   bool normals = true;  // vertex normals from the field's gradient
   bool colors = false;  // vertex colours from the materials
   int threads = 0;      // 0: all
+  // The most memory the mesher and its sink may hold (0: no limit); above it, MemoryLimit.
+  uint64_t maxMemory = 0;
   const std::atomic<bool>* cancel = nullptr;  // checked between bricks; raised: Cancelled
   std::function<void(double fraction)> progress;
 };
@@ -48,6 +51,8 @@ class MeshSink {
  public:
   virtual ~MeshSink() = default;
   virtual void add(const MeshChunk& chunk) = 0;
+  // What the sink holds in memory (a streaming writer: its buffers only).
+  virtual uint64_t memoryBytes() const { return 0; }
 };
 
 // The whole mesh in memory (Python, 3MF, tests).
@@ -62,6 +67,7 @@ struct Mesh {
 class MemorySink : public MeshSink {
  public:
   void add(const MeshChunk& chunk) override;
+  uint64_t memoryBytes() const override;
   Mesh mesh;
 };
 
@@ -77,6 +83,15 @@ class Cancelled : public std::exception {
  public:
   const char* what() const noexcept override { return "interrupted"; }
 };
+
+// The mesh would need more memory than MeshOptions::maxMemory; what() says how much it held.
+class MemoryLimit : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The memory the mesher holds besides the surface: each thread's brick workspace.
+uint64_t workspaceBytes(int threads);
 
 // The box a bounded scene's surface lies in (from the program's bounding sphere); false for an
 // unbounded scene (a plane, an endless repetition), which needs bounds given.

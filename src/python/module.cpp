@@ -34,6 +34,8 @@
 #include "io/atomic_file.h"
 #include "io/image_output.h"
 #include "io/render_report.h"
+#include "mesh/mesh_bounds.h"
+#include "mesh/mesh_files.h"
 #include "scene/input_limits.h"
 #include "scene/overrides.h"
 #include "scene/presets.h"
@@ -244,22 +246,21 @@ struct RenderResult {
 // Renders job on `renderer` on a thread of its own while this thread, the GIL released, waits:
 // every 50 ms it takes the GIL to report progress and to let Python see Ctrl-C (a pending
 // KeyboardInterrupt cancels the render and is raised).
-rm::RenderStats renderReleasingGil(rm::Renderer& renderer, const rm::RenderJob& job,
-                                   rm::FilmRegion& film, const rm::StillOptions& still,
-                                   const nb::object& progress) {
+// Runs work(cancel, fraction) on a thread of its own while this one, without the GIL, waits:
+// every 50 ms it lets Python handle signals (Ctrl-C raises the cancel flag, then
+// KeyboardInterrupt) and calls progress(fraction) when given.
+void runReleasingGil(
+    const std::function<void(const std::atomic<bool>&, std::atomic<double>&)>& work,
+    const nb::object& progress) {
   std::atomic<bool> cancel{false};
   std::atomic<double> fraction{0.0};
   std::mutex m;
   std::condition_variable cv;
   bool finished = false;
   std::exception_ptr failure;
-  rm::RenderStats stats;
   std::thread worker([&] {
     try {
-      rm::RenderControl control;
-      control.cancel = &cancel;
-      control.progress = [&](double f) { fraction.store(f); };
-      stats = rm::renderStill(renderer, job, film, still, control).stats;
+      work(cancel, fraction);
     } catch (...) {
       failure = std::current_exception();
     }
@@ -283,7 +284,7 @@ rm::RenderStats renderReleasingGil(rm::Renderer& renderer, const rm::RenderJob& 
     if (!progress.is_none()) {
       try {
         progress(fraction.load());
-      } catch (...) {  // the callback raised: stop the render, then raise it
+      } catch (...) {  // the callback raised: stop the work, then raise it
         cancel.store(true);
         {
           nb::gil_scoped_release release;
@@ -297,6 +298,20 @@ rm::RenderStats renderReleasingGil(rm::Renderer& renderer, const rm::RenderJob& 
   if (interrupted) throw nb::python_error();  // the KeyboardInterrupt PyErr_CheckSignals set
   if (failure) std::rethrow_exception(failure);
   if (!progress.is_none()) progress(1.0);
+}
+
+rm::RenderStats renderReleasingGil(rm::Renderer& renderer, const rm::RenderJob& job,
+                                   rm::FilmRegion& film, const rm::StillOptions& still,
+                                   const nb::object& progress) {
+  rm::RenderStats stats;
+  runReleasingGil(
+      [&](const std::atomic<bool>& cancel, std::atomic<double>& fraction) {
+        rm::RenderControl control;
+        control.cancel = &cancel;
+        control.progress = [&](double f) { fraction.store(f); };
+        stats = rm::renderStill(renderer, job, film, still, control).stats;
+      },
+      progress);
   return stats;
 }
 
@@ -380,6 +395,100 @@ class SceneHandle {
         rm::distanceFieldScalar(compiled_->program, x.data(), y.data(), z.data(), n, d.data());
     }
     return ownedArray(std::move(d), {n});
+  }
+
+  // The options of mesh() and save_mesh(): bounds (six numbers, or none: the scene's own), the
+  // voxel (> 0) or else cells along the longest side.
+  rm::mesh::MeshOptions meshOptions(const std::optional<std::vector<double>>& bounds, double voxel,
+                                    int resolution, float level, bool normals, bool colors,
+                                    bool prune, int threads) const {
+    rm::mesh::MeshOptions o;
+    if (bounds) {
+      if (bounds->size() != 6)
+        throw nb::value_error("bounds: expected ((x0, y0, z0), (x1, y1, z1))");
+      for (int i = 0; i < 3; ++i) o.bounds.lo[i] = (*bounds)[i], o.bounds.hi[i] = (*bounds)[i + 3];
+    } else if (!rm::mesh::defaultBounds(scene_, o.bounds)) {
+      throw nb::value_error(
+          "nothing in the scene is bounded (a plane, an endless repetition): give bounds=");
+    }
+    if (resolution < 2 && !(voxel > 0)) throw nb::value_error("resolution: expected at least 2");
+    o.voxel = voxel > 0 ? voxel : rm::mesh::voxelFor(o.bounds, resolution);
+    o.level = level;
+    o.normals = normals;
+    o.colors = colors;
+    o.prune = prune;
+    if (threads < 0) throw nb::value_error("threads must be at least 0 (0: all cores)");
+    o.threads = threads;
+    return o;
+  }
+
+  static nb::dict meshStats(const rm::mesh::MeshStats& st) {
+    nb::dict d;
+    d["cells"] = std::vector<int>{st.cells[0], st.cells[1], st.cells[2]};
+    d["vertices"] = st.vertices;
+    d["triangles"] = st.triangles;
+    d["samples"] = st.samples;
+    d["bricks"] = st.bricks;
+    d["empty_bricks"] = st.emptyBricks;
+    d["seconds"] = st.seconds;
+    return d;
+  }
+
+  static rm::mesh::MeshStats meshWith(const rm::CompiledScene& scene, rm::mesh::MeshOptions o,
+                                      rm::mesh::MeshSink& sink, const nb::object& progress) {
+    rm::mesh::MeshStats st;
+    try {
+      runReleasingGil(
+          [&](const std::atomic<bool>& cancel, std::atomic<double>& fraction) {
+            o.cancel = &cancel;
+            o.progress = [&](double f) { fraction.store(f); };
+            st = rm::mesh::meshScene(scene, o, sink);
+          },
+          progress);
+    } catch (const std::invalid_argument& e) {
+      throw nb::value_error(e.what());
+    }
+    return st;
+  }
+
+  nb::dict mesh(const std::optional<std::vector<double>>& bounds, double voxel, int resolution,
+                float level, bool normals, bool colors, bool prune, int threads,
+                const nb::object& progress) {
+    rm::mesh::MemorySink sink;
+    const rm::mesh::MeshStats st =
+        meshWith(*compiled_, meshOptions(bounds, voxel, resolution, level, normals, colors, prune,
+                                         threads),
+                 sink, progress);
+    rm::mesh::Mesh& m = sink.mesh;
+    const size_t n = m.vertexCount(), t = m.triangleCount();
+    nb::dict d;
+    d["vertices"] = ownedArray(std::move(m.positions), {n, 3});
+    d["faces"] = ownedArray(std::move(m.triangles), {t, 3});
+    if (normals) d["normals"] = ownedArray(std::move(m.normals), {n, 3});
+    if (colors) d["colors"] = ownedArray(std::move(m.colors), {n, 3});
+    d["stats"] = meshStats(st);
+    return d;
+  }
+
+  nb::dict saveMesh(const std::string& path, const std::optional<std::vector<double>>& bounds,
+                    double voxel, int resolution, float level, bool normals, bool colors,
+                    bool prune, int threads, const nb::object& progress) {
+    const std::optional<rm::mesh::MeshFormat> f = rm::mesh::meshFormatOf(path);
+    if (!f)
+      throw nb::value_error(("'" + path +
+                             "': the extension picks the format; use .stl, .ply, .obj, .glb or "
+                             ".3mf")
+                                .c_str());
+    rm::mesh::MeshOptions o =
+        meshOptions(bounds, voxel, resolution, level, normals && rm::mesh::formatHasNormals(*f),
+                    colors && rm::mesh::formatHasColors(*f), prune, threads);
+    rm::mesh::MeshFileWriter writer(path, *f, o.normals, o.colors);
+    const rm::mesh::MeshStats st = meshWith(*compiled_, o, writer, progress);
+    if (st.triangles == 0)
+      throw nb::value_error("the mesh is empty: no surface inside the bounds; nothing written");
+    nb::dict d = meshStats(st);
+    d["bytes"] = writer.finish();
+    return d;
   }
 
  private:
@@ -484,5 +593,10 @@ NB_MODULE(_core, m) {
       .def("program_bytes", &SceneHandle::programBytes)
       .def("program_bytes_at", &SceneHandle::programBytesAt, "frame"_a, "request"_a)
       .def("render", &SceneHandle::render, "request"_a, "frame"_a = -1, "progress"_a = nb::none())
-      .def("distance", &SceneHandle::distance, "points"_a, "packets"_a = true, "threads"_a = 0);
+      .def("distance", &SceneHandle::distance, "points"_a, "packets"_a = true, "threads"_a = 0)
+      .def("mesh", &SceneHandle::mesh, "bounds"_a.none(), "voxel"_a, "resolution"_a, "level"_a,
+           "normals"_a, "colors"_a, "prune"_a, "threads"_a, "progress"_a.none())
+      .def("save_mesh", &SceneHandle::saveMesh, "path"_a, "bounds"_a.none(), "voxel"_a,
+           "resolution"_a, "level"_a, "normals"_a, "colors"_a, "prune"_a, "threads"_a,
+           "progress"_a.none());
 }
