@@ -1,7 +1,6 @@
 #include "mesh/mesh_files.h"
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +18,10 @@
 namespace rm::mesh {
 
 namespace {
+
+struct SpooledTriangle {
+  uint32_t v[3];
+};
 
 // One vertex as it is spooled.
 struct SpooledVertex {
@@ -42,7 +45,6 @@ class Spool {
     }
   }
   ~Spool() {
-    if (map_) ::munmap(map_, size_);
     if (fd_ >= 0) ::close(fd_);
   }
   Spool(const Spool&) = delete;
@@ -59,19 +61,27 @@ class Spool {
     io::writeAll(fd_, buffer_.data(), buffer_.size());
     buffer_.clear();
   }
-  // The whole spool, read-only (valid until the spool is destroyed).
-  const char* data() {
+  // Calls fn(records, count) over the spool's records of type T, in order, a few MiB at a time
+  // (read, not mapped: a spool of gigabytes never becomes the process's memory).
+  template <class T, class Fn>
+  void forEach(Fn fn) {
     flush();
-    if (size_ == 0) return nullptr;
-    if (!map_) {
-      map_ = ::mmap(nullptr, size_, PROT_READ, MAP_SHARED, fd_, 0);
-      if (map_ == MAP_FAILED) {
-        map_ = nullptr;
-        throw io::FileError(std::string("cannot read a temporary file back: ") +
-                            std::strerror(errno));
+    std::vector<T> block((4u << 20) / sizeof(T));
+    uint64_t at = 0;
+    while (at < size_) {
+      const size_t want = static_cast<size_t>(std::min<uint64_t>(block.size() * sizeof(T), size_ - at));
+      char* p = reinterpret_cast<char*>(block.data());
+      for (size_t got = 0; got < want;) {
+        const ssize_t n = ::pread(fd_, p + got, want - got, static_cast<off_t>(at + got));
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0)
+          throw io::FileError(std::string("cannot read a temporary file back: ") +
+                              (n < 0 ? std::strerror(errno) : "it is shorter than written"));
+        got += static_cast<size_t>(n);
       }
+      fn(block.data(), want / sizeof(T));
+      at += want;
     }
-    return static_cast<const char*>(map_);
   }
   uint64_t size() const { return size_; }
 
@@ -79,7 +89,6 @@ class Spool {
   int fd_ = -1;
   std::vector<char> buffer_;
   uint64_t size_ = 0;
-  void* map_ = nullptr;
 };
 
 // Buffered writes to the output file.
@@ -175,14 +184,16 @@ struct MeshFileWriter::State {
   float hi[3] = {-std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(),
                  -std::numeric_limits<float>::max()};
 
+  // STL: the last two layers' positions, all a layer's triangles can refer to (a vertex on the
+  // plane two layers share is made by the first of them).
+  std::vector<float> previous, current;
+  uint64_t previousFirst = 0, currentFirst = 0;
+
+  void addStl(const MeshChunk& c);
   void writeStl(Out& out);
   void writePly(Out& out);
   void writeObj(Out& out);
   void writeGlb(Out& out);
-  const SpooledVertex* vertexData() {
-    return reinterpret_cast<const SpooledVertex*>(vertices->data());
-  }
-  const uint32_t* triangleData() { return reinterpret_cast<const uint32_t*>(triangles->data()); }
 };
 
 MeshFileWriter::MeshFileWriter(std::string path, MeshFormat format, bool normals, bool colors,
@@ -225,6 +236,7 @@ void MeshFileWriter::add(const MeshChunk& c) {
     s.memory.triangles.insert(s.memory.triangles.end(), c.triangles.begin(), c.triangles.end());
     return;
   }
+  if (s.format == MeshFormat::Stl) return s.addStl(c);
   for (size_t i = 0; i < n; ++i) {
     SpooledVertex v{};
     std::copy(&c.positions[3 * i], &c.positions[3 * i] + 3, v.position);
@@ -276,7 +288,6 @@ uint64_t MeshFileWriter::finish() {
 
 namespace {
 
-constexpr uint64_t kCancelEvery = 1u << 16;  // triangles between checks of the cancel flag
 
 void faceNormal(const float* a, const float* b, const float* c, float n[3]) {
   const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
@@ -290,25 +301,42 @@ void faceNormal(const float* a, const float* b, const float* c, float n[3]) {
 
 }  // namespace
 
+// Each triangle as STL's 50 bytes (facet normal, corners, no attribute), spooled as it comes.
+void MeshFileWriter::State::addStl(const MeshChunk& c) {
+  previous.swap(current);
+  previousFirst = currentFirst;
+  current = c.positions;
+  currentFirst = c.firstVertex;
+  auto at = [&](uint32_t v) -> const float* {
+    if (v >= currentFirst) return &current[3 * (v - currentFirst)];
+    if (v < previousFirst) throw std::logic_error("a triangle refers to a vertex two layers back");
+    return &previous[3 * (v - previousFirst)];
+  };
+  char rec[50] = {};
+  for (size_t i = 0; i < c.triangles.size(); i += 3) {
+    const float *a = at(c.triangles[i]), *b = at(c.triangles[i + 1]), *d = at(c.triangles[i + 2]);
+    float f[12];
+    faceNormal(a, b, d, f);
+    std::copy(a, a + 3, f + 3);
+    std::copy(b, b + 3, f + 6);
+    std::copy(d, d + 3, f + 9);
+    std::memcpy(rec, f, sizeof f);
+    triangles->append(rec, sizeof rec);
+  }
+}
+
 void MeshFileWriter::State::writeStl(Out& out) {
   char header[80] = {};
   std::snprintf(header, sizeof header, "raymarch mesh, binary STL");
   out.put(header, sizeof header);
   out.value(static_cast<uint32_t>(triangleCount));
-  const SpooledVertex* v = vertexData();
-  const uint32_t* t = triangleData();
-  for (uint64_t i = 0; i < triangleCount; ++i) {
-    if (i % kCancelEvery == 0) io::checkCancel(cancel);
-    const float *a = v[t[3 * i]].position, *b = v[t[3 * i + 1]].position,
-                *c = v[t[3 * i + 2]].position;
-    float rec[12];
-    faceNormal(a, b, c, rec);
-    std::copy(a, a + 3, rec + 3);
-    std::copy(b, b + 3, rec + 6);
-    std::copy(c, c + 3, rec + 9);
-    out.put(rec, sizeof rec);
-    out.value(uint16_t(0));
-  }
+  struct Record {
+    char bytes[50];
+  };
+  triangles->forEach<Record>([&](const Record* r, size_t n) {
+    io::checkCancel(cancel);
+    out.put(r, n * sizeof(Record));
+  });
 }
 
 void MeshFileWriter::State::writePly(Out& out) {
@@ -319,51 +347,57 @@ void MeshFileWriter::State::writePly(Out& out) {
   h += "element face " + std::to_string(triangleCount) +
        "\nproperty list uchar int vertex_indices\nend_header\n";
   out.put(h);
-  const SpooledVertex* v = vertexData();
-  for (uint64_t i = 0; i < vertexCount; ++i) {
-    if (i % kCancelEvery == 0) io::checkCancel(cancel);
-    out.put(v[i].position, 12);
-    if (normals) out.put(v[i].normal, 12);
-    if (colors) out.put(v[i].color, 3);
-  }
-  const uint32_t* t = triangleData();
-  for (uint64_t i = 0; i < triangleCount; ++i) {
-    if (i % kCancelEvery == 0) io::checkCancel(cancel);
-    out.value(uint8_t(3));
-    out.put(t + 3 * i, 12);
-  }
+  vertices->forEach<SpooledVertex>([&](const SpooledVertex* v, size_t n) {
+    io::checkCancel(cancel);
+    for (size_t i = 0; i < n; ++i) {
+      out.put(v[i].position, 12);
+      if (normals) out.put(v[i].normal, 12);
+      if (colors) out.put(v[i].color, 3);
+    }
+  });
+  triangles->forEach<SpooledTriangle>([&](const SpooledTriangle* t, size_t n) {
+    io::checkCancel(cancel);
+    for (size_t i = 0; i < n; ++i) {
+      out.value(uint8_t(3));
+      out.put(t[i].v, 12);
+    }
+  });
 }
 
 void MeshFileWriter::State::writeObj(Out& out) {
   out.put("# made by raymarch\n");
-  const SpooledVertex* v = vertexData();
-  for (uint64_t i = 0; i < vertexCount; ++i) {
-    if (i % kCancelEvery == 0) io::checkCancel(cancel);
-    out.put("v", 1);
-    for (float x : v[i].position) out.put(" ", 1), out.number(x);
-    if (colors)  // the common extension: r g b, 0..1, after the position
-      for (int a = 0; a < 3; ++a) out.put(" ", 1), out.number(v[i].color[a] / 255.0f);
-    out.put("\n", 1);
-  }
-  if (normals)
-    for (uint64_t i = 0; i < vertexCount; ++i) {
-      if (i % kCancelEvery == 0) io::checkCancel(cancel);
-      out.put("vn", 2);
-      for (float x : v[i].normal) out.put(" ", 1), out.number(x);
+  vertices->forEach<SpooledVertex>([&](const SpooledVertex* v, size_t n) {
+    io::checkCancel(cancel);
+    for (size_t i = 0; i < n; ++i) {
+      out.put("v", 1);
+      for (float x : v[i].position) out.put(" ", 1), out.number(x);
+      if (colors)  // the common extension: r g b, 0..1, after the position
+        for (int a = 0; a < 3; ++a) out.put(" ", 1), out.number(v[i].color[a] / 255.0f);
       out.put("\n", 1);
     }
-  const uint32_t* t = triangleData();
-  for (uint64_t i = 0; i < triangleCount; ++i) {
-    if (i % kCancelEvery == 0) io::checkCancel(cancel);
-    out.put("f", 1);
-    for (int k = 0; k < 3; ++k) {
-      const uint64_t n = uint64_t(t[3 * i + k]) + 1;
-      out.put(" ", 1);
-      out.number(n);
-      if (normals) out.put("//", 2), out.number(n);
+  });
+  if (normals)
+    vertices->forEach<SpooledVertex>([&](const SpooledVertex* v, size_t n) {
+      io::checkCancel(cancel);
+      for (size_t i = 0; i < n; ++i) {
+        out.put("vn", 2);
+        for (float x : v[i].normal) out.put(" ", 1), out.number(x);
+        out.put("\n", 1);
+      }
+    });
+  triangles->forEach<SpooledTriangle>([&](const SpooledTriangle* t, size_t n) {
+    io::checkCancel(cancel);
+    for (size_t i = 0; i < n; ++i) {
+      out.put("f", 1);
+      for (int k = 0; k < 3; ++k) {
+        const uint64_t v = uint64_t(t[i].v[k]) + 1;
+        out.put(" ", 1);
+        out.number(v);
+        if (normals) out.put("//", 2), out.number(v);
+      }
+      out.put("\n", 1);
     }
-    out.put("\n", 1);
-  }
+  });
 }
 
 // glTF 2.0, binary: a JSON chunk describing one mesh and a binary chunk with its positions,
@@ -430,15 +464,19 @@ void MeshFileWriter::State::writeGlb(Out& out) {
   out.put(json);
   out.value(static_cast<uint32_t>(binBytes));
   out.value(uint32_t(0x004E4942));  // "BIN"
-  const SpooledVertex* v = vertexData();
-  for (uint64_t i = 0; i < n; ++i) out.put(v[i].position, 12);
-  io::checkCancel(cancel);
-  if (normals)
-    for (uint64_t i = 0; i < n; ++i) out.put(v[i].normal, 12);
-  if (colors)
-    for (uint64_t i = 0; i < n; ++i) out.put(v[i].color, 4);
-  io::checkCancel(cancel);
-  out.put(triangleData(), idxBytes);
+  auto pass = [&](auto field) {
+    vertices->forEach<SpooledVertex>([&](const SpooledVertex* v, size_t count) {
+      io::checkCancel(cancel);
+      for (size_t i = 0; i < count; ++i) field(v[i]);
+    });
+  };
+  pass([&](const SpooledVertex& v) { out.put(v.position, 12); });
+  if (normals) pass([&](const SpooledVertex& v) { out.put(v.normal, 12); });
+  if (colors) pass([&](const SpooledVertex& v) { out.put(v.color, 4); });
+  triangles->forEach<uint32_t>([&](const uint32_t* t, size_t count) {
+    io::checkCancel(cancel);
+    out.put(t, count * 4);
+  });
 }
 
 }  // namespace rm::mesh
