@@ -232,6 +232,7 @@ find_library(RM_LIB3MF_LIBRARY NAMES 3MF HINTS ${LIB3MF_LIBRARY_DIRS} REQUIRED)
 add_library(raymarch_mesh STATIC
   src/mesh/cube_table.cpp
   src/mesh/mesher.cpp
+  src/mesh/sharp.cpp
   src/mesh/mesh_files.cpp
   src/mesh/mesh_3mf.cpp
   src/mesh/mesh_bounds.cpp

@@ -170,7 +170,7 @@ TEST(MeshFiles, AnInterruptedOrEmptyExportKeepsTheEarlierFile) {
   { std::ofstream(p) << "mine"; }
   std::atomic<bool> cancel{true};
   EXPECT_THROW(write(m, p, true, false, &cancel), Cancelled);  // while meshing
-  {  // while writing
+  {                                                            // while writing
     MeshFileWriter w(p.string(), MeshFormat::Ply, true, false, &cancel);
     MeshOptions o = m.options;
     meshScene(*m.scene, o, w);

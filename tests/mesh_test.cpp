@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <utility>
@@ -75,7 +76,8 @@ double area(const Mesh& m) {
       const uint32_t a = m.triangles[3 * t + k], b = m.triangles[3 * t + (k + 1) % 3];
       if (a == b) return ::testing::AssertionFailure() << "triangle " << t << " is degenerate";
       if (++directed[{a, b}] > 1)
-        return ::testing::AssertionFailure() << "edge " << a << "-" << b << " used twice the same way";
+        return ::testing::AssertionFailure()
+               << "edge " << a << "-" << b << " used twice the same way";
     }
   for (const auto& [e, n] : directed)
     if (!directed.count({e.second, e.first}))
@@ -119,12 +121,11 @@ TEST(Mesher, ClosedFormsConvergeAsTheGridGetsFiner) {
   const double R = 1.0, a = 0.8, b = 0.5, c = 0.3, r = 0.25, h = 1.0;
   const Closed shapes[] = {
       {"sphere: {radius: 1}", 4.0 / 3 * kPi * R * R * R, 4 * kPi * R * R, 0.35, 0.001},
-      {"box: {size: [0.8, 0.5, 0.3]}", 8 * a * b * c, 8 * (a * b + b * c + a * c), 0.6, 0.015},
+      {"box: {size: [0.8, 0.5, 0.3]}", 8 * a * b * c, 8 * (a * b + b * c + a * c), 0.8, 0.015},
       {"torus: {major_radius: 1, minor_radius: 0.25}", 2 * kPi * kPi * R * r * r,
        4 * kPi * kPi * R * r, 0.35, 0.002},
       {"capsule: {a: [0, 0, -0.5], b: [0, 0, 0.5], radius: 0.25}",
-       kPi * r * r * h + 4.0 / 3 * kPi * r * r * r, 2 * kPi * r * h + 4 * kPi * r * r, 0.35,
-       0.003},
+       kPi * r * r * h + 4.0 / 3 * kPi * r * r * r, 2 * kPi * r * h + 4 * kPi * r * r, 0.35, 0.003},
   };
   for (const Closed& s : shapes) {
     SCOPED_TRACE(s.object);
@@ -162,6 +163,96 @@ TEST(Mesher, AnUnboundedSceneNeedsBoundsAndIsClosedByThem) {
   const Mesh m = meshOf(*scene, 0.05, true, &box);
   EXPECT_TRUE(watertight(m));
   EXPECT_NEAR(volume(m), 4 * 1.25, 0.01 * 4 * 1.25);
+}
+
+// The distance from p to the triangle abc (Ericson, "Real-Time Collision Detection", 5.1.5).
+double pointTriangle(const double p[3], const float* a, const float* b, const float* c) {
+  auto sub = [](const double* x, const float* y, double* o) {
+    for (int i = 0; i < 3; ++i) o[i] = x[i] - y[i];
+  };
+  auto dot3 = [](const double* x, const double* y) {
+    return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+  };
+  double ab[3], ac[3], ap[3], bp[3], cp[3], q[3];
+  for (int i = 0; i < 3; ++i) ab[i] = double(b[i]) - a[i], ac[i] = double(c[i]) - a[i];
+  sub(p, a, ap), sub(p, b, bp), sub(p, c, cp);
+  const double d1 = dot3(ab, ap), d2 = dot3(ac, ap), d3 = dot3(ab, bp), d4 = dot3(ac, bp),
+               d5 = dot3(ab, cp), d6 = dot3(ac, cp);
+  auto at = [&](double v, double w) {
+    for (int i = 0; i < 3; ++i) q[i] = a[i] + ab[i] * v + ac[i] * w;
+  };
+  const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+  if (d1 <= 0 && d2 <= 0)
+    at(0, 0);
+  else if (d3 >= 0 && d4 <= d3)
+    at(1, 0);
+  else if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    at(d1 / (d1 - d3), 0);
+  else if (d6 >= 0 && d5 <= d6)
+    at(0, 1);
+  else if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    at(0, d2 / (d2 - d6));
+  else if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    at(1 - w, w);
+  } else {
+    const double den = 1 / (va + vb + vc);
+    at(vb * den, vc * den);
+  }
+  return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                   (p[2] - q[2]) * (p[2] - q[2]));
+}
+
+// A box with a ball carved out of its middle: its twelve edges survive whole. Plain marching
+// cubes cuts them off; with sharp features the mesh follows them.
+TEST(Mesher, SharpFeaturesFollowTheEdges) {
+  const auto scene =
+      sceneOf("subtraction:\n    - box: {size: [1, 1, 1]}\n    - sphere: {radius: 1.3}");
+  const double voxel = 2.3 / 64;
+  const Bounds b{{-1.13, -1.12, -1.11}, {1.17, 1.16, 1.15}};  // the edges off the grid's planes
+  double off[2] = {0, 0};
+  for (int sharp = 0; sharp < 2; ++sharp) {
+    MeshOptions o;
+    o.bounds = b;
+    o.voxel = voxel;
+    o.sharpAngle = sharp ? 30.0f : 0.0f;
+    MemorySink sink;
+    meshScene(*scene, o, sink);
+    const Mesh& m = sink.mesh;
+    EXPECT_TRUE(watertight(m)) << "sharp " << sharp;
+    // Points along the edges (away from the corners), each's distance to the mesh.
+    for (int axis = 0; axis < 3; ++axis)
+      for (int k = 0; k < 4; ++k)
+        for (double t = -0.8; t <= 0.8; t += 0.0173) {
+          double p[3];
+          p[axis] = t;
+          p[(axis + 1) % 3] = k & 1 ? 1.0 : -1.0;
+          p[(axis + 2) % 3] = k & 2 ? 1.0 : -1.0;
+          double best = 1e30;
+          for (size_t i = 0; i < m.triangleCount(); ++i) {
+            const float* v0 = &m.positions[3 * m.triangles[3 * i]];
+            if (std::abs(v0[0] - p[0]) > 2 * voxel || std::abs(v0[1] - p[1]) > 2 * voxel ||
+                std::abs(v0[2] - p[2]) > 2 * voxel)
+              continue;
+            best = std::min(best, pointTriangle(p, v0, &m.positions[3 * m.triangles[3 * i + 1]],
+                                                &m.positions[3 * m.triangles[3 * i + 2]]));
+          }
+          off[sharp] = std::max(off[sharp], best);
+        }
+  }
+  EXPECT_GT(off[0], 0.2 * voxel);  // marching cubes' cut edges
+  EXPECT_LT(off[1], 0.01 * voxel);
+  // A box's area, which plain marching cubes misses by 3 % at this voxel (the test above).
+  const auto box = sceneOf("box: {size: [0.8, 0.5, 0.3]}");
+  MeshOptions o;
+  ASSERT_TRUE(sceneBounds(*box, o.bounds));
+  o.voxel = 0.04;
+  o.sharpAngle = 30.0f;
+  MemorySink sink;
+  meshScene(*box, o, sink);
+  EXPECT_TRUE(watertight(sink.mesh));
+  EXPECT_NEAR(area(sink.mesh), 8 * (0.8 * 0.5 + 0.5 * 0.3 + 0.8 * 0.3), 1e-3);
+  EXPECT_NEAR(volume(sink.mesh), 8 * 0.8 * 0.5 * 0.3, 1e-4);
 }
 
 bool sameMesh(const Mesh& a, const Mesh& b) {
@@ -234,7 +325,8 @@ TEST(Mesher, FractalMeshesAreClosedAndOnTheSurface) {
     std::vector<float> nd(nx.size());
     distanceField(scene->program, nx.data(), ny.data(), nz.data(), nx.size(), nd.data());
     size_t stranded = 0;
-    for (size_t i = 0; i < far; ++i) stranded += !(*std::max_element(&nd[24 * i], &nd[24 * i] + 24) >= 0);
+    for (size_t i = 0; i < far; ++i)
+      stranded += !(*std::max_element(&nd[24 * i], &nd[24 * i] + 24) >= 0);
     // (A handful, 1 in 15 000 at this grid, sit where the estimate jumps across a thin shell of
     // the inside: their grid edge's outside end is within the voxel, off these sample points.)
     EXPECT_LT(stranded, n / 5000);

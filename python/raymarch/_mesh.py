@@ -73,19 +73,29 @@ def _voxel(bounds, step, samples, resolution):
     return 0.0
 
 
-def mesh(handle, bounds=None, *, step=None, samples=None, resolution=256, level=0.0,
+def _sharp(sharp):
+    if sharp is True:
+        return 30.0
+    if sharp is False or sharp is None:
+        return 0.0
+    if not isinstance(sharp, numbers.Real) or not 0 <= sharp <= 180:
+        raise ValueError(f"sharp: expected True, False or degrees from 0 to 180, got {sharp!r}")
+    return float(sharp)
+
+
+def mesh(handle, bounds=None, *, step=None, samples=None, resolution=256, level=0.0, sharp=False,
          normals=True, colors=False, prune=True, threads=0, progress=None):
     b = _bounds(bounds)
     voxel = _voxel(b, step, samples, resolution)
-    d = handle.mesh(b, voxel, int(resolution), float(level), bool(normals), bool(colors),
-                    bool(prune), int(threads), progress)
+    d = handle.mesh(b, voxel, int(resolution), float(level), _sharp(sharp), bool(normals),
+                    bool(colors), bool(prune), int(threads), progress)
     return Mesh(d)
 
 
 def save(handle, path, bounds=None, *, step=None, samples=None, resolution=256, level=0.0,
-         normals=True, colors=False, prune=True, threads=0, progress=None):
+         sharp=False, normals=True, colors=False, prune=True, threads=0, progress=None):
     path = os.fspath(path)
     b = _bounds(bounds)
     voxel = _voxel(b, step, samples, resolution)
-    return handle.save_mesh(path, b, voxel, int(resolution), float(level), bool(normals),
-                            bool(colors), bool(prune), int(threads), progress)
+    return handle.save_mesh(path, b, voxel, int(resolution), float(level), _sharp(sharp),
+                            bool(normals), bool(colors), bool(prune), int(threads), progress)

@@ -542,28 +542,31 @@ class Scene:
         return self._compiled().distance(p, packets, threads)
 
     def mesh(self, bounds=None, *, step=None, samples=None, resolution=256, level=0.0,
-             normals=True, colors=False, prune=True, threads=0, progress=None):
+             sharp=False, normals=True, colors=False, prune=True, threads=0, progress=None):
         """The surface as a closed triangle mesh (a Mesh: vertices, faces, normals, colors),
         by marching cubes over the distance field (docs/mesh.md).
 
         bounds: ((x0, y0, z0), (x1, y1, z1)), the box meshed (the solid is cut and closed by
         it); None: the box around the scene's bounded objects. The grid: step= (its spacing),
         samples= (grid points in the bounds) or resolution= (cells along the longest side).
-        level: mesh where the distance is this (> 0: a thicker solid). colors: vertex colours
-        from the materials. prune=False samples every point (the same mesh, slower).
+        level: mesh where the distance is this (> 0: a thicker solid). sharp: True (30
+        degrees) or an angle: vertices on edges and corners sharper than it (CSG parts).
+        colors: vertex colours from the materials. prune=False samples every point (the same
+        mesh, slower).
         progress: called with the fraction done."""
         return _mesh.mesh(self._compiled(), bounds, step=step, samples=samples,
-                          resolution=resolution, level=level, normals=normals, colors=colors,
-                          prune=prune, threads=threads, progress=progress)
+                          resolution=resolution, level=level, sharp=sharp, normals=normals,
+                          colors=colors, prune=prune, threads=threads, progress=progress)
 
     def save_mesh(self, path, bounds=None, *, step=None, samples=None, resolution=256,
-                  level=0.0, normals=True, colors=False, prune=True, threads=0, progress=None):
+                  level=0.0, sharp=False, normals=True, colors=False, prune=True, threads=0,
+                  progress=None):
         """Writes the surface as a mesh file, its format from the extension: .stl (binary),
         .ply (binary, with normals and colours), .obj, .glb (glTF) or .3mf. The options are
         mesh()'s; the file appears whole or not at all. Returns the statistics."""
         return _mesh.save(self._compiled(), path, bounds, step=step, samples=samples,
-                          resolution=resolution, level=level, normals=normals, colors=colors,
-                          prune=prune, threads=threads, progress=progress)
+                          resolution=resolution, level=level, sharp=sharp, normals=normals,
+                          colors=colors, prune=prune, threads=threads, progress=progress)
 
     def render(self, **kwargs):
         """raymarch.render(self, **kwargs)."""

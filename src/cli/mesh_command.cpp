@@ -68,12 +68,10 @@ CLI::App* MeshCommand::add(CLI::App& app) {
   cmd->add_option("-o,--output", output_,
                   "The mesh file; its extension picks the format: .stl, .ply, .obj, .glb, .3mf")
       ->required();
-  cmd->add_option("-r,--resolution", resolution_,
-                  "Grid cells along the longest side of the bounds")
+  cmd->add_option("-r,--resolution", resolution_, "Grid cells along the longest side of the bounds")
       ->check(CLI::Range(2, 1 << 19))
       ->capture_default_str();
-  cmd->add_option("--voxel", voxel_,
-                  "The grid's spacing in scene units, instead of --resolution")
+  cmd->add_option("--voxel", voxel_, "The grid's spacing in scene units, instead of --resolution")
       ->type_name("SIZE");
   cmd->add_option("--bounds", bounds_,
                   "The box meshed, x0,y0,z0,x1,y1,z1; the solid is cut by it and closed where it "
@@ -82,6 +80,12 @@ CLI::App* MeshCommand::add(CLI::App& app) {
   cmd->add_option("--level", level_,
                   "Mesh where the distance is this instead of 0 (above 0: a thicker solid, "
                   "e.g. to make a fractal's thin parts printable)");
+  cmd->add_option("--sharp", sharp_,
+                  "Keep sharp edges and corners (of CSG parts): where the surface turns by more "
+                  "than this many degrees within a cell, a vertex on the edge itself (e.g. 30; "
+                  "default 0: plain marching cubes)")
+      ->check(CLI::Range(0.0f, 180.0f))
+      ->type_name("DEGREES");
   cmd->add_flag("--colors", colors_,
                 "Vertex colours from the materials and their orbit-trap colouring (PLY, OBJ, "
                 "glTF)");
@@ -122,8 +126,9 @@ int MeshCommand::run() {
   if (!bounds_.empty()) {
     o.bounds = parseBounds(bounds_);
   } else if (!mesh::defaultBounds(scene, o.bounds)) {
-    throw UsageError("mesh: nothing in the scene is bounded (a plane, an endless repetition); "
-                     "give the box to mesh with --bounds x0,y0,z0,x1,y1,z1");
+    throw UsageError(
+        "mesh: nothing in the scene is bounded (a plane, an endless repetition); "
+        "give the box to mesh with --bounds x0,y0,z0,x1,y1,z1");
   }
   if (!voxel_.empty()) {
     try {
@@ -139,6 +144,7 @@ int MeshCommand::run() {
     o.voxel = mesh::voxelFor(o.bounds, resolution_);
   }
   o.level = level_;
+  o.sharpAngle = sharp_;
   o.prune = !dense_;
   o.normals = !noNormals_ && mesh::formatHasNormals(*format);
   o.colors = colors_ && mesh::formatHasColors(*format);
@@ -146,7 +152,8 @@ int MeshCommand::run() {
   std::optional<uint64_t> limit = availableMemory();
   if (!maxMemory_.empty()) {
     limit = parseSize(maxMemory_);
-    if (!limit) throw UsageError("--max-memory " + maxMemory_ + ": expected a size such as 2G or 512M");
+    if (!limit)
+      throw UsageError("--max-memory " + maxMemory_ + ": expected a size such as 2G or 512M");
   }
   o.maxMemory = limit.value_or(0);
   if (o.maxMemory && mesh::workspaceBytes(threads_) > o.maxMemory)
@@ -182,8 +189,8 @@ int MeshCommand::run() {
       std::fprintf(stderr,
                    "raymarch: the mesh is empty: no surface inside the bounds (%g,%g,%g to "
                    "%g,%g,%g); nothing written\n",
-                   o.bounds.lo[0], o.bounds.lo[1], o.bounds.lo[2], o.bounds.hi[0],
-                   o.bounds.hi[1], o.bounds.hi[2]);
+                   o.bounds.lo[0], o.bounds.lo[1], o.bounds.lo[2], o.bounds.hi[0], o.bounds.hi[1],
+                   o.bounds.hi[2]);
       return kExitSceneError;
     }
     bytes = writer.finish();

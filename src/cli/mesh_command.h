@@ -24,7 +24,7 @@ class MeshCommand {
   std::unique_ptr<RenderArgs> scene_;  // the scene, --set and --strict, read as render reads them
   std::string output_, bounds_, voxel_, maxMemory_, progress_ = "auto";
   int resolution_ = 256, threads_ = 0;
-  float level_ = 0.0f;
+  float level_ = 0.0f, sharp_ = 0.0f;
   bool colors_ = false, noNormals_ = false, dense_ = false, quiet_ = false;
 };
 

@@ -67,7 +67,8 @@ Mesh readThreeMf(const std::string& path) {
     if (nt)
       check(lib3mf_meshobject_gettriangleindices(object.p, t.data(), nt, nullptr), "triangles");
     const uint32_t base = static_cast<uint32_t>(out.vertexCount());
-    for (const auto& x : v) out.positions.insert(out.positions.end(), x.m_fPosition, x.m_fPosition + 3);
+    for (const auto& x : v)
+      out.positions.insert(out.positions.end(), x.m_fPosition, x.m_fPosition + 3);
     for (const auto& x : t)
       for (DWORD k : x.m_nIndices) out.triangles.push_back(base + k);
   }

@@ -39,8 +39,8 @@ class Spool {
     if (fd_ < 0) {
       std::string name = (std::filesystem::temp_directory_path() / "raymarch-mesh-XXXXXX").string();
       fd_ = ::mkstemp(name.data());
-      if (fd_ < 0) throw io::FileError(std::string("cannot make a temporary file: ") +
-                                       std::strerror(errno));
+      if (fd_ < 0)
+        throw io::FileError(std::string("cannot make a temporary file: ") + std::strerror(errno));
       ::unlink(name.c_str());
     }
   }
@@ -69,7 +69,8 @@ class Spool {
     std::vector<T> block((4u << 20) / sizeof(T));
     uint64_t at = 0;
     while (at < size_) {
-      const size_t want = static_cast<size_t>(std::min<uint64_t>(block.size() * sizeof(T), size_ - at));
+      const size_t want =
+          static_cast<size_t>(std::min<uint64_t>(block.size() * sizeof(T), size_ - at));
       char* p = reinterpret_cast<char*>(block.data());
       for (size_t got = 0; got < want;) {
         const ssize_t n = ::pread(fd_, p + got, want - got, static_cast<off_t>(at + got));
@@ -218,7 +219,8 @@ MeshFileWriter::~MeshFileWriter() = default;
 
 uint64_t MeshFileWriter::memoryBytes() const {
   // The spools' buffers (4 MiB each, at most) and a 3MF's whole mesh (twice, as lib3mf copies it).
-  return (8u << 20) + 2 * (s_->memory.positions.capacity() * 4 + s_->memory.triangles.capacity() * 4);
+  return (8u << 20) +
+         2 * (s_->memory.positions.capacity() * 4 + s_->memory.triangles.capacity() * 4);
 }
 
 void MeshFileWriter::add(const MeshChunk& c) {
@@ -253,7 +255,8 @@ uint64_t MeshFileWriter::finish() {
   if (s.format == MeshFormat::Stl && s.triangleCount > std::numeric_limits<uint32_t>::max())
     throw io::FileError("cannot write '" + s.path + "': STL holds at most 4294967295 triangles");
   if (s.triangleCount == 0)
-    throw io::FileError("cannot write '" + s.path + "': the mesh is empty (no surface inside the bounds)");
+    throw io::FileError("cannot write '" + s.path +
+                        "': the mesh is empty (no surface inside the bounds)");
   uint64_t bytes = 0;
   io::writeAtomically(
       s.path,
@@ -287,7 +290,6 @@ uint64_t MeshFileWriter::finish() {
 }
 
 namespace {
-
 
 void faceNormal(const float* a, const float* b, const float* c, float n[3]) {
   const double u[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
@@ -340,8 +342,9 @@ void MeshFileWriter::State::writeStl(Out& out) {
 }
 
 void MeshFileWriter::State::writePly(Out& out) {
-  std::string h = "ply\nformat binary_little_endian 1.0\ncomment made by raymarch\nelement vertex " +
-                  std::to_string(vertexCount) + "\nproperty float x\nproperty float y\nproperty float z\n";
+  std::string h =
+      "ply\nformat binary_little_endian 1.0\ncomment made by raymarch\nelement vertex " +
+      std::to_string(vertexCount) + "\nproperty float x\nproperty float y\nproperty float z\n";
   if (normals) h += "property float nx\nproperty float ny\nproperty float nz\n";
   if (colors) h += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   h += "element face " + std::to_string(triangleCount) +

@@ -7,9 +7,11 @@
 #include <memory>
 #include <stdexcept>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "engine/field.h"
 #include "mesh/cube_table.h"
+#include "mesh/sharp.h"
 #include "render/palette.h"
 #include "schedule/parallel_for.h"
 #include "sdf/evaluate.h"
@@ -46,8 +48,7 @@ struct Grid {
 // Whether the program has a fractal, whose estimate inside the solid bounds nothing (the escape-
 // time estimates are meant for the outside; inside, their magnitude can be anything).
 bool hasFractal(const Program& p) {
-  for (int i = 0; i < p.numInstrs; ++i)
-    switch (p.code[i].op) {
+  for (int i = 0; i < p.numInstrs; ++i) switch (p.code[i].op) {
       case Op::Mandelbulb:
       case Op::Menger:
       case Op::Mandelbox:
@@ -92,6 +93,10 @@ struct Workspace {
     float a, b;
   };
   std::vector<Bracket> brackets;
+  std::vector<float> normals;  // the field's unit gradient at each vertex
+  // With sharp features: each loop as its length, its cell (x, y, z in the brick), whether the
+  // table centres it, then its vertices; fanned once the normals are known.
+  std::vector<uint32_t> loops;
 
   uint32_t nextStamp() {
     if (++stamp == 0) {  // wrapped: forget every old stamp
@@ -108,6 +113,7 @@ struct BrickOut {
   std::vector<uint8_t> colors;
   std::vector<uint64_t> keys;  // the grid edge of each vertex, or kInterior
   std::vector<uint32_t> triangles;
+  std::vector<uint32_t> candidates;  // sharp features: triangles whose chord may flip (sharp.h)
   uint64_t samples = 0;
   bool empty = true;
 };
@@ -144,6 +150,7 @@ class BrickMesher {
                       const float v[8], int e, BrickOut& out) const;
   void refine(Workspace& w, BrickOut& out) const;
   void finishVertices(Workspace& w, BrickOut& out) const;
+  void emitLoops(Workspace& w, const int lo[3], BrickOut& out) const;
 
   const CompiledScene& scene_;
   const Program& prog_;
@@ -206,6 +213,7 @@ void BrickMesher::sample(Workspace& w, const int lo[3], uint64_t& samples) const
 // Marching cubes over the gathered leaves' cells.
 void BrickMesher::cut(Workspace& w, const int lo[3], const int size[3], BrickOut& out) const {
   w.brackets.clear();
+  w.loops.clear();
   for (size_t l = 0; l < w.leaves.size(); l += 3) {
     const int x0 = w.leaves[l], y0 = w.leaves[l + 1], z0 = w.leaves[l + 2];
     const int x1 = std::min(x0 + kLeaf, size[0]), y1 = std::min(y0 + kLeaf, size[1]),
@@ -220,11 +228,18 @@ void BrickMesher::cut(Workspace& w, const int lo[3], const int size[3], BrickOut
             bits |= (v[c] < 0.0f) << c;
           }
           int loopVertex[12];
-          for (int t = 0, first = 0; t < table_.loops[bits]; first += table_.loopLength[bits][t++]) {
+          for (int t = 0, first = 0; t < table_.loops[bits];
+               first += table_.loopLength[bits][t++]) {
             const int len = table_.loopLength[bits][t];
             for (int k = 0; k < len; ++k)
               loopVertex[k] = static_cast<int>(
                   edgeVertex(w, lo, size, x, y, z, v, table_.edges[bits][first + k], out));
+            if (o_.sharpAngle > 0) {  // fanned by emitLoops
+              w.loops.insert(w.loops.end(), {uint32_t(len), uint32_t(x), uint32_t(y), uint32_t(z),
+                                             uint32_t(table_.loopCentred[bits][t])});
+              w.loops.insert(w.loops.end(), loopVertex, loopVertex + len);
+              continue;
+            }
             if (!table_.loopCentred[bits][t]) {
               for (int k = 1; k + 1 < len; ++k)
                 out.triangles.insert(out.triangles.end(),
@@ -298,10 +313,13 @@ void BrickMesher::refine(Workspace& w, BrickOut& out) const {
       if (br.axis == 3) continue;
       const float f = w.d[i];
       if (!std::isfinite(f)) continue;
-      if (f < 0.0f) t0[i] = t[i], br.a = f;
-      else t1[i] = t[i], br.b = f;
+      // Keep the end whose sign differs from f's.
+      if ((f < 0.0f) == (br.a < 0.0f))
+        t0[i] = t[i], br.a = f;
+      else
+        t1[i] = t[i], br.b = f;
       const double a = br.a, b = br.b;
-      t[i] = b - a > 0 ? t0[i] + (t1[i] - t0[i]) * (a / (a - b)) : t[i];
+      t[i] = a != b ? t0[i] + (t1[i] - t0[i]) * (a / (a - b)) : t[i];
     }
   }
   for (size_t i = 0; i < n; ++i) {
@@ -317,7 +335,9 @@ void BrickMesher::finishVertices(Workspace& w, BrickOut& out) const {
   const size_t n = out.keys.size();
   if (n > 0) {
     static constexpr float k[4][3] = {{1, -1, -1}, {-1, -1, 1}, {-1, 1, -1}, {1, 1, 1}};
-    const float e = static_cast<float>(0.25 * g_.h);
+    // A quarter voxel smooths a fractal's normals; sharp features need the faces' own normals
+    // right up to the edge, so a hundredth there.
+    const float e = static_cast<float>((o_.sharpAngle > 0 ? 0.01 : 0.25) * g_.h);
     w.x.resize(4 * n), w.y.resize(4 * n), w.z.resize(4 * n);
     for (size_t i = 0; i < n; ++i)
       for (int j = 0; j < 4; ++j) {
@@ -326,7 +346,7 @@ void BrickMesher::finishVertices(Workspace& w, BrickOut& out) const {
         w.z[4 * i + j] = out.positions[3 * i + 2] + e * k[j][2];
       }
     evaluate(w);
-    if (o_.normals) out.normals.resize(3 * n);
+    w.normals.resize(3 * n);
     std::vector<size_t> moved;
     std::vector<float> target, before;
     for (size_t i = 0; i < n; ++i) {
@@ -338,9 +358,8 @@ void BrickMesher::finishVertices(Workspace& w, BrickOut& out) const {
       }
       const double len = std::sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]);
       const bool ok = len > 0 && std::isfinite(len) && std::isfinite(f);
-      if (o_.normals)
-        for (int a = 0; a < 3; ++a)
-          out.normals[3 * i + a] = ok ? static_cast<float>(gr[a] / len) : (a == 2 ? 1.f : 0.f);
+      for (int a = 0; a < 3; ++a)
+        w.normals[3 * i + a] = ok ? static_cast<float>(gr[a] / len) : (a == 2 ? 1.f : 0.f);
       if (ok && w.brackets[i].axis == 3) {
         // A loop's middle vertex: one Newton step toward the surface, at most half a voxel,
         // kept where it brings the field closer to zero.
@@ -368,7 +387,8 @@ void BrickMesher::finishVertices(Workspace& w, BrickOut& out) const {
     for (size_t i = 0; i < n; ++i) {
       const Vec3<float> p = Vec3<float>::load(&out.positions[3 * i]);
       const SdfSample<float> s = rm::evaluate<true>(prog_, p);
-      const int m = std::clamp(static_cast<int>(s.material), 0, std::max(prog_.numMaterials - 1, 0));
+      const int m =
+          std::clamp(static_cast<int>(s.material), 0, std::max(prog_.numMaterials - 1, 0));
       Vec3<float> c(0.8f);
       if (prog_.numMaterials > 0) {
         const Material& mt = prog_.materials[m];
@@ -385,6 +405,52 @@ void BrickMesher::finishVertices(Workspace& w, BrickOut& out) const {
   }
 }
 
+// Sharp features: each loop whose normals turn by more than the angle (and each the table
+// centres) fans around its feature point; the others fan from their first corner.
+void BrickMesher::emitLoops(Workspace& w, const int lo[3], BrickOut& out) const {
+  const float cosAngle = std::cos(o_.sharpAngle * 3.14159265f / 180.0f);
+  float p[36], n[36];
+  for (size_t at = 0; at < w.loops.size();) {
+    const int len = static_cast<int>(w.loops[at]);
+    const uint32_t* v = &w.loops[at + 5];
+    for (int k = 0; k < len; ++k)
+      for (int a = 0; a < 3; ++a)
+        p[3 * k + a] = out.positions[3 * v[k] + a], n[3 * k + a] = w.normals[3 * v[k] + a];
+    const bool feature = isFeature(n, len, cosAngle);
+    if (!w.loops[at + 4] && !feature) {
+      for (int k = 1; k + 1 < len; ++k)
+        out.triangles.insert(out.triangles.end(), {v[0], v[k], v[k + 1]});
+    } else {
+      double cell[3], hi[3], x[3];
+      for (int a = 0; a < 3; ++a) {
+        cell[a] = g_.origin[a] + (lo[a] + int(w.loops[at + 1 + a])) * g_.h;
+        hi[a] = cell[a] + g_.h;
+      }
+      featurePoint(p, n, len, cell, hi, x);
+      const uint32_t c = static_cast<uint32_t>(out.keys.size());
+      double mean[3] = {0, 0, 0};
+      for (int k = 0; k < len; ++k)
+        for (int a = 0; a < 3; ++a) mean[a] += n[3 * k + a];
+      const double ml = std::sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
+      for (int a = 0; a < 3; ++a) {
+        out.positions.push_back(static_cast<float>(x[a]));
+        w.normals.push_back(ml > 0 ? static_cast<float>(mean[a] / ml) : n[a]);
+      }
+      if (o_.colors) {
+        const uint8_t rgb[3] = {out.colors[3 * v[0]], out.colors[3 * v[0] + 1],
+                                out.colors[3 * v[0] + 2]};
+        out.colors.insert(out.colors.end(), rgb, rgb + 3);
+      }
+      out.keys.push_back(kInterior);
+      for (int k = 0; k < len; ++k) {
+        if (feature) out.candidates.push_back(static_cast<uint32_t>(out.triangles.size() / 3));
+        out.triangles.insert(out.triangles.end(), {c, v[k], v[(k + 1) % len]});
+      }
+    }
+    at += 5 + len;
+  }
+}
+
 void BrickMesher::run(Workspace& w, const int lo[3], BrickOut& out) const {
   int size[3];
   for (int i = 0; i < 3; ++i) size[i] = std::min(kBrick, g_.cells[i] - lo[i]);
@@ -396,6 +462,8 @@ void BrickMesher::run(Workspace& w, const int lo[3], BrickOut& out) const {
   cut(w, lo, size, out);
   refine(w, out);
   finishVertices(w, out);
+  if (o_.sharpAngle > 0) emitLoops(w, lo, out);
+  if (o_.normals) out.normals = w.normals;
 }
 
 int bricksAlong(int cells) { return (cells + kBrick - 1) / kBrick; }
@@ -408,7 +476,8 @@ uint64_t MemorySink::memoryBytes() const {
 }
 
 uint64_t workspaceBytes(int threads) {
-  return uint64_t(threads > 0 ? threads : schedule::hardwareThreads()) * (sizeof(Workspace) + (1u << 20));
+  return uint64_t(threads > 0 ? threads : schedule::hardwareThreads()) *
+         (sizeof(Workspace) + (1u << 20));
 }
 
 void MemorySink::add(const MeshChunk& c) {
@@ -456,7 +525,8 @@ void checkOptions(const MeshOptions& o) {
 // brick shares is looked up in `front` (the edges of this layer's bricks' sides and of the plane
 // it shares with the layer before); every other vertex is new.
 void weldLayer(std::vector<BrickOut>& bricks, std::unordered_map<uint64_t, uint32_t>& front,
-               uint64_t& nextVertex, MeshChunk& chunk, bool normals, bool colors) {
+               uint64_t& nextVertex, MeshChunk& chunk, std::vector<uint32_t>& candidates,
+               bool normals, bool colors) {
   chunk.firstVertex = nextVertex;
   std::vector<uint32_t> remap;
   for (BrickOut& b : bricks) {
@@ -473,9 +543,12 @@ void weldLayer(std::vector<BrickOut>& bricks, std::unordered_map<uint64_t, uint3
       if (++nextVertex > std::numeric_limits<uint32_t>::max())
         throw std::length_error("the mesh has more than 4294967295 vertices; give a larger voxel");
       chunk.positions.insert(chunk.positions.end(), &b.positions[3 * i], &b.positions[3 * i] + 3);
-      if (normals) chunk.normals.insert(chunk.normals.end(), &b.normals[3 * i], &b.normals[3 * i] + 3);
+      if (normals)
+        chunk.normals.insert(chunk.normals.end(), &b.normals[3 * i], &b.normals[3 * i] + 3);
       if (colors) chunk.colors.insert(chunk.colors.end(), &b.colors[3 * i], &b.colors[3 * i] + 3);
     }
+    const uint32_t first = static_cast<uint32_t>(chunk.triangles.size() / 3);
+    for (uint32_t t : b.candidates) candidates.push_back(first + t);
     for (uint32_t t : b.triangles) chunk.triangles.push_back(remap[t]);
     b = BrickOut();
   }
@@ -502,11 +575,13 @@ MeshStats meshScene(const CompiledScene& scene, const MeshOptions& o, MeshSink& 
   g.trustInside = hasFractal(scene.program) ? 0.0f : g.trust;
 
   MeshStats stats;
-  for (int i = 0; i < 3; ++i) stats.cells[i] = g.cells[i];
+  for (int i = 0; i < 3; ++i) stats.cells[i] = g.cells[i], stats.origin[i] = g.origin[i];
+  stats.voxel = g.h;
   const int nb[3] = {bricksAlong(g.cells[0]), bricksAlong(g.cells[1]), bricksAlong(g.cells[2])};
   stats.bricks = uint64_t(nb[0]) * nb[1] * nb[2];
   const BrickMesher mesher(scene, g, o);
   std::unordered_map<uint64_t, uint32_t> front;
+  FeatureFlips flips;
   uint64_t nextVertex = 0;
   const int64_t perLayer = int64_t(nb[0]) * nb[1];
   for (int bz = 0; bz < nb[2]; ++bz) {
@@ -525,21 +600,29 @@ MeshStats meshScene(const CompiledScene& scene, const MeshOptions& o, MeshSink& 
     }
     uint64_t held = workspaceBytes(o.threads) + front.size() * 48 + sink.memoryBytes();
     for (const BrickOut& b : bricks)
-      held += b.positions.size() * 4 + b.normals.size() * 4 + b.colors.size() +
-              b.keys.size() * 8 + b.triangles.size() * 4;
+      held += b.positions.size() * 4 + b.normals.size() * 4 + b.colors.size() + b.keys.size() * 8 +
+              b.triangles.size() * 4;
     if (o.maxMemory && 2 * held > o.maxMemory)  // the layer's chunk copies it
       throw MemoryLimit("the mesh held " + std::to_string(held >> 20) + " MiB at " +
                         std::to_string(100 * bz / nb[2]) + " % of the grid");
     MeshChunk chunk;
-    weldLayer(bricks, front, nextVertex, chunk, o.normals, o.colors);
-    stats.triangles += chunk.triangles.size() / 3;
-    sink.add(chunk);
+    std::vector<uint32_t> candidates;
+    weldLayer(bricks, front, nextVertex, chunk, candidates, o.normals, o.colors);
     // Only the plane this layer shares with the next keeps its vertices.
     const uint64_t top = uint64_t(std::min((bz + 1) * kBrick, g.cells[2]));
     for (auto it = front.begin(); it != front.end();) {
-      const uint64_t axis = it->first >> (3 * kKeyBits), z = it->first >> (2 * kKeyBits) & ((1u << kKeyBits) - 1);
+      const uint64_t axis = it->first >> (3 * kKeyBits),
+                     z = it->first >> (2 * kKeyBits) & ((1u << kKeyBits) - 1);
       it = axis != 2 && z == top ? std::next(it) : front.erase(it);
     }
+    if (o.sharpAngle > 0) {
+      std::unordered_set<uint32_t> next;
+      if (bz + 1 < nb[2])
+        for (const auto& [key, v] : front) next.insert(v);
+      flips.layer(chunk.triangles, candidates, [&](uint32_t v) { return next.count(v) > 0; });
+    }
+    stats.triangles += chunk.triangles.size() / 3;
+    sink.add(chunk);
     if (o.progress) o.progress(double(bz + 1) / nb[2]);
   }
   stats.vertices = nextVertex;

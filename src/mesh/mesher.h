@@ -29,7 +29,10 @@ struct MeshOptions {
   bool prune = true;    // skip bricks the estimate proves empty (false: sample every point)
   bool normals = true;  // vertex normals from the field's gradient
   bool colors = false;  // vertex colours from the materials
-  int threads = 0;      // 0: all
+  // > 0: where the surface turns by more than this many degrees within a cell (an edge or corner
+  // of a CSG part), a vertex on the edge itself (sharp.h); 0: plain marching cubes.
+  float sharpAngle = 0.0f;
+  int threads = 0;  // 0: all
   // The most memory the mesher and its sink may hold (0: no limit); above it, MemoryLimit.
   uint64_t maxMemory = 0;
   const std::atomic<bool>* cancel = nullptr;  // checked between bricks; raised: Cancelled
@@ -40,9 +43,9 @@ struct MeshOptions {
 // also be vertices of earlier layers.
 struct MeshChunk {
   uint64_t firstVertex = 0;
-  std::vector<float> positions;  // x, y, z per vertex
-  std::vector<float> normals;    // x, y, z per vertex (empty without normals)
-  std::vector<uint8_t> colors;   // r, g, b per vertex, sRGB (empty without colours)
+  std::vector<float> positions;     // x, y, z per vertex
+  std::vector<float> normals;       // x, y, z per vertex (empty without normals)
+  std::vector<uint8_t> colors;      // r, g, b per vertex, sRGB (empty without colours)
   std::vector<uint32_t> triangles;  // three vertex numbers per triangle, counter-clockwise seen
                                     // from outside
 };
@@ -72,7 +75,9 @@ class MemorySink : public MeshSink {
 };
 
 struct MeshStats {
-  int cells[3] = {0, 0, 0};  // the grid
+  int cells[3] = {0, 0, 0};      // the grid: cells along each axis,
+  double origin[3] = {0, 0, 0};  // its first point,
+  double voxel = 0.0;            // its spacing
   uint64_t vertices = 0, triangles = 0;
   uint64_t samples = 0;  // distance evaluations on the grid (the normals' are not counted)
   uint64_t bricks = 0, emptyBricks = 0;  // bricks of the grid; of those, skipped as empty

@@ -400,8 +400,8 @@ class SceneHandle {
   // The options of mesh() and save_mesh(): bounds (six numbers, or none: the scene's own), the
   // voxel (> 0) or else cells along the longest side.
   rm::mesh::MeshOptions meshOptions(const std::optional<std::vector<double>>& bounds, double voxel,
-                                    int resolution, float level, bool normals, bool colors,
-                                    bool prune, int threads) const {
+                                    int resolution, float level, float sharp, bool normals,
+                                    bool colors, bool prune, int threads) const {
     rm::mesh::MeshOptions o;
     if (bounds) {
       if (bounds->size() != 6)
@@ -414,6 +414,9 @@ class SceneHandle {
     if (resolution < 2 && !(voxel > 0)) throw nb::value_error("resolution: expected at least 2");
     o.voxel = voxel > 0 ? voxel : rm::mesh::voxelFor(o.bounds, resolution);
     o.level = level;
+    if (!(sharp >= 0 && sharp <= 180))
+      throw nb::value_error("sharp: expected degrees from 0 to 180");
+    o.sharpAngle = sharp;
     o.normals = normals;
     o.colors = colors;
     o.prune = prune;
@@ -425,6 +428,8 @@ class SceneHandle {
   static nb::dict meshStats(const rm::mesh::MeshStats& st) {
     nb::dict d;
     d["cells"] = std::vector<int>{st.cells[0], st.cells[1], st.cells[2]};
+    d["origin"] = std::vector<double>{st.origin[0], st.origin[1], st.origin[2]};
+    d["voxel"] = st.voxel;
     d["vertices"] = st.vertices;
     d["triangles"] = st.triangles;
     d["samples"] = st.samples;
@@ -452,13 +457,13 @@ class SceneHandle {
   }
 
   nb::dict mesh(const std::optional<std::vector<double>>& bounds, double voxel, int resolution,
-                float level, bool normals, bool colors, bool prune, int threads,
+                float level, float sharp, bool normals, bool colors, bool prune, int threads,
                 const nb::object& progress) {
     rm::mesh::MemorySink sink;
-    const rm::mesh::MeshStats st =
-        meshWith(*compiled_, meshOptions(bounds, voxel, resolution, level, normals, colors, prune,
-                                         threads),
-                 sink, progress);
+    const rm::mesh::MeshStats st = meshWith(
+        *compiled_,
+        meshOptions(bounds, voxel, resolution, level, sharp, normals, colors, prune, threads), sink,
+        progress);
     rm::mesh::Mesh& m = sink.mesh;
     const size_t n = m.vertexCount(), t = m.triangleCount();
     nb::dict d;
@@ -471,17 +476,17 @@ class SceneHandle {
   }
 
   nb::dict saveMesh(const std::string& path, const std::optional<std::vector<double>>& bounds,
-                    double voxel, int resolution, float level, bool normals, bool colors,
-                    bool prune, int threads, const nb::object& progress) {
+                    double voxel, int resolution, float level, float sharp, bool normals,
+                    bool colors, bool prune, int threads, const nb::object& progress) {
     const std::optional<rm::mesh::MeshFormat> f = rm::mesh::meshFormatOf(path);
     if (!f)
       throw nb::value_error(("'" + path +
                              "': the extension picks the format; use .stl, .ply, .obj, .glb or "
                              ".3mf")
                                 .c_str());
-    rm::mesh::MeshOptions o =
-        meshOptions(bounds, voxel, resolution, level, normals && rm::mesh::formatHasNormals(*f),
-                    colors && rm::mesh::formatHasColors(*f), prune, threads);
+    rm::mesh::MeshOptions o = meshOptions(bounds, voxel, resolution, level, sharp,
+                                          normals && rm::mesh::formatHasNormals(*f),
+                                          colors && rm::mesh::formatHasColors(*f), prune, threads);
     rm::mesh::MeshFileWriter writer(path, *f, o.normals, o.colors);
     const rm::mesh::MeshStats st = meshWith(*compiled_, o, writer, progress);
     if (st.triangles == 0)
@@ -595,8 +600,8 @@ NB_MODULE(_core, m) {
       .def("render", &SceneHandle::render, "request"_a, "frame"_a = -1, "progress"_a = nb::none())
       .def("distance", &SceneHandle::distance, "points"_a, "packets"_a = true, "threads"_a = 0)
       .def("mesh", &SceneHandle::mesh, "bounds"_a.none(), "voxel"_a, "resolution"_a, "level"_a,
-           "normals"_a, "colors"_a, "prune"_a, "threads"_a, "progress"_a.none())
+           "sharp"_a, "normals"_a, "colors"_a, "prune"_a, "threads"_a, "progress"_a.none())
       .def("save_mesh", &SceneHandle::saveMesh, "path"_a, "bounds"_a.none(), "voxel"_a,
-           "resolution"_a, "level"_a, "normals"_a, "colors"_a, "prune"_a, "threads"_a,
+           "resolution"_a, "level"_a, "sharp"_a, "normals"_a, "colors"_a, "prune"_a, "threads"_a,
            "progress"_a.none());
 }

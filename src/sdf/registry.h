@@ -8,6 +8,7 @@
 #include "sdf/fractals/menger.h"
 #include "sdf/fractals/quaternion_julia.h"
 #include "sdf/primitives/primitives.h"
+#include "sdf/primitives/solids.h"
 
 #define RM_FOR_EACH_SHAPE(X) \
   X(Sphere)                  \
@@ -16,6 +17,16 @@
   X(Torus)                   \
   X(Cylinder)                \
   X(Capsule)                 \
+  X(Cone)                    \
+  X(CappedCone)              \
+  X(Ellipsoid)               \
+  X(RoundedCylinder)         \
+  X(Pyramid)                 \
+  X(Tetrahedron)             \
+  X(Octahedron)              \
+  X(Dodecahedron)            \
+  X(Icosahedron)             \
+  X(Slab)                    \
   X(Mandelbulb)              \
   X(Menger)                  \
   X(Mandelbox)               \
