@@ -32,6 +32,7 @@ add_executable(raymarch_tests
   mandelbulber_files_test.cpp
   mesh_test.cpp
   mesh_files_test.cpp
+  solids_test.cpp
 )
 target_link_libraries(raymarch_tests PRIVATE ZLIB::ZLIB raymarch_scene raymarch_animator raymarch_cluster raymarch_backends raymarch_cpu
                       raymarch_gpu raymarch_hybrid raymarch_io raymarch_explore raymarch_assets raymarch_mesh OpenEXR::OpenEXR GTest::gtest_main)

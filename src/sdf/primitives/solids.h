@@ -1,9 +1,9 @@
 // More solids, the ones a fogleman/sdf user reaches for: cones, an ellipsoid, a rounded cylinder,
 // a pyramid, the Platonic solids and a slab. Distance functions after Inigo Quilez, "Distance
 // functions" (https://iquilezles.org/articles/distfunctions/), in this project's z-up frame; the
-// polyhedra (tetrahedron, dodecahedron, icosahedron) as the largest of their faces' plane
-// distances, as fogleman/sdf does, which is exact inside and a lower bound outside (exact near
-// the faces, less near edges and corners). The octahedron is Quilez's exact one.
+// polyhedra (pyramid, tetrahedron, dodecahedron, icosahedron) as the largest of their faces'
+// plane distances, as fogleman/sdf does, which is exact inside and a lower bound outside (exact
+// near the faces, less near edges and corners). The octahedron is Quilez's exact one.
 #pragma once
 
 #include <math.h>
@@ -92,8 +92,8 @@ struct CappedCone {
   }
 };
 
-// An ellipsoid with semi-axes `radii` (Quilez's estimate: exact on the surface and at the
-// centre, within a few per cent elsewhere).
+// An ellipsoid with semi-axes `radii` (Quilez's estimate: exact on the surface and along the
+// axes; elsewhere it can exceed the distance by up to about 30 % around an elongated one).
 struct Ellipsoid {
   static constexpr const char* kName = "ellipsoid";
   static constexpr ParamSpec kParams[] = {
@@ -141,8 +141,8 @@ struct RoundedCylinder {
   }
 };
 
-// A square pyramid: base of side `size` on the xy plane, centred, apex at z = height (Quilez's,
-// exact).
+// A square pyramid: base of side `size` on the xy plane, centred, apex at z = height; the
+// largest of its five faces' plane distances (exact inside, a lower bound outside).
 struct Pyramid {
   static constexpr const char* kName = "pyramid";
   static constexpr ParamSpec kParams[] = {
@@ -151,27 +151,16 @@ struct Pyramid {
   };
   static float boundingRadius(const float* prm) { return ::fmaxf(prm[0] * 0.7072f, prm[1]); }
   template <bool kInfo, class F>
-  RM_HD static F distance(const Vec3<F>& pw, const float* prm, SurfaceInfo<F>&) {
-    // Quilez's pyramid has a unit base and y up: scale to it, and read z as his y.
-    const float s = prm[0], h = prm[1] / s, m2 = h * h + 0.25f;
-    F px = abs(pw.x) * F(1.0f / s), pz = abs(pw.y) * F(1.0f / s);
-    const F py = pw.z * F(1.0f / s);
-    const auto swap = pz > px;
-    const F tx = select(swap, pz, px), tz = select(swap, px, pz);
-    px = tx - F(0.5f), pz = tz - F(0.5f);
-    const F qx = pz, qy = F(h) * py - F(0.5f) * px, qz = F(h) * px + F(0.5f) * py;
-    const F sv = max(-qx, F(0.0f));
-    const F t = clamp((qy - F(0.5f) * pz) / F(m2 + 0.25f), F(0.0f), F(1.0f));
-    const F a = F(m2) * (qx + sv) * (qx + sv) + qy * qy;
-    const F b =
-        F(m2) * (qx + F(0.5f) * t) * (qx + F(0.5f) * t) + (qy - F(m2) * t) * (qy - F(m2) * t);
-    const F d2 = select(min(qy, -qx * F(m2) - qy * F(0.5f)) > F(0.0f), F(0.0f), min(a, b));
-    return sqrt((d2 + qz * qz) * F(1.0f / m2)) * solids::signOf(max(qz, -py)) * F(s);
+  RM_HD static F distance(const Vec3<F>& p, const float* prm, SurfaceInfo<F>&) {
+    // The face toward +x: h x + (s / 2) z = h s / 2, over its normal's length.
+    const float half = 0.5f * prm[0], h = prm[1], k = 1.0f / ::sqrtf(h * h + half * half);
+    const F sides = max(abs(p.x), abs(p.y)) * F(h * k) + p.z * F(half * k) - F(h * half * k);
+    return max(sides, -p.z);
   }
 };
 
-// The regular tetrahedron, faces at distance `radius` from the centre (its inradius), one face
-// down.
+// The regular tetrahedron, faces at distance `radius` from the centre (its inradius), its
+// vertices toward (1, 1, 1), (-1, -1, 1), (-1, 1, -1) and (1, -1, -1).
 struct Tetrahedron {
   static constexpr const char* kName = "tetrahedron";
   static constexpr ParamSpec kParams[] = {
