@@ -33,6 +33,7 @@ add_executable(raymarch_tests
   mesh_test.cpp
   mesh_files_test.cpp
   solids_test.cpp
+  operators_test.cpp
 )
 target_link_libraries(raymarch_tests PRIVATE ZLIB::ZLIB raymarch_scene raymarch_animator raymarch_cluster raymarch_backends raymarch_cpu
                       raymarch_gpu raymarch_hybrid raymarch_io raymarch_explore raymarch_assets raymarch_mesh OpenEXR::OpenEXR GTest::gtest_main)
@@ -269,7 +270,7 @@ foreach(case set_values shorthands aspect_scale_preview progress_json stdin_stdo
         sequence_resume frames_errors video_and_contact_sheet progressive_interrupt progress_plain
         slurm_array disk_full_each_output same_output_twice
         signals_while_reading shared_directory_two_hosts exr_info_half_depth
-        timeline_axes explore_options mandelbulber_files)
+        timeline_axes explore_options mandelbulber_files mesh_command)
   add_test(NAME CliBehaviour.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_behaviour.sh
            $<TARGET_FILE:raymarch> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-behaviour ${case})
   set_tests_properties(CliBehaviour.${case} PROPERTIES TIMEOUT 60)

@@ -386,7 +386,7 @@ memory)
   [ ! -e big.png ] || fail "an image was written"
   ;;
 commands)
-  expect 2 "^raymarch: unknown command 'frobnicate'; the commands are render, validate, import, explore, bench and info" "$R" frobnicate
+  expect 2 "^raymarch: unknown command 'frobnicate'; the commands are render, validate, import, mesh, explore, bench and info" "$R" frobnicate
   expect 2 "^raymarch: no command given" "$R"
   # A mistyped command or option: the nearest one is suggested.
   expect 2 "^raymarch: unknown command 'rendr' \(did you mean 'render'\?\)" "$R" rendr
@@ -916,6 +916,31 @@ FRACT
   [ ! -e bad.png ] || fail "a bad file wrote an image"
   printf 'not a settings file\n' >plain.fract
   expect 1 "plain.fract:1:1: .*Mandelbulber settings file" "$R" import plain.fract
+  ;;
+mesh_command)
+  # raymarch mesh: the formats by extension, a closed mesh (checked by the writers' own counts:
+  # binary STL is 84 + 50 bytes a triangle), an unbounded scene needs --bounds, nothing written
+  # on an error, a bad option named.
+  expect 0 "wrote a.stl \(STL\): [0-9]+ triangles" "$R" mesh "$SRC/examples/csg.yaml" -o a.stl -r 32
+  tri=$("$R" mesh "$SRC/examples/csg.yaml" -o b.stl -r 32 2>&1 | sed -E 's/.*: ([0-9]+) triangles.*/\1/')
+  [ "$(stat -c %s b.stl)" = "$((84 + 50 * tri))" ] || fail "b.stl is not 84 + 50 x $tri bytes"
+  for f in ply obj glb 3mf; do
+    expect 0 "wrote c.$f" "$R" mesh "$SRC/examples/menger.yaml" -o "c.$f" -r 24 --colors
+  done
+  expect 2 "use .stl, .ply, .obj, .glb or .3mf" "$R" mesh "$SCENE" -o a.png
+  printf 'object:\n  plane: {}\n' >plane.yaml
+  expect 0 "note: nothing in the scene is bounded; meshing the box the camera looks at" \
+    "$R" mesh plane.yaml -o p.stl -r 16
+  expect 0 "wrote p.stl" "$R" mesh plane.yaml -o p.stl --bounds -1,-1,-1,1,1,1 -r 16
+  echo keep >k.stl
+  expect 1 "the mesh is empty" "$R" mesh "$SCENE" -o k.stl --bounds 5,5,5,6,6,6 -r 8
+  [ "$(cat k.stl)" = keep ] || fail "an empty mesh replaced k.stl"
+  expect 2 "--bounds 1,2,3: expected six numbers" "$R" mesh "$SCENE" -o d.stl --bounds 1,2,3
+  expect 2 "--voxel -1: expected a size above 0" "$R" mesh "$SCENE" -o d.stl --voxel -1
+  expect 2 "output 'plane.yaml' is the scene file itself|extension picks" "$R" mesh plane.yaml -o plane.yaml
+  expect 1 "nosuch.yaml" "$R" mesh nosuch.yaml -o d.stl
+  [ ! -e d.stl ] || fail "d.stl was written"
+  no_temporaries .
   ;;
 *)
   fail "no such case"

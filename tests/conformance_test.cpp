@@ -105,6 +105,12 @@ std::vector<std::string> shapeAndOperatorNodes() {
   nodes.push_back("{cylinder: {}, mirror: [x, z], translate: [0.4, 0, 0.3]}");
   nodes.push_back("{sphere: {radius: 0.3}, repeat: {period: [1, 1, 0]}}");
   nodes.push_back("{sphere: {radius: 0.2}, repeat: {period: [0.5, 0.5, 0.5], limit: [2, 1, 2]}}");
+  // The shaping operators (every shape above is in the table already).
+  nodes.push_back("{box: {size: [0.4, 0.2, 0.7]}, twist: 70, elongate: [0.1, 0, 0.2]}");
+  nodes.push_back("{capsule: {}, bend: 40, scale: [1.2, 0.8, 0.9]}");
+  nodes.push_back("{union: [{sphere: {radius: 0.2}, translate: [0.7, 0, 0]}], circular_array: 5}");
+  nodes.push_back("{torus: {}, offset: 0.05, shell: 0.08}");
+  nodes.push_back("{mix: " + pair + ", amount: 0.35}");
   nodes.push_back("{mandelbulb: {power: 5.5}}");  // the trig form
   nodes.push_back("{menger: {iterations: 3}, scale: 1.3, rotate: [0, 0, 45]}");
   nodes.push_back("{union: [{julia: {}}, {mandelbox: {}, scale: 0.25}], blend: 0.1}");

@@ -13,8 +13,11 @@
 
 #include "engine/field.h"
 #include "mesh/cube_table.h"
+#include "mesh/mesh_bounds.h"
 #include "mesh/mesher.h"
+#include "mesh_measures.h"
 #include "scene/scene.h"
+#include "test_support.h"
 
 namespace rm::mesh {
 namespace {
@@ -39,34 +42,8 @@ Mesh meshOf(const CompiledScene& s, double voxel, bool prune = true, const Bound
   return std::move(sink.mesh);
 }
 
-double volume(const Mesh& m) {
-  double v = 0;
-  for (size_t t = 0; t < m.triangleCount(); ++t) {
-    const float* a = &m.positions[3 * m.triangles[3 * t]];
-    const float* b = &m.positions[3 * m.triangles[3 * t + 1]];
-    const float* c = &m.positions[3 * m.triangles[3 * t + 2]];
-    v += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) -
-          double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
-          double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) /
-         6.0;
-  }
-  return v;
-}
-
-double area(const Mesh& m) {
-  double s = 0;
-  for (size_t t = 0; t < m.triangleCount(); ++t) {
-    const float* a = &m.positions[3 * m.triangles[3 * t]];
-    const float* b = &m.positions[3 * m.triangles[3 * t + 1]];
-    const float* c = &m.positions[3 * m.triangles[3 * t + 2]];
-    double u[3], w[3];
-    for (int i = 0; i < 3; ++i) u[i] = double(b[i]) - a[i], w[i] = double(c[i]) - a[i];
-    const double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2],
-                 z = u[0] * w[1] - u[1] * w[0];
-    s += 0.5 * std::sqrt(x * x + y * y + z * z);
-  }
-  return s;
-}
+double volume(const Mesh& m) { return rm::test::meshVolume(m); }
+double area(const Mesh& m) { return rm::test::meshArea(m); }
 
 // Closed and consistently wound: every directed edge appears once, and its reverse once.
 ::testing::AssertionResult watertight(const Mesh& m) {
@@ -330,6 +307,24 @@ TEST(Mesher, FractalMeshesAreClosedAndOnTheSurface) {
     // (A handful, 1 in 15 000 at this grid, sit where the estimate jumps across a thin shell of
     // the inside: their grid edge's outside end is within the voxel, off these sample points.)
     EXPECT_LT(stranded, n / 5000);
+  }
+}
+
+// Every example scene meshes, closed, with its default bounds and level (fractal estimates that
+// are not signed inside, endless scenes, planes and repetitions included).
+TEST(Mesher, EveryExampleSceneMeshesClosed) {
+  for (const std::string& name : rm::test::exampleNames()) {
+    SCOPED_TRACE(name);
+    const Scene scene = rm::test::smallExampleScene(name, 16, 16, 1);
+    const auto compiled = compileScene(scene);
+    MeshOptions o;
+    defaultBounds(scene, o.bounds);
+    o.voxel = voxelFor(o.bounds, 32);
+    o.level = defaultLevel(*compiled, o.voxel);
+    MemorySink sink;
+    meshScene(*compiled, o, sink);
+    EXPECT_GT(sink.mesh.triangleCount(), 50u);
+    EXPECT_TRUE(watertight(sink.mesh));
   }
 }
 

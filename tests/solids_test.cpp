@@ -14,6 +14,7 @@
 
 #include "engine/field.h"
 #include "mesh/mesher.h"
+#include "mesh_measures.h"
 #include "scene/scene.h"
 
 namespace rm {
@@ -193,17 +194,7 @@ TEST(Solids, MeshedWithSharpFeaturesTheyHaveTheirVolume) {
     o.sharpAngle = 30.0f;
     mesh::MemorySink sink;
     mesh::meshScene(*scene, o, sink);
-    const mesh::Mesh& m = sink.mesh;
-    double v = 0;
-    for (size_t t = 0; t < m.triangleCount(); ++t) {
-      const float* a = &m.positions[3 * m.triangles[3 * t]];
-      const float* b = &m.positions[3 * m.triangles[3 * t + 1]];
-      const float* c = &m.positions[3 * m.triangles[3 * t + 2]];
-      v += (double(a[0]) * (double(b[1]) * c[2] - double(b[2]) * c[1]) -
-            double(a[1]) * (double(b[0]) * c[2] - double(b[2]) * c[0]) +
-            double(a[2]) * (double(b[0]) * c[1] - double(b[1]) * c[0])) /
-           6.0;
-    }
+    const double v = test::meshVolume(sink.mesh);
     EXPECT_NEAR(v, s.volume, 0.005 * s.volume);
   }
 }

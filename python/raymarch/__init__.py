@@ -16,7 +16,7 @@ docs/python.md has the tutorial; every shape, transform and key is the scene for
 from . import _core
 from ._mesh import Mesh
 from .image import Image, render, render_frames
-from .scene import (SHAPES, Camera, Light, Material, Node, Scene, SceneError, directional_light,
+from .scene import (SHAPES, Camera, Light, Material, Node, Scene, SceneError, blend, directional_light,
                     intersection, point_light, step, subtraction, union)
 
 __version__ = _core.version
@@ -31,6 +31,6 @@ def backends():
     return _core.backends()
 
 
-__all__ = ["Camera", "Image", "Light", "Material", "Mesh", "Node", "Scene", "SceneError", "backends",
+__all__ = ["Camera", "Image", "Light", "Material", "Mesh", "Node", "Scene", "SceneError", "backends", "blend",
            "directional_light", "intersection", "point_light", "render", "render_frames", "step",
            "subtraction", "union"] + sorted(SHAPES)

@@ -73,6 +73,15 @@ def _voxel(bounds, step, samples, resolution):
     return 0.0
 
 
+def _level(level):
+    """None: the engine's default (0, or half a voxel for a scene with a fractal), as NaN."""
+    if level is None:
+        return float("nan")
+    if isinstance(level, bool) or not isinstance(level, numbers.Real) or not math.isfinite(level):
+        raise ValueError(f"level: expected a number, got {level!r}")
+    return float(level)
+
+
 def _sharp(sharp):
     if sharp is True:
         return 30.0
@@ -83,19 +92,19 @@ def _sharp(sharp):
     return float(sharp)
 
 
-def mesh(handle, bounds=None, *, step=None, samples=None, resolution=256, level=0.0, sharp=False,
+def mesh(handle, bounds=None, *, step=None, samples=None, resolution=256, level=None, sharp=False,
          normals=True, colors=False, prune=True, threads=0, progress=None):
     b = _bounds(bounds)
     voxel = _voxel(b, step, samples, resolution)
-    d = handle.mesh(b, voxel, int(resolution), float(level), _sharp(sharp), bool(normals),
+    d = handle.mesh(b, voxel, int(resolution), _level(level), _sharp(sharp), bool(normals),
                     bool(colors), bool(prune), int(threads), progress)
     return Mesh(d)
 
 
-def save(handle, path, bounds=None, *, step=None, samples=None, resolution=256, level=0.0,
+def save(handle, path, bounds=None, *, step=None, samples=None, resolution=256, level=None,
          sharp=False, normals=True, colors=False, prune=True, threads=0, progress=None):
     path = os.fspath(path)
     b = _bounds(bounds)
     voxel = _voxel(b, step, samples, resolution)
-    return handle.save_mesh(path, b, voxel, int(resolution), float(level), _sharp(sharp),
+    return handle.save_mesh(path, b, voxel, int(resolution), _level(level), _sharp(sharp),
                             bool(normals), bool(colors), bool(prune), int(threads), progress)

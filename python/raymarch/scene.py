@@ -15,10 +15,12 @@ from . import _mesh
 from . import _rendering
 from . import _yaml
 
-COMBINATIONS = ("union", "intersection", "subtraction")
-# A node's transforms apply in this order, innermost first, whatever order they are written in.
-_TRANSFORM_ORDER = ("repeat", "mirror", "scale", "rotate", "translate")
-_MODIFIERS = _TRANSFORM_ORDER + ("material", "blend")
+COMBINATIONS = ("union", "intersection", "subtraction", "mix")
+# A node's transforms and shaping operators apply in this order, innermost first, whatever order
+# they are written in (offset and shell change the distance, the others the point).
+_TRANSFORM_ORDER = ("offset", "shell", "elongate", "bend", "twist", "circular_array", "repeat",
+                    "mirror", "scale", "rotate", "translate")
+_MODIFIERS = _TRANSFORM_ORDER + ("material", "blend", "amount")
 
 
 
@@ -171,11 +173,64 @@ class Node:
         return self._with("rotate", _vector("rotate", angles[0] if len(angles) == 1 else angles))
 
     def scale(self, s):
-        """Scales the node uniformly about its origin (s > 0)."""
+        """Scales the node about its origin: by s (> 0), or by [sx, sy, sz] along the axes (the
+        distance is then divided by the largest stretch, so it stays a bound)."""
+        if isinstance(s, (list, tuple)):
+            v = _vector("scale", s)
+            if any(x <= 0 for x in v):
+                raise ValueError(f"scale: expected numbers greater than 0, got {s!r}")
+            return self._with("scale", v)
         s = _number("scale", s)
         if s <= 0:
             raise ValueError(f"scale: expected a number greater than 0, got {s}")
         return self._with("scale", s)
+
+    # -- shaping operators (fogleman/sdf's names; angles in degrees, as rotate's) ---------------
+    def twist(self, k):
+        """Twists the node about z by k degrees per unit of height."""
+        return self._with("twist", _number("twist", k))
+
+    def bend(self, k):
+        """Bends the node in the xz plane: the part at x turned by k degrees per unit of x."""
+        return self._with("bend", _number("bend", k))
+
+    def elongate(self, *v):
+        """Pulls the node apart from its middle by 2v along each axis, filling the gap:
+        elongate(x, y, z) or elongate([x, y, z]), each at least 0."""
+        e = _vector("elongate", v[0] if len(v) == 1 else v)
+        if any(x < 0 for x in e):
+            raise ValueError(f"elongate: expected numbers at least 0, got {v!r}")
+        return self._with("elongate", e)
+
+    def shell(self, thickness):
+        """Hollows the node to a shell of this thickness around its surface."""
+        t = _number("shell", thickness)
+        if t <= 0:
+            raise ValueError(f"shell: expected a thickness greater than 0, got {t}")
+        return self._with("shell", t)
+
+    def offset(self, r):
+        """Grows the node by r (shrinks it for r < 0)."""
+        return self._with("offset", _number("offset", r))
+
+    def dilate(self, r):
+        """Grows the node by r (fogleman/sdf's dilate)."""
+        return self.offset(r)
+
+    def erode(self, r):
+        """Shrinks the node by r (fogleman/sdf's erode)."""
+        return self.offset(-_number("erode", r))
+
+    def circular_array(self, count, offset=0):
+        """count copies of the node around z, the first moved offset along x first."""
+        if isinstance(count, bool) or not isinstance(count, numbers.Integral) or count < 1:
+            raise ValueError(f"circular_array: expected a whole number at least 1, got {count!r}")
+        n = self.translate(_number("circular_array.offset", offset), 0, 0) if offset else self
+        return n._with("circular_array", int(count))
+
+    def blend(self, other, k=0.5):
+        """Between this node and other: (1 - k) of this one's distance and k of the other's."""
+        return blend(self, other, k)
 
     def mirror(self, *axes):
         """Makes the node symmetric across the planes x = 0, y = 0 and/or z = 0:
@@ -339,6 +394,17 @@ def step(kind, *, iterations=None, every=None, repeat=None, **params):
     if repeat is not None:
         t["repeat"] = repeat
     return t
+
+
+def blend(a, b, k=0.5):
+    """The shape between a and b: their distances mixed, (1 - k) a + k b (fogleman/sdf's
+    blend; the scene format's mix)."""
+    if not isinstance(a, Node) or not isinstance(b, Node):
+        raise TypeError("blend: expected two nodes")
+    k = _number("blend", k)
+    if not 0 <= k <= 1:
+        raise ValueError(f"blend: expected k from 0 to 1, got {k}")
+    return Node("mix", children=[a, b], modifiers={"amount": k})
 
 
 def _combination(kind):
@@ -541,15 +607,17 @@ class Scene:
             raise ValueError(f"distance: expected points of shape (N, 3), got {p.shape}")
         return self._compiled().distance(p, packets, threads)
 
-    def mesh(self, bounds=None, *, step=None, samples=None, resolution=256, level=0.0,
+    def mesh(self, bounds=None, *, step=None, samples=None, resolution=256, level=None,
              sharp=False, normals=True, colors=False, prune=True, threads=0, progress=None):
         """The surface as a closed triangle mesh (a Mesh: vertices, faces, normals, colors),
         by marching cubes over the distance field (docs/mesh.md).
 
         bounds: ((x0, y0, z0), (x1, y1, z1)), the box meshed (the solid is cut and closed by
-        it); None: the box around the scene's bounded objects. The grid: step= (its spacing),
+        it); None: the box around the scene's bounded objects (with none, the box the camera
+        looks at). The grid: step= (its spacing),
         samples= (grid points in the bounds) or resolution= (cells along the longest side).
-        level: mesh where the distance is this (> 0: a thicker solid). sharp: True (30
+        level: mesh where the distance is this (> 0: a thicker solid; None: 0, or half a voxel
+        for a scene with a fractal, whose estimate is often not signed inside). sharp: True (30
         degrees) or an angle: vertices on edges and corners sharper than it (CSG parts).
         colors: vertex colours from the materials. prune=False samples every point (the same
         mesh, slower).
@@ -559,7 +627,7 @@ class Scene:
                           colors=colors, prune=prune, threads=threads, progress=progress)
 
     def save_mesh(self, path, bounds=None, *, step=None, samples=None, resolution=256,
-                  level=0.0, sharp=False, normals=True, colors=False, prune=True, threads=0,
+                  level=None, sharp=False, normals=True, colors=False, prune=True, threads=0,
                   progress=None):
         """Writes the surface as a mesh file, its format from the extension: .stl (binary),
         .ply (binary, with normals and colours), .obj, .glb (glTF) or .3mf. The options are

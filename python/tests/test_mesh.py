@@ -63,6 +63,22 @@ def test_ply_colours_are_the_materials():
     assert np.all(m.colors[left] == [255, 0, 0]) and np.all(m.colors[~left] == [0, 0, 255])
 
 
+def test_a_scene_with_nothing_bounded_meshes_the_view():
+    """A plane alone: the box the camera looks at (the default camera: 4 units from the origin)."""
+    m = rm.plane().mesh(step=0.2)
+    t = as_trimesh(m)
+    assert t.is_watertight
+    assert t.volume == pytest.approx(8 * 8 * 4, rel=0.01)  # the lower half (edges cut off)
+
+
+def test_fractals_default_to_half_a_voxel():
+    """The Mandelbox's estimate is not signed inside: at level 0 there is nothing to mesh."""
+    box = rm.mandelbox()
+    assert len(box.mesh(resolution=48, level=0).faces) == 0
+    m = box.mesh(resolution=48)
+    assert len(m.faces) > 1000 and as_trimesh(m).is_watertight
+
+
 def test_fogleman_arguments_step_samples_bounds():
     node = rm.sphere(1)
     a = node.mesh(step=0.1)
@@ -88,8 +104,6 @@ def test_failures_write_nothing_and_keep_what_was_there(tmp_path):
         rm.sphere(1).save(path, bounds=((5, 5, 5), (6, 6, 6)), step=0.1)
     with pytest.raises(ValueError):  # not a mesh format
         rm.sphere(1).save(tmp_path / "out.png", step=0.1)
-    with pytest.raises(ValueError):  # a plane has no bounds of its own
-        rm.plane().save(path, step=0.1)
     assert path.read_bytes() == b"mine"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.stl"]
 
@@ -111,3 +125,40 @@ def test_the_fogleman_style_example_writes_a_closed_stl(tmp_path):
         inside &= (x * x + y * y >= 0.25) & (y * y + z * z >= 0.25) & (x * x + z * z >= 0.25)
         count += int(inside.sum())
     assert t.volume == pytest.approx(count / n ** 3 * 8, rel=0.01)
+
+
+def test_shaping_operators_are_the_scene_formats():
+    """Each fogleman/sdf-named method writes the scene format's key, and the field follows."""
+    p = np.random.default_rng(4).uniform(-1.5, 1.5, (2000, 3)).astype(np.float32)
+    r = np.linalg.norm(p.astype(np.float64), axis=1)
+    assert np.allclose(rm.sphere(1).dilate(0.2).distance(p), r - 1.2, atol=1e-5)
+    assert np.allclose(rm.sphere(1).erode(0.2).distance(p), r - 0.8, atol=1e-5)
+    assert np.allclose(rm.sphere(1).shell(0.1).distance(p), np.abs(r - 1) - 0.05, atol=1e-5)
+    box = rm.box(0.5)
+    assert np.allclose(rm.sphere(1).blend(box, 0.25).distance(p),
+                       0.75 * (r - 1) + 0.25 * box.distance(p), atol=1e-5)
+    q = np.abs(p.astype(np.float64)) - [0.7, 0, 0]
+    capsule = np.linalg.norm(np.maximum(q, 0) * [1, 1, 1] + np.minimum(q, 0) * [0, 1, 1], axis=1) - 0.5
+    assert np.allclose(rm.sphere(0.5).elongate(0.7, 0, 0).distance(p), capsule, atol=1e-5)
+    t = rm.box([0.6, 0.25, 0.9]).twist(60).to_tree()
+    assert t["twist"] == 60
+    assert rm.sphere(0.2).circular_array(6, offset=1).to_tree()["circular_array"] == 6
+    assert rm.box(0.3).scale([2, 1, 0.5]).to_tree()["scale"] == [2, 1, 0.5]
+    for bad in (lambda: rm.sphere(1).shell(0), lambda: rm.sphere(1).circular_array(0),
+                lambda: rm.sphere(1).elongate(1, -1, 0), lambda: rm.sphere(1).scale([1, 0, 1]),
+                lambda: rm.blend(rm.sphere(1), rm.box(1), 2)):
+        with pytest.raises(ValueError):
+            bad()
+
+
+def test_a_twisted_part_meshes_closed_with_the_volume_kept():
+    part = rm.box([0.6, 0.25, 0.9]).twist(60)
+    t = as_trimesh(part.mesh(resolution=150))
+    assert t.is_watertight and t.is_winding_consistent
+    assert t.volume == pytest.approx(8 * 0.6 * 0.25 * 0.9, rel=0.01)
+
+
+def test_sharp_keeps_a_cubes_area():
+    m = rm.box(0.5).mesh(step=0.033, sharp=True)
+    assert as_trimesh(m).area == pytest.approx(6.0, rel=1e-3)
+    assert as_trimesh(rm.box(0.5).mesh(step=0.033)).area < 6 * 0.99

@@ -30,7 +30,8 @@ namespace {
 using namespace rm;
 using namespace rm::cli;
 
-constexpr const char* kCommands[] = {"render", "validate", "import", "mesh", "explore", "bench", "info"};
+constexpr const char* kCommands[] = {"render",  "validate", "import", "mesh",
+                                     "explore", "bench",    "info"};
 
 // Under mpirun every rank reads the same command line: rank 0 alone reports its mistakes.
 bool quietRank() {
@@ -119,21 +120,22 @@ int main(int argc, char** argv) {
   // No command, or an unknown one: say which there are (CLI11 would say "A subcommand is
   // required").
   if (argc == 1)
-    return fail(
-        kExitUsage,
-        "no command given; the commands are render, validate, import, mesh, explore, bench and info (see "
-        "raymarch "
-        "--help)");
+    return fail(kExitUsage,
+                "no command given; the commands are render, validate, import, mesh, explore, bench "
+                "and info (see "
+                "raymarch "
+                "--help)");
   if (argv[1][0] != '-') {
     bool known = false;
     for (const char* c : kCommands) known = known || std::strcmp(argv[1], c) == 0;
     if (!known)
-      return fail(kExitUsage,
-                  std::string("unknown command '") + argv[1] + "'" +
-                      didYouMean(argv[1], std::vector<std::string>(std::begin(kCommands),
-                                                                   std::end(kCommands))) +
-                      "; the commands are render, validate, import, mesh, explore, bench and info (see "
-                      "raymarch --help)");
+      return fail(
+          kExitUsage,
+          std::string("unknown command '") + argv[1] + "'" +
+              didYouMean(argv[1],
+                         std::vector<std::string>(std::begin(kCommands), std::end(kCommands))) +
+              "; the commands are render, validate, import, mesh, explore, bench and info (see "
+              "raymarch --help)");
   }
   try {
     app.parse(argc, argv);

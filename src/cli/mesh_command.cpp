@@ -77,9 +77,11 @@ CLI::App* MeshCommand::add(CLI::App& app) {
                   "The box meshed, x0,y0,z0,x1,y1,z1; the solid is cut by it and closed where it "
                   "is cut (default: the box around the scene's bounded objects)")
       ->type_name("BOX");
-  cmd->add_option("--level", level_,
-                  "Mesh where the distance is this instead of 0 (above 0: a thicker solid, "
-                  "e.g. to make a fractal's thin parts printable)");
+  levelOption_ = cmd->add_option(
+      "--level", level_,
+      "Mesh where the distance is this (above 0: a thicker solid, e.g. to make a fractal's thin "
+      "parts printable; default: 0, or half a voxel for a scene with a fractal, whose estimate "
+      "is often not signed inside)");
   cmd->add_option("--sharp", sharp_,
                   "Keep sharp edges and corners (of CSG parts): where the surface turns by more "
                   "than this many degrees within a cell, a vertex on the edge itself (e.g. 30; "
@@ -125,10 +127,12 @@ int MeshCommand::run() {
   mesh::MeshOptions o;
   if (!bounds_.empty()) {
     o.bounds = parseBounds(bounds_);
-  } else if (!mesh::defaultBounds(scene, o.bounds)) {
-    throw UsageError(
-        "mesh: nothing in the scene is bounded (a plane, an endless repetition); "
-        "give the box to mesh with --bounds x0,y0,z0,x1,y1,z1");
+  } else if (mesh::defaultBounds(scene, o.bounds) == mesh::BoundsFrom::View && !quiet_) {
+    std::fprintf(stderr,
+                 "note: nothing in the scene is bounded; meshing the box the camera looks at, "
+                 "%g,%g,%g to %g,%g,%g (--bounds to choose another)\n",
+                 o.bounds.lo[0], o.bounds.lo[1], o.bounds.lo[2], o.bounds.hi[0], o.bounds.hi[1],
+                 o.bounds.hi[2]);
   }
   if (!voxel_.empty()) {
     try {
@@ -143,7 +147,7 @@ int MeshCommand::run() {
   } else {
     o.voxel = mesh::voxelFor(o.bounds, resolution_);
   }
-  o.level = level_;
+  o.level = levelOption_->count() ? level_ : mesh::defaultLevel(*compiled, o.voxel);
   o.sharpAngle = sharp_;
   o.prune = !dense_;
   o.normals = !noNormals_ && mesh::formatHasNormals(*format);

@@ -7,7 +7,8 @@
 
 namespace CLI {
 class App;
-}
+class Option;
+}  // namespace CLI
 
 namespace rm::cli {
 
@@ -26,6 +27,7 @@ class MeshCommand {
   int resolution_ = 256, threads_ = 0;
   float level_ = 0.0f, sharp_ = 0.0f;
   bool colors_ = false, noNormals_ = false, dense_ = false, quiet_ = false;
+  CLI::Option* levelOption_ = nullptr;
 };
 
 }  // namespace rm::cli

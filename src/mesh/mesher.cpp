@@ -45,8 +45,10 @@ struct Grid {
   float trustInside;  // inside: s, or 0 where the scene has a fractal
 };
 
-// Whether the program has a fractal, whose estimate inside the solid bounds nothing (the escape-
-// time estimates are meant for the outside; inside, their magnitude can be anything).
+}  // namespace
+
+// A fractal's estimate inside the solid bounds nothing (the escape-time estimates are meant for
+// the outside; inside, their magnitude can be anything).
 bool hasFractal(const Program& p) {
   for (int i = 0; i < p.numInstrs; ++i) switch (p.code[i].op) {
       case Op::Mandelbulb:
@@ -60,6 +62,8 @@ bool hasFractal(const Program& p) {
     }
   return false;
 }
+
+namespace {
 
 // The field the mesh is the zero set of, from the scene's estimate d at p.
 inline double fieldValue(const Grid& g, const double p[3], float d) {

@@ -95,6 +95,9 @@ class MemoryLimit : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Whether the program has a fractal (their estimates bound the distance only outside the set).
+bool hasFractal(const Program& program);
+
 // The memory the mesher holds besides the surface: each thread's brick workspace.
 uint64_t workspaceBytes(int threads);
 

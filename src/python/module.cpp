@@ -407,13 +407,12 @@ class SceneHandle {
       if (bounds->size() != 6)
         throw nb::value_error("bounds: expected ((x0, y0, z0), (x1, y1, z1))");
       for (int i = 0; i < 3; ++i) o.bounds.lo[i] = (*bounds)[i], o.bounds.hi[i] = (*bounds)[i + 3];
-    } else if (!rm::mesh::defaultBounds(scene_, o.bounds)) {
-      throw nb::value_error(
-          "nothing in the scene is bounded (a plane, an endless repetition): give bounds=");
+    } else {
+      rm::mesh::defaultBounds(scene_, o.bounds);  // at worst, the box the camera looks at
     }
     if (resolution < 2 && !(voxel > 0)) throw nb::value_error("resolution: expected at least 2");
     o.voxel = voxel > 0 ? voxel : rm::mesh::voxelFor(o.bounds, resolution);
-    o.level = level;
+    o.level = std::isnan(level) ? rm::mesh::defaultLevel(*compiled_, o.voxel) : level;
     if (!(sharp >= 0 && sharp <= 180))
       throw nb::value_error("sharp: expected degrees from 0 to 180");
     o.sharpAngle = sharp;

@@ -13,6 +13,8 @@
 namespace rm {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 constexpr float kSunAngularRadius = 0.0047f;
 
 // A sphere containing a subtree's surfaces, in the frame of its parent: more precisely one outside
@@ -56,7 +58,9 @@ class Compiler {
   // Returns the distance-stack depth the subtree needs; `ball` receives its bound (above).
   int node(const SceneNode& n, int material, int pointDepth, Ball& ball) {
     if (n.material >= 0) material = n.material;
-    const bool transformed = n.translate || n.rotate || n.scale || n.mirror || n.repeat;
+    const bool transformed = n.translate || n.rotate || n.scale || n.scaleAxes || n.mirror ||
+                             n.repeat || n.circularArray || n.twist || n.bend || n.elongate;
+    int twistParam = -1, bendParam = -1;
     if (transformed) {
       ++pointDepth;
       if (pointDepth > Program::kMaxStack) fail(n, "the scene nests transforms too deeply");
@@ -72,8 +76,30 @@ class Compiler {
         emit(n, Op::Rotate, 0, inv, 9);
       }
       if (n.scale) emit(n, Op::Scale, 0, &*n.scale, 1);
+      if (n.scaleAxes) {
+        const auto& a = *n.scaleAxes;
+        const float prm[4] = {a[0], a[1], a[2], std::min({a[0], a[1], a[2]})};
+        emit(n, Op::ScaleAxes, 0, prm, 4);
+      }
       if (n.mirror) emit(n, Op::Mirror, 0, n.mirror->data(), 3);
       if (n.repeat) emit(n, Op::Repeat, 0, n.repeat->data(), 6);
+      if (n.circularArray) {
+        const float prm[2] = {float(*n.circularArray), float(2 * kPi / *n.circularArray)};
+        emit(n, Op::CircularArray, 0, prm, 2);
+      }
+      // The twist's and bend's bounds on their stretch are known once the object below is
+      // compiled: filled in then.
+      if (n.twist) {
+        const float prm[2] = {float(*n.twist * kPi / 180), 1.0f};
+        twistParam = prog_.numParams;
+        emit(n, Op::Twist, 0, prm, 2);
+      }
+      if (n.bend) {
+        const float prm[2] = {float(*n.bend * kPi / 180), 1.0f};
+        bendParam = prog_.numParams;
+        emit(n, Op::Bend, 0, prm, 2);
+      }
+      if (n.elongate) emit(n, Op::Elongate, 0, n.elongate->data(), 3);
     }
     int depth;
     if (n.kind == SceneNode::Kind::Shape) {
@@ -101,14 +127,26 @@ class Compiler {
         Ball child;
         const int d = 1 + node(n.children[i], material, pointDepth, child);
         if (d > depth) depth = d;
-        emit(n, op, 0, &n.blend, n.blend > 0.0f ? 1 : 0);
+        if (op == Op::Mix)
+          emit(n, op, 0, &n.amount, 1);
+        else
+          emit(n, op, 0, &n.blend, n.blend > 0.0f ? 1 : 0);
         ball = combine(n.op, ball, child);
         if (op == Op::SmoothUnion && ball.bounded) ball.r += 0.25 * n.blend;
       }
     }
     if (depth > Program::kMaxStack) fail(n, "the scene's combinations nest too deeply");
+    if (n.offset) {
+      emit(n, Op::Offset, 0, &*n.offset, 1);
+      if (ball.bounded) ball.r += std::max(0.0, double(*n.offset));
+    }
+    if (n.shell) {
+      emit(n, Op::Shell, 0, &*n.shell, 1);
+      if (ball.bounded) ball.r += 0.5 * *n.shell;
+    }
     if (transformed) {
       emit(n, Op::PopPoint, 0, nullptr, 0);
+      stretchBounds(n, ball, twistParam, bendParam);
       transform(n, ball);
     }
     return depth;
@@ -117,6 +155,9 @@ class Compiler {
  private:
   static Ball combine(Op op, const Ball& a, const Ball& b) {
     switch (op) {
+      case Op::Mix:  // between the two: within both's enclosing ball
+        if (!a.bounded || !b.bounded) return Ball{};
+        return enclosing(a, b);
       case Op::Union:
         return enclosing(a, b);
       case Op::Intersection:
@@ -132,6 +173,19 @@ class Compiler {
   // scaled, rotated and translated.
   static void transform(const SceneNode& n, Ball& b) {
     if (!b.bounded) return;
+    // The shaping operators, innermost first.
+    if (n.elongate)
+      b.r += std::sqrt(double((*n.elongate)[0]) * (*n.elongate)[0] +
+                       double((*n.elongate)[1]) * (*n.elongate)[1] +
+                       double((*n.elongate)[2]) * (*n.elongate)[2]);
+    if (n.bend) {  // turned about the y axis through the origin
+      b.r += std::sqrt(b.c[0] * b.c[0] + b.c[2] * b.c[2]);
+      b.c[0] = b.c[2] = 0.0;
+    }
+    if (n.twist || n.circularArray) {  // turned about the z axis
+      b.r += std::sqrt(b.c[0] * b.c[0] + b.c[1] * b.c[1]);
+      b.c[0] = b.c[1] = 0.0;
+    }
     if (n.repeat) {
       const auto& rep = *n.repeat;
       double grow2 = 0.0;
@@ -159,6 +213,11 @@ class Compiler {
       for (double& v : b.c) v *= *n.scale;
       b.r *= *n.scale;
     }
+    if (n.scaleAxes) {
+      const auto& s = *n.scaleAxes;
+      for (int i = 0; i < 3; ++i) b.c[i] *= s[i];
+      b.r *= std::max({s[0], s[1], s[2]});
+    }
     if (n.rotate) {
       const auto& m = *n.rotate;
       const double x = b.c[0], y = b.c[1], z = b.c[2];
@@ -171,7 +230,31 @@ class Compiler {
     }
   }
 
+  // A twist or bend turns points at distance r from its axis by k r per unit: the distance
+  // below it is divided by 1 + k r at the object's farthest (its bound), a bound on the stretch.
+  void stretchBounds(const SceneNode& n, const Ball& inner, int twistParam, int bendParam) {
+    if (twistParam < 0 && bendParam < 0) return;
+    if (!inner.bounded)
+      fail(n, std::string(n.twist ? "twist" : "bend") +
+                  ": the object twisted or bent must be bounded (no plane or endless repetition)");
+    Ball b = inner;
+    if (n.elongate)
+      b.r += std::sqrt(double((*n.elongate)[0]) * (*n.elongate)[0] +
+                       double((*n.elongate)[1]) * (*n.elongate)[1] +
+                       double((*n.elongate)[2]) * (*n.elongate)[2]);
+    const double reach = std::sqrt(b.c[0] * b.c[0] + b.c[1] * b.c[1] + b.c[2] * b.c[2]) + b.r;
+    if (bendParam >= 0) {
+      prog_.params[bendParam + 1] =
+          static_cast<float>(1.0 / (1.0 + std::abs(prog_.params[bendParam]) * reach));
+    }
+    if (twistParam >= 0) {
+      prog_.params[twistParam + 1] =
+          static_cast<float>(1.0 / (1.0 + std::abs(prog_.params[twistParam]) * reach));
+    }
+  }
+
   static Op combinationOp(const SceneNode& n) {
+    if (n.op == Op::Mix) return Op::Mix;
     const bool smooth = n.blend > 0.0f;
     switch (n.op) {
       case Op::Union:

@@ -1,5 +1,6 @@
 // Scene nodes: shapes (their parameters read from the shape table), combinations, and the
-// transforms of a node (translate, rotate, scale, mirror, repeat).
+// transforms of a node (translate, rotate, scale, mirror, repeat) and its shaping operators
+// (circular array, twist, bend, elongate, offset, shell).
 #include <algorithm>
 #include <cmath>
 
@@ -39,7 +40,10 @@ SceneNode SceneParser::node(const YAML::Node& n, const std::string& what) {
     r_.fail(n, what + ": expected a node (a map such as {sphere: {radius: 1}}), got " +
                    Reader::show(n));
   static const std::vector<std::pair<std::string, Op>> kCombinations = {
-      {"union", Op::Union}, {"intersection", Op::Intersection}, {"subtraction", Op::Subtraction}};
+      {"union", Op::Union},
+      {"intersection", Op::Intersection},
+      {"subtraction", Op::Subtraction},
+      {"mix", Op::Mix}};
   MapReader m(r_, n, what);  // rejects a key given twice
   std::string kind;
   YAML::Node kindValue;
@@ -91,13 +95,40 @@ SceneNode SceneParser::node(const YAML::Node& n, const std::string& what) {
     out.kind = c.kind;
     out.op = c.op;
     out.children = c.children;
-    if (auto v = m.get("blend")) out.blend = r_.number(*v, what + ".blend", 0.0f);
+    if (op == Op::Mix) {
+      if (c.children.size() != 2)
+        r_.fail(kindValue,
+                path + ": expected two nodes to mix, got " + std::to_string(c.children.size()));
+      if (auto v = m.get("amount")) out.amount = r_.number(*v, what + ".amount", 0.0f, 1.0f);
+    } else if (auto v = m.get("blend")) {
+      out.blend = r_.number(*v, what + ".blend", 0.0f);
+    }
   }
   if (auto v = m.get("translate")) out.translate = r_.vec3(*v, what + ".translate");
   if (auto v = m.get("rotate")) out.rotate = rotation(*v, what + ".rotate");
-  if (auto v = m.get("scale")) out.scale = r_.number(*v, what + ".scale", 0.0f, kNoMax, true);
+  if (auto v = m.get("scale")) {
+    if (v->IsSequence()) {
+      const auto s = r_.vector(*v, what + ".scale", 3, 0.0f, kNoMax, true);
+      if (s[0] == s[1] && s[1] == s[2])
+        out.scale = s[0];
+      else
+        out.scaleAxes = std::array<float, 3>{s[0], s[1], s[2]};
+    } else {
+      out.scale = r_.number(*v, what + ".scale", 0.0f, kNoMax, true);
+    }
+  }
   if (auto v = m.get("mirror")) out.mirror = mirror(*v, what + ".mirror");
   if (auto v = m.get("repeat")) out.repeat = repeat(*v, what + ".repeat");
+  if (auto v = m.get("circular_array"))
+    out.circularArray = r_.integer(*v, what + ".circular_array", 1, 10000);
+  if (auto v = m.get("twist")) out.twist = r_.number(*v, what + ".twist");
+  if (auto v = m.get("bend")) out.bend = r_.number(*v, what + ".bend");
+  if (auto v = m.get("elongate")) {
+    const auto e = r_.vector(*v, what + ".elongate", 3, 0.0f, kNoMax, false);
+    out.elongate = std::array<float, 3>{e[0], e[1], e[2]};
+  }
+  if (auto v = m.get("offset")) out.offset = r_.number(*v, what + ".offset");
+  if (auto v = m.get("shell")) out.shell = r_.number(*v, what + ".shell", 0.0f, kNoMax, true);
   if (auto v = m.get("material")) out.material = materialRef(*v, what + ".material", *scene_);
   m.finish();
   return out;

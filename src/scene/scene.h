@@ -45,7 +45,19 @@ struct SceneNode {
   std::optional<float> scale;
   std::optional<std::array<float, 3>> mirror;  // 1 per mirrored axis
   std::optional<std::array<float, 6>> repeat;  // period.xyz, limit.xyz (-1 = unbounded)
-  int material = -1;                           // -1: inherit from the parent
+  // Shaping operators (sdf/operators.h), applied to the point after the above (innermost last):
+  // scale per axis (instead of `scale`), circular array, twist, bend, elongation.
+  std::optional<std::array<float, 3>> scaleAxes;
+  std::optional<int> circularArray;  // copies around z
+  std::optional<float> twist;        // degrees per unit of z
+  std::optional<float> bend;         // degrees per unit of x
+  std::optional<std::array<float, 3>> elongate;
+  // And to the node's distance, in its own frame: grown (shrunk) by `offset`, then hollowed to a
+  // shell of thickness `shell`.
+  std::optional<float> offset;
+  std::optional<float> shell;
+  float amount = 0.5f;  // mix: the second child's weight
+  int material = -1;    // -1: inherit from the parent
   int line = 0, column = 0;
 };
 

@@ -2,6 +2,7 @@
 // no virtual calls; its stacks have the fixed depth the compiler guarantees.
 #pragma once
 
+#include "sdf/operators.h"
 #include "sdf/program.h"
 
 namespace rm {
@@ -85,6 +86,30 @@ RM_HD inline SdfSample<F> evaluate(const Program& prog, Vec3<F> p) {
         if (prm[1] != 0.0f) p.y = abs(p.y);
         if (prm[2] != 0.0f) p.z = abs(p.z);
         break;
+      case Op::Elongate:
+        p = ops::elongate(p, prm);
+        break;
+      case Op::Twist:
+        p = ops::twist(p, prm[0]);
+        scale *= prm[1];
+        break;
+      case Op::Bend:
+        p = ops::bend(p, prm[0]);
+        scale *= prm[1];
+        break;
+      case Op::ScaleAxes:
+        p = Vec3<F>(p.x * F(1.0f / prm[0]), p.y * F(1.0f / prm[1]), p.z * F(1.0f / prm[2]));
+        scale *= prm[3];
+        break;
+      case Op::CircularArray:
+        p = ops::circularArray(p, prm[1]);
+        break;
+      case Op::Shell:
+        dist[sp - 1] = abs(dist[sp - 1]) - F(0.5f * prm[0] * scale);
+        break;
+      case Op::Offset:
+        dist[sp - 1] = dist[sp - 1] - F(prm[0] * scale);
+        break;
       default: {
         // Binary combinations. The distances are in world units (scaled at the shapes), so a
         // blend radius, given in the node's own frame, is scaled the same way.
@@ -112,6 +137,10 @@ RM_HD inline SdfSample<F> evaluate(const Program& prog, Vec3<F> p) {
           case Op::SmoothIntersection:
             d = -smoothMin(-a, -b, prm[0] * scale);
             takeB = b > a;
+            break;
+          case Op::Mix:
+            d = mix(a, b, F(prm[0]));
+            takeB = F(prm[0]) > F(0.5f);
             break;
           default:  // Op::SmoothSubtraction
             d = -smoothMin(-a, b, prm[0] * scale);

@@ -24,6 +24,15 @@ enum class Op : uint16_t {
   Repeat,     // p -= c round(p / c) per axis    params: c.xyz (0 = no repetition), limit.xyz
               //                                 (negative = unbounded)
   Mirror,     // p.a = |p.a| per flagged axis    params: flags.xyz
+  // Shaping operators (sdf/operators.h), each a point transform like the above.
+  Elongate,       // p -= clamp(p, -h, h)                     params: h.xyz
+  Twist,          // p.xy turned by -k p.z; scale *= bound    params: k (radians/unit), bound
+  Bend,           // p.xz turned by k p.x; scale *= bound     params: k (radians/unit), bound
+  ScaleAxes,      // p /= s per axis, distance *= min(s)      params: s.xyz, min(s)
+  CircularArray,  // p.xy folded into the sector about +x     params: n, 2 pi / n
+  // The distance at the top of the stack changed in place.
+  Shell,   // |d| - t / 2 (t scaled)                          params: t
+  Offset,  // d - r (r scaled)                                params: r
   // Combinations pop two distances and push one.
   Union,
   Intersection,
@@ -31,6 +40,7 @@ enum class Op : uint16_t {
   SmoothUnion,  // params: blend radius k
   SmoothIntersection,
   SmoothSubtraction,
+  Mix,  // (1 - t) first + t second                           params: t
   Count
 };
 
