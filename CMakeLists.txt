@@ -195,10 +195,15 @@ add_library(raymarch_scene STATIC
   src/scene/presets.cpp
   src/scene/scene_text.cpp
   src/scene/fields.cpp
+  src/scene/text_outline.cpp
   ${CMAKE_BINARY_DIR}/generated/default_scene.cpp
 )
+# The text shape's outlines: FreeType reads the font (Debian's libfreetype-dev; loaded at run
+# time, src/scene/text_outline.cpp, so only its headers are needed to build).
+find_package(Freetype REQUIRED)
 target_link_libraries(raymarch_scene PUBLIC raymarch_kernel raymarch_anim raymarch_assets
-                      PRIVATE raymarch_import yaml-cpp)
+                      PRIVATE raymarch_import yaml-cpp ${CMAKE_DL_LIBS})
+target_include_directories(raymarch_scene PRIVATE ${FREETYPE_INCLUDE_DIRS})
 
 # An animated scene, frame by frame: the edits of its tracks and camera moves, read by the parser.
 # Above the scene library (src/animator), as raymarch_anim (src/anim) is below it.
@@ -224,11 +229,10 @@ set_source_files_properties(src/engine/field.cpp PROPERTIES
 
 # Meshes of a scene's surface (marching cubes in streamed bricks) and the files they are written
 # to: STL, PLY, OBJ and glTF by our own writers, 3MF by lib3mf.
-# (lib3mf's pkg-config file also names libzip for static linking, which the shared library
-# needs no development files of: the library itself is linked.)
+# lib3mf is loaded at run time when a 3MF file is written (src/mesh/mesh_3mf.cpp: its libraries
+# would cost every start of the program); only its headers are needed to build.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIB3MF REQUIRED lib3MF)
-find_library(RM_LIB3MF_LIBRARY NAMES 3MF HINTS ${LIB3MF_LIBRARY_DIRS} REQUIRED)
 add_library(raymarch_mesh STATIC
   src/mesh/cube_table.cpp
   src/mesh/mesher.cpp
@@ -238,7 +242,7 @@ add_library(raymarch_mesh STATIC
   src/mesh/mesh_bounds.cpp
 )
 target_link_libraries(raymarch_mesh PUBLIC raymarch_engine raymarch_scene
-                      PRIVATE raymarch_io ${RM_LIB3MF_LIBRARY})
+                      PRIVATE raymarch_io ${CMAKE_DL_LIBS})
 target_include_directories(raymarch_mesh PRIVATE ${LIB3MF_INCLUDE_DIRS})
 set_source_files_properties(src/mesh/mesher.cpp PROPERTIES
                             COMPILE_OPTIONS "-Wno-maybe-uninitialized;-Wno-uninitialized")

@@ -24,6 +24,7 @@ packages=(
   nlohmann-json3-dev  # the explorer's requests and answers (JSON)
   libturbojpeg0-dev   # the explorer's frames (JPEG)
   lib3mf-dev          # 3MF meshes (raymarch mesh -o model.3mf)
+  libfreetype-dev fonts-dejavu-core  # the text shape: a font's outlines, and its default font
 )
 if [ "${1:-}" = "--tests" ]; then
   packages+=(chromium chromium-driver python3-selenium)  # the explorer's tests in a browser

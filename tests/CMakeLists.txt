@@ -34,6 +34,7 @@ add_executable(raymarch_tests
   mesh_files_test.cpp
   solids_test.cpp
   operators_test.cpp
+  shapes2d_test.cpp
 )
 target_link_libraries(raymarch_tests PRIVATE ZLIB::ZLIB raymarch_scene raymarch_animator raymarch_cluster raymarch_backends raymarch_cpu
                       raymarch_gpu raymarch_hybrid raymarch_io raymarch_explore raymarch_assets raymarch_mesh OpenEXR::OpenEXR GTest::gtest_main)

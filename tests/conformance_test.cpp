@@ -110,6 +110,8 @@ std::vector<std::string> shapeAndOperatorNodes() {
   nodes.push_back("{capsule: {}, bend: 40, scale: [1.2, 0.8, 0.9]}");
   nodes.push_back("{union: [{sphere: {radius: 0.2}, translate: [0.7, 0, 0]}], circular_array: 5}");
   nodes.push_back("{torus: {}, offset: 0.05, shell: 0.08}");
+  nodes.push_back("{text: {string: Ag, size: 0.8}, extrude: 0.2}");
+  nodes.push_back("{polygon: {points: [[0, 0], [0.8, 0.1], [0.3, 0.7]]}, revolve: 0.4}");
   nodes.push_back("{mix: " + pair + ", amount: 0.35}");
   nodes.push_back("{mandelbulb: {power: 5.5}}");  // the trig form
   nodes.push_back("{menger: {iterations: 3}, scale: 1.3, rotate: [0, 0, 45]}");

@@ -352,7 +352,11 @@ TEST(ParserDefaults, EveryShapeGetsItsParamSpecDefaults) {
       for (int k = 0; k < rm::paramFloatCount(shape.params[i].type); ++k)
         expected.push_back(shape.params[i].def[k]);
     // The parsed floats, then the shape's compiler-filled extras.
-    ASSERT_EQ(f->program.numParams, static_cast<int>(expected.size()) + shape.extraParams);
+    // (A polygon's and a text's extras are their outline: as long as it is.)
+    if (shape.variableExtras)
+      ASSERT_GT(f->program.numParams, static_cast<int>(expected.size()));
+    else
+      ASSERT_EQ(f->program.numParams, static_cast<int>(expected.size()) + shape.extraParams);
     for (size_t i = 0; i < expected.size(); ++i)
       EXPECT_EQ(f->program.params[f->program.code[0].param + i], expected[i]) << "float " << i;
     // An empty value is the same as an empty map.
@@ -384,8 +388,9 @@ TEST(ParserDefaults, EveryShapeParameterCanBeGiven) {
     }
     const std::string text = std::string("object: {") + shape.name + ": {" + params + "}}\n";
     auto f = compile(text);
-    ASSERT_EQ(f->program.numParams, static_cast<int>(expected.size()) + shape.extraParams)
-        << params;
+    if (!shape.variableExtras)  // (a polygon's and a text's extras are their outline)
+      ASSERT_EQ(f->program.numParams, static_cast<int>(expected.size()) + shape.extraParams)
+          << params;
     // The parsed values, before a shape's prepare() (the plane normalises its normal).
     const rm::Scene scene = rm::parseScene(text, "<test>");
     ASSERT_EQ(scene.root.params.size(), expected.size());

@@ -18,8 +18,8 @@ from . import _yaml
 COMBINATIONS = ("union", "intersection", "subtraction", "mix")
 # A node's transforms and shaping operators apply in this order, innermost first, whatever order
 # they are written in (offset and shell change the distance, the others the point).
-_TRANSFORM_ORDER = ("offset", "shell", "elongate", "bend", "twist", "circular_array", "repeat",
-                    "mirror", "scale", "rotate", "translate")
+_TRANSFORM_ORDER = ("extrude", "revolve", "offset", "shell", "elongate", "bend", "twist",
+                    "circular_array", "repeat", "mirror", "scale", "rotate", "translate")
 _MODIFIERS = _TRANSFORM_ORDER + ("material", "blend", "amount")
 
 
@@ -213,6 +213,19 @@ class Node:
         """Grows the node by r (shrinks it for r < 0)."""
         return self._with("offset", _number("offset", r))
 
+    def extrude(self, h):
+        """A flat shape (circle, rectangle, polygon, text) made a solid of thickness h, centred
+        on the xy plane."""
+        h = _number("extrude", h)
+        if h <= 0:
+            raise ValueError(f"extrude: expected a thickness greater than 0, got {h}")
+        return self._with("extrude", h)
+
+    def revolve(self, offset=0):
+        """A flat shape spun about the z axis, its origin offset from the axis (its x becomes the
+        distance from the axis, its y the height)."""
+        return self._with("revolve", _number("revolve", offset))
+
     def dilate(self, r):
         """Grows the node by r (fogleman/sdf's dilate)."""
         return self.offset(r)
@@ -334,6 +347,14 @@ def _shape_factory(spec):
             p = known.get(k)
             if name == "fractal" and k in ("steps", "estimate", "formula"):  # a program's
                 out[k] = [_plain(x) for x in v] if k == "steps" else v
+                continue
+            if (name, k) in (("polygon", "points"), ("polygon", "contours")):  # outlines
+                out[k] = _plain(v)
+                continue
+            if (name, k) in (("text", "string"), ("text", "font")):
+                if not isinstance(v, (str, os.PathLike)):
+                    raise TypeError(f"text(): {k} is a string, not {v!r}")
+                out[k] = os.fspath(v)
                 continue
             if p is None:
                 raise TypeError(f"{name}() has no parameter {k!r} (it has: "

@@ -162,3 +162,23 @@ def test_sharp_keeps_a_cubes_area():
     m = rm.box(0.5).mesh(step=0.033, sharp=True)
     assert as_trimesh(m).area == pytest.approx(6.0, rel=1e-3)
     assert as_trimesh(rm.box(0.5).mesh(step=0.033)).area < 6 * 0.99
+
+
+def test_flat_shapes_extruded_and_revolved():
+    p = np.random.default_rng(6).uniform(-1.5, 1.5, (2000, 3)).astype(np.float32)
+    assert np.allclose(rm.circle(0.6).extrude(1.4).distance(p),
+                       rm.cylinder(0.6, 0.7).distance(p), atol=1e-5)
+    assert np.allclose(rm.circle(0.25).revolve(1).distance(p), rm.torus(1, 0.25).distance(p),
+                       atol=1e-5)
+    square = rm.polygon(points=[[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]])
+    assert np.allclose(square.extrude(1).distance(p), rm.box(0.5).distance(p), atol=1e-5)
+
+
+def test_text_meshes_closed():
+    t = as_trimesh(rm.text(size=0.5, string="Hi").extrude(0.1).mesh(step=0.005))
+    assert t.is_watertight and t.is_winding_consistent
+    lo, hi = t.bounds
+    assert hi[2] - lo[2] == pytest.approx(0.1, abs=0.006)
+    assert 0.2 < hi[0] - lo[0] < 0.6  # two letters at half a unit
+    with pytest.raises(rm.SceneError, match="font"):
+        rm.Scene(rm.text(string="Hi", font="/no/such/font.ttf")).check()

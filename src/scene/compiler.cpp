@@ -34,10 +34,13 @@ struct Ball {
   bool bounded = false;
   double c[3] = {0.0, 0.0, 0.0};
   double r = 0.0;
+  // A flat shape's prism, endless along z: c and r bound its outline in the xy plane; bounded
+  // once extruded or revolved (and not a bound of the scene until then).
+  bool flat = false;
 };
 
 Ball enclosing(const Ball& a, const Ball& b) {
-  if (!a.bounded || !b.bounded) return Ball{};
+  if (!a.bounded || !b.bounded || a.flat != b.flat) return Ball{};
   const double d =
       std::sqrt((b.c[0] - a.c[0]) * (b.c[0] - a.c[0]) + (b.c[1] - a.c[1]) * (b.c[1] - a.c[1]) +
                 (b.c[2] - a.c[2]) * (b.c[2] - a.c[2]));
@@ -59,7 +62,8 @@ class Compiler {
   int node(const SceneNode& n, int material, int pointDepth, Ball& ball) {
     if (n.material >= 0) material = n.material;
     const bool transformed = n.translate || n.rotate || n.scale || n.scaleAxes || n.mirror ||
-                             n.repeat || n.circularArray || n.twist || n.bend || n.elongate;
+                             n.repeat || n.circularArray || n.twist || n.bend || n.elongate ||
+                             n.revolve;
     int twistParam = -1, bendParam = -1;
     if (transformed) {
       ++pointDepth;
@@ -100,22 +104,27 @@ class Compiler {
         emit(n, Op::Bend, 0, prm, 2);
       }
       if (n.elongate) emit(n, Op::Elongate, 0, n.elongate->data(), 3);
+      if (n.revolve) emit(n, Op::Revolve, 0, &*n.revolve, 1);
     }
     int depth;
     if (n.kind == SceneNode::Kind::Shape) {
       const ShapeEntry& shape = shapeEntry(n.op);
       // The parsed parameters, then the shape's extras, which its prepare() fills.
       std::vector<float> params = n.params;
-      params.resize(params.size() + shape.extraParams, 0.0f);
-      std::copy(
-          n.extra.begin(),
-          n.extra.begin() + std::min<long>(static_cast<long>(n.extra.size()), shape.extraParams),
-          params.begin() + static_cast<long>(n.params.size()));
+      const long extras =
+          shape.variableExtras ? static_cast<long>(n.extra.size()) : shape.extraParams;
+      params.resize(params.size() + extras, 0.0f);
+      std::copy(n.extra.begin(),
+                n.extra.begin() + std::min<long>(static_cast<long>(n.extra.size()), extras),
+                params.begin() + static_cast<long>(n.params.size()));
       shape.prepare(params.data(), prog_.features);
       emit(n, n.op, material, params.data(), static_cast<int>(params.size()));
       const float radius = shape.boundingRadius(params.data());
       ball = Ball{};
-      if (radius >= 0.0f && std::isfinite(radius)) {
+      if (shape.flatRadius) {
+        ball.bounded = ball.flat = true;
+        ball.r = shape.flatRadius(params.data());
+      } else if (radius >= 0.0f && std::isfinite(radius)) {
         ball.bounded = true;
         ball.r = radius;
       }
@@ -136,6 +145,28 @@ class Compiler {
       }
     }
     if (depth > Program::kMaxStack) fail(n, "the scene's combinations nest too deeply");
+    if (n.revolve) {  // the outline at (|p.xy| - r, p.z): within the disc of its bound
+      if (ball.bounded && ball.flat) {
+        const double out = std::abs(*n.revolve) + std::abs(ball.c[0]) + ball.r,
+                     up = std::abs(ball.c[1]) + ball.r;
+        ball = Ball{};
+        ball.bounded = true;
+        ball.r = std::sqrt(out * out + up * up);
+      } else {
+        ball = Ball{};
+      }
+    }
+    if (n.extrude) {
+      const float half = 0.5f * *n.extrude;
+      emit(n, Op::Extrude, 0, &half, 1);
+      if (ball.bounded && ball.flat) {
+        ball.flat = false;
+        ball.r = std::sqrt(ball.r * ball.r + double(half) * half);
+        ball.c[2] = 0.0;
+      } else if (!ball.bounded) {
+        ball = Ball{};
+      }
+    }
     if (n.offset) {
       emit(n, Op::Offset, 0, &*n.offset, 1);
       if (ball.bounded) ball.r += std::max(0.0, double(*n.offset));
@@ -173,6 +204,12 @@ class Compiler {
   // scaled, rotated and translated.
   static void transform(const SceneNode& n, Ball& b) {
     if (!b.bounded) return;
+    // A flat shape's prism stays one under a move, a uniform scale and a turn about z only.
+    if (b.flat &&
+        (n.rotate || n.mirror || n.repeat || n.twist || n.bend || n.elongate || n.scaleAxes)) {
+      b = Ball{};
+      return;
+    }
     // The shaping operators, innermost first.
     if (n.elongate)
       b.r += std::sqrt(double((*n.elongate)[0]) * (*n.elongate)[0] +
@@ -308,7 +345,7 @@ std::unique_ptr<CompiledScene> compileScene(const Scene& scene) {
   std::copy(scene.paletteStops.begin(), scene.paletteStops.end(), prog.palette);
   Ball bound;
   Compiler(scene, prog).node(scene.root, 0, 0, bound);
-  if (bound.bounded) {
+  if (bound.bounded && !bound.flat) {
     // A little slack for float rounding of the points the estimate sees.
     const double slack =
         1e-5 * (bound.r + std::abs(bound.c[0]) + std::abs(bound.c[1]) + std::abs(bound.c[2])) +

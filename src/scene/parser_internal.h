@@ -227,6 +227,10 @@ class SceneParser {
   // Iteration programs (parser_fractal.cpp).
   YAML::Node withFormula(const ShapeEntry& shape, const YAML::Node& n, const std::string& path);
   std::vector<float> iterationProgram(MapReader& m, const std::string& path);
+  // A polygon's and a text's outline edges (after their count), as the shapes take them.
+  static constexpr int kMaxOutlineEdges = 900;
+  std::vector<float> polygonEdges(MapReader& m, const std::string& path);
+  std::vector<float> textOutline(MapReader& m, const std::string& path, float size);
   ProgramStep programStep(const YAML::Node& n, const std::string& what);
   int stepHead(const YAML::Node& n, const std::string& what, ProgramStep& st, std::string& kind,
                YAML::Node& value);

@@ -3,9 +3,11 @@
 // (circular array, twist, bend, elongate, offset, shell).
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "core/suggest.h"
 #include "scene/parser_internal.h"
+#include "scene/text_outline.h"
 
 namespace rm::parsing {
 
@@ -84,6 +86,8 @@ SceneNode SceneParser::node(const YAML::Node& n, const std::string& what) {
     MapReader p(r_, value, path);
     for (int i = 0; i < shape->paramCount; ++i) param(p, shape->params[i], path, out.params);
     if (shape->op == Op::IterationProgram) out.extra = iterationProgram(p, path);
+    if (shape->op == Op::Polygon) out.extra = polygonEdges(p, path);
+    if (shape->op == Op::Text) out.extra = textOutline(p, path, out.params[0]);
     p.finish();
     const std::string problem = shape->check(out.params.data());
     if (!problem.empty()) r_.fail(kindValue, path + ": " + problem);
@@ -127,6 +131,8 @@ SceneNode SceneParser::node(const YAML::Node& n, const std::string& what) {
     const auto e = r_.vector(*v, what + ".elongate", 3, 0.0f, kNoMax, false);
     out.elongate = std::array<float, 3>{e[0], e[1], e[2]};
   }
+  if (auto v = m.get("revolve")) out.revolve = r_.number(*v, what + ".revolve");
+  if (auto v = m.get("extrude")) out.extrude = r_.number(*v, what + ".extrude", 0.0f, kNoMax, true);
   if (auto v = m.get("offset")) out.offset = r_.number(*v, what + ".offset");
   if (auto v = m.get("shell")) out.shell = r_.number(*v, what + ".shell", 0.0f, kNoMax, true);
   if (auto v = m.get("material")) out.material = materialRef(*v, what + ".material", *scene_);
@@ -223,6 +229,86 @@ std::array<float, 6> SceneParser::repeat(const YAML::Node& n, const std::string&
   }
   m.finish();
   return out;
+}
+
+// A polygon's outline: `points` (one contour, [x, y] each) or `contours` (a list of them), as
+// edges after their count.
+std::vector<float> SceneParser::polygonEdges(MapReader& m, const std::string& path) {
+  std::vector<std::vector<std::array<float, 2>>> contours;
+  auto contour = [&](const YAML::Node& n, const std::string& what) {
+    r_.plain(n, what);
+    if (!n.IsSequence() || n.size() < 3)
+      r_.fail(n,
+              what + ": expected a list of at least three [x, y] points, got " + Reader::show(n));
+    std::vector<std::array<float, 2>> c;
+    for (size_t i = 0; i < n.size(); ++i) {
+      const auto v = r_.vector(n[i], what + "[" + std::to_string(i) + "]", 2);
+      c.push_back({v[0], v[1]});
+    }
+    contours.push_back(std::move(c));
+  };
+  const auto points = m.get("points"), list = m.get("contours");
+  if (points && list) r_.fail(*list, path + ": give points or contours, not both");
+  if (points) contour(*points, path + ".points");
+  if (list) {
+    r_.plain(*list, path + ".contours");
+    if (!list->IsSequence() || list->size() == 0)
+      r_.fail(*list, path + ".contours: expected a list of point lists");
+    for (size_t i = 0; i < list->size(); ++i)
+      contour((*list)[i], path + ".contours[" + std::to_string(i) + "]");
+  }
+  if (!points && !list)  // the default: a regular hexagon of radius 0.5
+    contours.push_back({{0.5f, 0.0f},
+                        {0.25f, 0.4330127f},
+                        {-0.25f, 0.4330127f},
+                        {-0.5f, 0.0f},
+                        {-0.25f, -0.4330127f},
+                        {0.25f, -0.4330127f}});
+  std::vector<float> e{0.0f};
+  for (const auto& c : contours)
+    for (size_t i = 0; i < c.size(); ++i) {
+      const auto& a = c[i];
+      const auto& b = c[(i + 1) % c.size()];
+      e.insert(e.end(), {a[0], a[1], b[0], b[1]});
+    }
+  e[0] = static_cast<float>((e.size() - 1) / 4);
+  if (e[0] > kMaxOutlineEdges)
+    r_.fail(points ? *points : *list, path + ": the outline has " + std::to_string(int(e[0])) +
+                                          " edges, more than " + std::to_string(kMaxOutlineEdges));
+  return e;
+}
+
+// Text: `string` set in `font` (default DejaVu Sans; a path relative to the scene file's
+// directory) at the size parsed already.
+std::vector<float> SceneParser::textOutline(MapReader& m, const std::string& path, float size) {
+  const auto str = m.get("string");
+  if (str && (!str->IsScalar() || str->Scalar().empty()))
+    r_.fail(*str, path + ".string: expected the text to write");
+  const std::string text = str ? str->Scalar() : std::string("raymarch");
+  if (text.size() > 200) r_.fail(*str, path + ".string: at most 200 characters");
+  std::string font = defaultFontPath();
+  YAML::Node at = str ? *str : m.node();
+  if (const auto f = m.get("font")) {
+    if (!f->IsScalar() || f->Scalar().empty()) r_.fail(*f, path + ".font: expected a font file");
+    std::filesystem::path fp(f->Scalar());
+    std::error_code ec;
+    if (fp.is_relative() && std::filesystem::is_regular_file(r_.file(), ec))
+      fp = std::filesystem::path(r_.file()).parent_path() / fp;
+    font = fp.string();
+    at = *f;
+  }
+  std::vector<float> edges;
+  try {
+    edges = textEdges(text, font, size);
+  } catch (const TextOutlineError& e) {
+    r_.fail(at, path + ": " + e.what());
+  }
+  const int n = static_cast<int>(edges.size() / 4);
+  if (n > kMaxOutlineEdges)
+    r_.fail(at, path + ": the text's outline has " + std::to_string(n) + " edges, more than " +
+                    std::to_string(kMaxOutlineEdges) + " (write fewer letters)");
+  edges.insert(edges.begin(), static_cast<float>(n));
+  return edges;
 }
 
 }  // namespace rm::parsing

@@ -52,6 +52,8 @@ struct SceneNode {
   std::optional<float> twist;        // degrees per unit of z
   std::optional<float> bend;         // degrees per unit of x
   std::optional<std::array<float, 3>> elongate;
+  std::optional<float> revolve;  // a flat shape spun about z, its origin this far out
+  std::optional<float> extrude;  // a flat shape's prism cut to this thickness (centred)
   // And to the node's distance, in its own frame: grown (shrunk) by `offset`, then hollowed to a
   // shell of thickness `shell`.
   std::optional<float> offset;

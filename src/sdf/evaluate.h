@@ -104,6 +104,16 @@ RM_HD inline SdfSample<F> evaluate(const Program& prog, Vec3<F> p) {
       case Op::CircularArray:
         p = ops::circularArray(p, prm[1]);
         break;
+      case Op::Revolve:
+        p = Vec3<F>(sqrt(p.x * p.x + p.y * p.y) - F(prm[0]), p.z, F(0.0f));
+        break;
+      case Op::Extrude: {
+        // The flat distance (world units) against the slab's, in the node's frame.
+        const F a = dist[sp - 1], b = (abs(p.z) - F(prm[0])) * F(scale);
+        const F ox = max(a, F(0.0f)), oy = max(b, F(0.0f));
+        dist[sp - 1] = min(max(a, b), F(0.0f)) + sqrt(ox * ox + oy * oy);
+        break;
+      }
       case Op::Shell:
         dist[sp - 1] = abs(dist[sp - 1]) - F(0.5f * prm[0] * scale);
         break;

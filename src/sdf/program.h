@@ -30,9 +30,11 @@ enum class Op : uint16_t {
   Bend,           // p.xz turned by k p.x; scale *= bound     params: k (radians/unit), bound
   ScaleAxes,      // p /= s per axis, distance *= min(s)      params: s.xyz, min(s)
   CircularArray,  // p.xy folded into the sector about +x     params: n, 2 pi / n
+  Revolve,        // p = (|p.xy| - r, p.z, 0): a flat shape spun about z   params: r
   // The distance at the top of the stack changed in place.
-  Shell,   // |d| - t / 2 (t scaled)                          params: t
-  Offset,  // d - r (r scaled)                                params: r
+  Shell,    // |d| - t / 2 (t scaled)                          params: t
+  Offset,   // d - r (r scaled)                                params: r
+  Extrude,  // a flat shape's prism cut to |p.z| <= h          params: h
   // Combinations pop two distances and push one.
   Union,
   Intersection,

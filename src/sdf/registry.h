@@ -8,6 +8,7 @@
 #include "sdf/fractals/menger.h"
 #include "sdf/fractals/quaternion_julia.h"
 #include "sdf/primitives/primitives.h"
+#include "sdf/primitives/shapes2d.h"
 #include "sdf/primitives/solids.h"
 
 #define RM_FOR_EACH_SHAPE(X) \
@@ -27,6 +28,10 @@
   X(Dodecahedron)            \
   X(Icosahedron)             \
   X(Slab)                    \
+  X(Circle)                  \
+  X(Rectangle)               \
+  X(Polygon)                 \
+  X(Text)                    \
   X(Mandelbulb)              \
   X(Menger)                  \
   X(Mandelbox)               \

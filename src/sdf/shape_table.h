@@ -23,6 +23,11 @@ struct ShapeEntry {
   void (*prepare)(float* params, uint32_t features);  // else does nothing
   std::string (*check)(const float* params);          // else accepts any values in range
   float (*boundingRadius)(const float* params);       // else unbounded (-1)
+  // kVariableExtras: the extras are as many as the parser gives (a polygon's edges), not fixed.
+  bool variableExtras;
+  // Flat shapes (kFlat, sdf/primitives/shapes2d.h): the radius of a disc about the origin in the
+  // xy plane holding the outline (the prism's bound across z), else null.
+  float (*flatRadius)(const float* params);
 };
 
 namespace detail {
@@ -59,6 +64,21 @@ float boundingRadiusOf(const float* params) {
     return -1.0f;
 }
 
+template <class T>
+constexpr bool variableExtrasOf() {
+  if constexpr (requires { T::kVariableExtras; })
+    return T::kVariableExtras;
+  else
+    return false;
+}
+template <class T>
+constexpr float (*flatRadiusOf())(const float*) {
+  if constexpr (requires { T::kFlat; })
+    return &T::flatRadius;
+  else
+    return nullptr;
+}
+
 }  // namespace detail
 
 #define RM_SHAPE_ENTRY(T)                   \
@@ -70,7 +90,9 @@ float boundingRadiusOf(const float* params) {
    detail::extraParamsOf<T>(),              \
    &detail::prepareOf<T>,                   \
    &detail::checkOf<T>,                     \
-   &detail::boundingRadiusOf<T>},
+   &detail::boundingRadiusOf<T>,            \
+   detail::variableExtrasOf<T>(),           \
+   detail::flatRadiusOf<T>()},
 inline constexpr ShapeEntry kShapeTable[] = {RM_FOR_EACH_SHAPE(RM_SHAPE_ENTRY)};
 #undef RM_SHAPE_ENTRY
 

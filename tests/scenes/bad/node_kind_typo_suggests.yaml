@@ -1,2 +1,2 @@
-# expect 2:9 subtraction (did you mean 'sphere'?)
+# expect 2:9 mix (did you mean 'sphere'?)
 object: {sphre: {radius: 1}}
