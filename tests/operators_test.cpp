@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "engine/field.h"
+#include "field_support.h"
 #include "mesh/mesher.h"
 #include "mesh_measures.h"
 #include "scene/scene.h"
@@ -23,14 +24,11 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 std::unique_ptr<CompiledScene> sceneOf(const std::string& object) {
-  return compileScene(parseScene("object:\n" + object, "<test>"));
+  return test::objectScene(object);
 }
 
 double dist(const CompiledScene& s, double x, double y, double z) {
-  const float fx = float(x), fy = float(y), fz = float(z);
-  float d;
-  distanceFieldScalar(s.program, &fx, &fy, &fz, 1, &d);
-  return d;
+  return test::distanceOf(s, x, y, z);
 }
 
 std::vector<std::array<double, 3>> randomPoints(int n, double r, int seed) {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "engine/field.h"
+#include "field_support.h"
 #include "mesh/mesher.h"
 #include "mesh_measures.h"
 #include "scene/scene.h"
@@ -19,14 +20,11 @@ namespace rm {
 namespace {
 
 std::unique_ptr<CompiledScene> sceneOf(const std::string& object) {
-  return compileScene(parseScene("object:\n" + object, "<test>"));
+  return test::objectScene(object);
 }
 
 double dist(const CompiledScene& s, double x, double y, double z) {
-  const float fx = float(x), fy = float(y), fz = float(z);
-  float d;
-  distanceFieldScalar(s.program, &fx, &fy, &fz, 1, &d);
-  return d;
+  return test::distanceOf(s, x, y, z);
 }
 
 void expectSameField(const std::string& a, const std::string& b, double tol) {
