@@ -5,6 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+# Leaks inside third-party libraries (each named, with why, in the file).
+export LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp
 cmake --preset debug -DRAYMARCH_BENCH=OFF >/dev/null
 cmake --build --preset debug
 ctest --preset debug -j2

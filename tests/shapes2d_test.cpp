@@ -88,7 +88,7 @@ TEST(Shapes2d, ExtrudedTextHasItsOutlinesAreaTimesItsThickness) {
   const auto s = sceneOf("  text: {string: Hi8, size: 1}\n  extrude: 0.2\n");
   mesh::MeshOptions o;
   ASSERT_TRUE(mesh::sceneBounds(*s, o.bounds));
-  o.voxel = 0.006;
+  o.voxel = 0.01;
   mesh::MemorySink sink;
   mesh::meshScene(*s, o, sink);
   EXPECT_NEAR(test::meshVolume(sink.mesh), area * 0.2, 0.02 * area * 0.2);

@@ -26,11 +26,17 @@ __version__ = _core.version
 globals().update(SHAPES)
 
 
+def rounded_box(size, radius):
+    """fogleman/sdf's rounded_box: a box with edges rounded by radius (size: its half extents,
+    as box's)."""
+    return box(size, rounding=radius)  # noqa: F821 (box comes from SHAPES)
+
+
 def backends():
     """The renderers: (name, description, why it is unavailable here or "")."""
     return _core.backends()
 
 
-__all__ = ["Camera", "Image", "Light", "Material", "Mesh", "Node", "Scene", "SceneError", "backends", "blend",
-           "directional_light", "intersection", "point_light", "render", "render_frames", "step",
-           "subtraction", "union"] + sorted(SHAPES)
+__all__ = ["Camera", "Image", "Light", "Material", "Mesh", "Node", "Scene", "SceneError", "backends",
+           "blend", "directional_light", "intersection", "point_light", "render", "render_frames",
+           "rounded_box", "step", "subtraction", "union"] + sorted(SHAPES)

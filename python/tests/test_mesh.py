@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import raymarch as rm
-from conftest import ROOT
+from conftest import EXAMPLES, ROOT
 
 trimesh = pytest.importorskip("trimesh")
 
@@ -182,3 +182,15 @@ def test_text_meshes_closed():
     assert 0.2 < hi[0] - lo[0] < 0.6  # two letters at half a unit
     with pytest.raises(rm.SceneError, match="font"):
         rm.Scene(rm.text(string="Hi", font="/no/such/font.ttf")).check()
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
+def test_every_example_scene_meshes_closed(path):
+    m = rm.Scene.from_yaml(path).mesh(resolution=32)
+    assert len(m.faces) > 20 and as_trimesh(m).is_watertight
+
+
+def test_rounded_box_is_fogleman_sdfs():
+    p = np.random.default_rng(8).uniform(-1, 1, (500, 3)).astype(np.float32)
+    assert np.allclose(rm.rounded_box([0.5, 0.4, 0.3], 0.1).distance(p),
+                       rm.box([0.5, 0.4, 0.3], rounding=0.1).distance(p))

@@ -15,16 +15,27 @@ using namespace NMR;
 // libraries (libzip and what it needs) would cost every run of raymarch millions of
 // instructions at start-up (the instruction-count guard, docs/PERFORMANCE.md).
 struct Lib3mf {
-#define RM_3MF_FUNCTIONS(X)                                                                     \
-  X(lib3mf_createmodel)                                                                         \
-  X(lib3mf_release)                                                                             \
-  X(lib3mf_model_addmeshobject) X(lib3mf_object_setnameutf8) X(lib3mf_meshobject_setgeometry)   \
-      X(lib3mf_model_addbuilditem) X(lib3mf_model_querywriter) X(lib3mf_writer_getstreamsize)   \
-          X(lib3mf_writer_writetobuffer) X(lib3mf_model_queryreader)                            \
-              X(lib3mf_reader_readfromfileutf8) X(lib3mf_model_getmeshobjects)                  \
-                  X(lib3mf_resourceiterator_movenext) X(lib3mf_resourceiterator_getcurrent)     \
-                      X(lib3mf_meshobject_getvertexcount) X(lib3mf_meshobject_gettrianglecount) \
-                          X(lib3mf_meshobject_getvertices) X(lib3mf_meshobject_gettriangleindices)
+// clang-format off
+#define RM_3MF_FUNCTIONS(X)                 \
+  X(lib3mf_createmodel)                     \
+  X(lib3mf_release)                         \
+  X(lib3mf_model_addmeshobject)             \
+  X(lib3mf_object_setnameutf8)              \
+  X(lib3mf_meshobject_setgeometry)          \
+  X(lib3mf_model_addbuilditem)              \
+  X(lib3mf_model_querywriter)               \
+  X(lib3mf_writer_getstreamsize)            \
+  X(lib3mf_writer_writetobuffer)            \
+  X(lib3mf_model_queryreader)               \
+  X(lib3mf_reader_readfromfileutf8)         \
+  X(lib3mf_model_getmeshobjects)            \
+  X(lib3mf_resourceiterator_movenext)       \
+  X(lib3mf_resourceiterator_getcurrent)     \
+  X(lib3mf_meshobject_getvertexcount)       \
+  X(lib3mf_meshobject_gettrianglecount)     \
+  X(lib3mf_meshobject_getvertices)          \
+  X(lib3mf_meshobject_gettriangleindices)
+// clang-format on
 #define RM_3MF_POINTER(name) decltype(&NMR::name) name = nullptr;
   RM_3MF_FUNCTIONS(RM_3MF_POINTER)
 #undef RM_3MF_POINTER

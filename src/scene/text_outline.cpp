@@ -18,10 +18,16 @@ namespace {
 // FreeType is loaded when a text shape is first read, not when the program starts (its libraries
 // would cost every start millions of instructions; the instruction-count guard).
 struct FreeType {
+// clang-format off
 #define RM_FT_FUNCTIONS(X) \
   X(FT_Init_FreeType)      \
   X(FT_Done_FreeType)      \
-  X(FT_New_Face) X(FT_Done_Face) X(FT_Get_Char_Index) X(FT_Load_Glyph) X(FT_Outline_Decompose)
+  X(FT_New_Face)           \
+  X(FT_Done_Face)          \
+  X(FT_Get_Char_Index)     \
+  X(FT_Load_Glyph)         \
+  X(FT_Outline_Decompose)
+// clang-format on
 #define RM_FT_POINTER(name) decltype(&::name) name = nullptr;
   RM_FT_FUNCTIONS(RM_FT_POINTER)
 #undef RM_FT_POINTER
